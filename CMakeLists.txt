@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(rcmik VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(RCMIK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RCMIK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(RCMIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# ---- Dependencies (all Debian 12 packages, see README) ----
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+if(RCMIK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings are errors in rcmik's own code; dependencies come in as SYSTEM.
+function(rcmik_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                                           -Wnon-virtual-dtor -Werror)
+endfunction()
+
+# ---- The library: every solver links rcmik::rcmik ----
+add_library(rcmik STATIC)
+add_library(rcmik::rcmik ALIAS rcmik)
+target_include_directories(rcmik PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                        $<INSTALL_INTERFACE:include/rcmik>)
+target_link_libraries(rcmik PUBLIC Eigen3::Eigen
+                            PRIVATE urdfdom::urdfdom_model yaml-cpp)
+rcmik_set_warnings(rcmik)
+
+add_subdirectory(kinematics)
+add_subdirectory(problems)
+add_subdirectory(solvers)
+add_subdirectory(cli)
+
+if(RCMIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RCMIK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- Install and export, so find_package(rcmik) works ----
+include(GNUInstallDirs)
+install(TARGETS rcmik EXPORT rcmikTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY kinematics problems solvers DESTINATION include/rcmik
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT rcmikTargets NAMESPACE rcmik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rcmik)

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+# rcmik_add_benchmark(NAME SOURCES src... [LIBS lib...])
+function(rcmik_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE rcmik::rcmik benchmark::benchmark ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE RCMIK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  rcmik_set_warnings(${name})
+endfunction()

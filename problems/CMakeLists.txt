@@ -1,0 +1,1 @@
+# Tasks, constraints, paths and scenario files (added by the QP solver issue).
