@@ -26,12 +26,12 @@ struct Joint {
 // One link frame on the chain. Frame 0 is the base link, the last one the tip.
 // X_{B,F} = X_{B,parent} * X_PJ * motion(q_joint)  (motion = identity if fixed).
 struct Frame {
-  std::string link;   // URDF link name
-  std::string joint;  // URDF name of the joint from the parent frame ("" for the base)
-  int parent = -1;    // index of the parent frame, -1 for the base
-  Pose X_PJ = Pose::Identity();     // joint origin in the parent link frame
-  int joint_index = -1;             // index into joints(), -1 for a fixed joint
-  Vector3 axis_J = Vector3::Zero(); // unit joint axis in the joint frame (movable only)
+  std::string link;              // URDF link name
+  std::string joint;             // URDF name of the joint from the parent frame ("" for the base)
+  int parent = -1;               // index of the parent frame, -1 for the base
+  Pose X_PJ = Pose::Identity();  // joint origin in the parent link frame
+  int joint_index = -1;          // index into joints(), -1 for a fixed joint
+  Vector3 axis_J = Vector3::Zero();  // unit joint axis in the joint frame (movable only)
 };
 
 class Model {

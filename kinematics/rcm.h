@@ -41,9 +41,10 @@ struct RcmState {
   Matrix6X J_pre, J_post;  // scratch
 };
 
-// Requires ForwardKinematics at q. If the shaft frames coincide (|p_s| below
-// 1e-12 m) the geometry is undefined: error is set to NaN-free +inf and J_rcm
-// to zero, and the function returns false; otherwise true.
+// Requires ForwardKinematics at q. Returns false when the shaft frames
+// coincide (|p_s| below kMinShaftLength): the shaft line is then undefined,
+// error is +inf and J_rcm zero. Otherwise fills `state` and returns true.
+inline constexpr double kMinShaftLength = 1e-9;  // m
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state);
 
 }  // namespace rcmik

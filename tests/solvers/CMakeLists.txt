@@ -1,1 +1,5 @@
-add_subdirectory(qp)
+foreach(family qp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
+    add_subdirectory(${family})
+  endif()
+endforeach()

@@ -6,8 +6,8 @@
 
 namespace rcmik::testing {
 
-MatrixX CentralDifferenceJacobian(const std::function<VectorX(const VectorX&)>& f,
-                                  const VectorX& x, double step) {
+MatrixX CentralDifferenceJacobian(const std::function<VectorX(const VectorX&)>& f, const VectorX& x,
+                                  double step) {
   const VectorX f0 = f(x);
   MatrixX J(f0.size(), x.size());
   VectorX xp = x, xm = x;
@@ -20,9 +20,9 @@ MatrixX CentralDifferenceJacobian(const std::function<VectorX(const VectorX&)>& 
   return J;
 }
 
-::testing::AssertionResult MatchesCentralDifference(
-    const std::function<VectorX(const VectorX&)>& f, const VectorX& x, const MatrixX& analytic,
-    double tolerance, double step) {
+::testing::AssertionResult MatchesCentralDifference(const std::function<VectorX(const VectorX&)>& f,
+                                                    const VectorX& x, const MatrixX& analytic,
+                                                    double tolerance, double step) {
   const MatrixX numeric = CentralDifferenceJacobian(f, x, step);
   if (numeric.rows() != analytic.rows() || numeric.cols() != analytic.cols()) {
     return ::testing::AssertionFailure()

@@ -1,0 +1,53 @@
+// The rcmik command line. CLI11 lives in this translation unit only (it is
+// slow to compile); each subcommand is a plain function in its own file.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/exit_codes.h"
+#include "cli/kinematics_command.h"
+#include "kinematics/input_error.h"
+
+int main(int argc, char** argv) {
+  using namespace rcmik::cli;
+  CLI::App app{"rcmik: constrained inverse kinematics of surgical robots"};
+  app.require_subcommand(1);
+
+  KinematicsArguments kin;
+  CLI::App* kinematics =
+      app.add_subcommand("kinematics",
+                         "JSON report of a chain at one configuration: tip pose, Jacobian, "
+                         "manipulability and its gradient, and the RCM with --trocar");
+  kinematics->add_option("--urdf", kin.urdf, "URDF file")->required();
+  kinematics->add_option("--base", kin.base, "base link of the chain")->required();
+  kinematics->add_option("--tip", kin.tip, "tip link of the chain")->required();
+  kinematics->add_option("--q", kin.q, "joint values v1,v2,... in chain order (rad, m)")
+      ->required();
+  kinematics->add_option("--trocar", kin.trocar, "trocar x,y,z in the base frame (m)");
+  kinematics->add_option("--shaft-from", kin.shaft_from, "link whose origin is p_pre");
+  kinematics->add_option("--shaft-to", kin.shaft_to, "link whose origin is p_post");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "rcmik: " << e.what() << " (see rcmik --help)\n";
+    return kExitUsage;
+  }
+
+  try {
+    if (*kinematics) RunKinematics(kin, std::cout);
+    return kExitOk;
+  } catch (const UsageError& e) {
+    std::cerr << "rcmik: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const rcmik::InputError& e) {
+    std::cerr << "rcmik: " << e.what() << "\n";
+    return kExitInputFile;
+  } catch (const std::exception& e) {
+    std::cerr << "rcmik: internal error: " << e.what() << "\n";
+    return kExitInternalError;
+  }
+}
