@@ -1,1 +1,1 @@
-# Tasks, constraints, paths and scenario files (added by the QP solver issue).
+target_sources(rcmik PRIVATE settings.cc path.cc scenario.cc)

@@ -1,0 +1,55 @@
+// A scenario file (YAML) states everything about one run: the chain, the RCM,
+// q0, the path and the solver settings. docs/scenarios.md documents the keys.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinematics/model.h"
+#include "kinematics/rcm.h"
+#include "problems/path.h"
+#include "problems/settings.h"
+
+namespace rcmik {
+
+struct ChainSpec {
+  std::string urdf;  // absolute path (relative paths in the file are resolved against it)
+  std::string base;  // base link
+  std::string tip;   // tip (end-effector) link
+};
+
+struct RcmSpec {
+  Vector3 trocar = Vector3::Zero();  // m, base frame
+  std::string shaft_from;            // link of p_pre
+  std::string shaft_to;              // link of p_post
+};
+
+struct Scenario {
+  std::string name;  // file name without extension
+  std::string file;  // the scenario file
+  ChainSpec chain;
+  std::optional<RcmSpec> rcm;  // absent: unconstrained
+  VectorX q0;                  // chain order
+  PathSpec path;
+  SolverSettings solver;
+};
+
+// Parses and validates a scenario file, including against the chain's URDF
+// (link names, q0 size and limits). Throws InputError naming the file and key
+// on a missing file, unknown or missing keys, wrong types, non-finite numbers,
+// empty or one-point paths, non-rotation orientations (tolerance 1e-6), a q0
+// of the wrong size or outside the limits, or bad links.
+Scenario LoadScenario(const std::string& file);
+
+// A scenario with its model, RCM geometry and path, ready to run.
+struct ScenarioInstance {
+  Scenario scenario;
+  Model model;
+  std::optional<RcmGeometry> rcm;
+  std::vector<Pose> path;
+};
+
+ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override = 0);
+
+}  // namespace rcmik
