@@ -95,6 +95,8 @@ TEST_P(ChainFactsTest, LinkEeAtQ0IsNearThePathCentre) {
   EXPECT_LE((p_ee - GetParam().path_centre).norm(), kPathCentreTolerance)
       << GetParam().name << " link_ee at q0 " << p_ee.transpose() << ", path centre "
       << GetParam().path_centre.transpose();
+  std::cout << "[chains] " << GetParam().name << " link_ee at q0 " << p_ee.transpose() << ", "
+            << (p_ee - GetParam().path_centre).norm() * 1e3 << " mm from the path centre\n";
 }
 
 TEST_P(ChainFactsTest, ShaftPassesTheTrocarAtTheStatedGap) {
@@ -108,6 +110,9 @@ TEST_P(ChainFactsTest, ShaftPassesTheTrocarAtTheStatedGap) {
   EXPECT_NEAR(state.error, GetParam().trocar_gap, kTrocarGapTolerance)
       << GetParam().name << " e_rcm at q0 = " << state.error * 1e3 << " mm, stated "
       << GetParam().trocar_gap * 1e3 << " mm";
+  std::cout << "[chains] " << GetParam().name << " e_rcm at q0 " << state.error * 1e3
+            << " mm, shaft fraction " << state.shaft_fraction << ", shaft length "
+            << state.shaft_length << " m\n";
   EXPECT_NEAR(state.shaft_length, kShaftLength, kShaftLengthTolerance);
   // The trocar is between the interface and the first tool joint.
   EXPECT_GT(state.shaft_fraction, 0.0);
