@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Builds bench/kinematics_benchmark in Release and runs it with 5 repetitions,
+# aggregates only. Prints the path of the JSON result and, if python3 is
+# available, the medians and the analytic / central-difference ratios.
+#
+# Usage: bench/run_kinematics_benchmarks.sh [BUILD_DIR] [extra benchmark flags...]
+#   BUILD_DIR defaults to <repo>/build-kin.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${1:-${repo}/build-kin}"
+shift || true
+jobs="${RCMIK_BUILD_JOBS:-2}"
+
+cmake -S "${repo}" -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "${build_dir}" -j"${jobs}" --target kinematics_benchmark >/dev/null
+
+json="${build_dir}/kinematics_benchmark.json"
+"${build_dir}/bin/kinematics_benchmark" \
+  --benchmark_format=json --benchmark_out="${json}" --benchmark_out_format=json \
+  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "$@" >/dev/null
+
+echo "JSON: ${json}"
+
+if command -v python3 >/dev/null; then
+  python3 - "${json}" <<'EOF'
+import json, sys
+runs = json.load(open(sys.argv[1]))["benchmarks"]
+median = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "median"}
+cv = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "cv"}
+print(f"{'benchmark (median of repetitions)':50s} {'real ns':>10s} {'cpu ns':>10s} {'cpu cv':>8s}")
+for name, r in median.items():
+    spread = cv[name]["cpu_time"] * 100 if name in cv else float("nan")
+    print(f"{name:50s} {r['real_time']:10.1f} {r['cpu_time']:10.1f} {spread:7.1f}%")
+for chain in ("Kc1", "Kc2"):
+    a = median.get(f"{chain}/ManipulabilityGradientAnalytic")
+    fd = median.get(f"{chain}/ManipulabilityGradientCentralDifference")
+    if a and fd:
+        print(f"{chain}: analytic / central difference = {a['cpu_time'] / fd['cpu_time']:.4f} "
+              f"(central difference is {fd['cpu_time'] / a['cpu_time']:.1f}x slower)")
+EOF
+fi
