@@ -10,6 +10,9 @@ namespace rcmik {
 
 enum class PathType { kHelix, kLissajous, kCsv };
 
+// "helix", "lissajous" or "csv": the scenario file's path.type.
+std::string ToString(PathType type);
+
 struct PathSpec {
   PathType type = PathType::kHelix;
   Vector3 center = Vector3::Zero();            // p0, m (helix, lissajous)
@@ -20,6 +23,8 @@ struct PathSpec {
   std::string file;                            // csv: absolute path of the pose file
 };
 
+// Both generators: i = 0..points-1 (the pose at s = 4 or 10 itself is not
+// included). Throw InputError if points < 1 or a value is not finite.
 // Eq. 22, four turns: s = 4 i / N, p(i) = p0 + (A cos 2 pi s, A sin 2 pi s, 0.01 s).
 std::vector<Pose> HelixPath(const Vector3& center, double radius, int points,
                             const Matrix3& orientation);
@@ -27,7 +32,9 @@ std::vector<Pose> HelixPath(const Vector3& center, double radius, int points,
 std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes, int points,
                                 const Matrix3& orientation);
 // One pose per row: x,y,z,qw,qx,qy,qz (m; unit quaternion, normalised on load).
-// An optional header line is skipped. Throws InputError naming the file and line.
+// An optional header line is skipped, as are blank lines and lines starting
+// with '#'. Throws InputError naming the file and line (wrong column count,
+// non-number, non-finite value, zero quaternion) or when there is no pose.
 std::vector<Pose> CsvPath(const std::string& file);
 
 // Builds the path of a spec; `points_override` > 0 replaces N (helix, lissajous)

@@ -1,0 +1,544 @@
+// Scenario files: parsing (yaml-cpp) and validation. Every InputError reads
+// "<scenario file>: <key path>: <what is wrong>" (docs/scenarios.md).
+#include "problems/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+
+#include "kinematics/input_error.h"
+
+namespace rcmik {
+namespace {
+
+namespace fs = std::filesystem;
+
+// |R^T R - I| (Frobenius) above which an orientation is not a rotation.
+constexpr double kRotationTolerance = 1e-6;
+// Largest N accepted for a generated path (guards against typos like 1e9).
+constexpr int kMaxPathPoints = 1000000;
+
+std::string FormatNumber(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// The name used in messages for a scenario that did not come from a file.
+std::string SourceName(const Scenario& scenario) {
+  return scenario.file.empty() ? std::string("<scenario>") : scenario.file;
+}
+
+[[noreturn]] void Fail(const std::string& source, const std::string& key,
+                       const std::string& message) {
+  throw InputError(source + ": " + (key.empty() ? std::string() : key + ": ") + message);
+}
+
+// Resolves `path` against `dir` unless it is absolute.
+std::string ResolvePath(const fs::path& dir, const std::string& path) {
+  const fs::path p(path);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  return fs::absolute(dir / p).lexically_normal().string();
+}
+
+// Frobenius norm of R^T R - I, or a negative determinant: not a rotation.
+std::string CheckRotation(const Matrix3& R) {
+  if (!R.allFinite()) return "has a non-finite entry";
+  const double orthogonality = (R.transpose() * R - Matrix3::Identity()).norm();
+  const double det = R.determinant();
+  if (orthogonality > kRotationTolerance || det < 0.0) {
+    return "is not a rotation matrix (|R^T R - I| = " + FormatNumber(orthogonality) +
+           ", det = " + FormatNumber(det) + "; rows are [[r00, r01, r02], [r10, r11, r12], " +
+           "[r20, r21, r22]], tolerance " + FormatNumber(kRotationTolerance) + ")";
+  }
+  return {};
+}
+
+// ---- YAML reading: one Reader per file, every value read through it. ----
+
+class Reader {
+ public:
+  Reader(std::string source, fs::path dir) : source_(std::move(source)), dir_(std::move(dir)) {}
+
+  const std::string& source() const { return source_; }
+  const fs::path& dir() const { return dir_; }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& message) const {
+    rcmik::Fail(source_, key, message + Line(node));
+  }
+
+  // `node` must be a mapping whose keys are all in `allowed`, none twice.
+  void CheckMap(const YAML::Node& node, const std::string& key,
+                std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) Fail(node, key, "expected a mapping, got " + Describe(node));
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      const YAML::Node& name = entry.first;
+      if (!name.IsScalar()) Fail(name, key, "keys must be plain names, got " + Describe(name));
+      const std::string full = Join(key, name.Scalar());
+      if (std::none_of(allowed.begin(), allowed.end(),
+                       [&](const char* a) { return name.Scalar() == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        Fail(name, full, "unknown key (expected one of: " + list + ")");
+      }
+      if (!seen.insert(name.Scalar()).second) Fail(name, full, "duplicate key");
+    }
+  }
+
+  // A required entry of a mapping.
+  YAML::Node Require(const YAML::Node& map, const std::string& key, const char* name) const {
+    const YAML::Node node = map[name];
+    if (!node.IsDefined()) Fail(map, Join(key, name), "missing required key");
+    return node;
+  }
+
+  double Number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key, "expected a number, got " + Describe(node));
+    const std::string& text = node.Scalar();
+    double value = 0.0;
+    if (!ParseNumber(text, value)) Fail(node, key, "expected a number, got '" + text + "'");
+    if (!std::isfinite(value)) Fail(node, key, "expected a finite number, got '" + text + "'");
+    return value;
+  }
+
+  int Integer(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key, "expected an integer, got " + Describe(node));
+    std::string_view text = node.Scalar();
+    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+    long long value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ptr != end || ec != std::errc()) {
+      Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
+    }
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+      Fail(node, key, "integer out of range: " + node.Scalar());
+    }
+    return static_cast<int>(value);
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& key) const {
+    if (node.IsScalar()) {
+      const std::string& t = node.Scalar();
+      if (t == "true" || t == "True" || t == "TRUE") return true;
+      if (t == "false" || t == "False" || t == "FALSE") return false;
+    }
+    Fail(node, key, "expected true or false, got " + Describe(node));
+  }
+
+  std::string String(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key, "expected a string, got " + Describe(node));
+    if (node.Scalar().empty()) Fail(node, key, "expected a non-empty string");
+    return node.Scalar();
+  }
+
+  VectorX Numbers(const YAML::Node& node, const std::string& key, int expected_size = -1) const {
+    const std::string what = expected_size < 0
+                                 ? std::string("a list of numbers")
+                                 : "a list of " + std::to_string(expected_size) + " numbers";
+    if (!node.IsSequence()) Fail(node, key, "expected " + what + ", got " + Describe(node));
+    if (expected_size >= 0 && static_cast<int>(node.size()) != expected_size) {
+      Fail(node, key, "expected " + what + ", got " + std::to_string(node.size()));
+    }
+    VectorX values(static_cast<Eigen::Index>(node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      values[static_cast<Eigen::Index>(i)] = Number(node[i], Index(key, i));
+    }
+    return values;
+  }
+
+  Vector3 Vector(const YAML::Node& node, const std::string& key) const {
+    return Numbers(node, key, 3);
+  }
+
+  Matrix3 Matrix(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 3) {
+      Fail(node, key,
+           "expected 3 rows [[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]], got " +
+               (node.IsSequence() ? std::to_string(node.size()) + " rows" : Describe(node)));
+    }
+    Matrix3 M;
+    for (std::size_t r = 0; r < 3; ++r) M.row(static_cast<int>(r)) = Vector(node[r], Index(key, r));
+    return M;
+  }
+
+  std::string File(const YAML::Node& node, const std::string& key) const {
+    return ResolvePath(dir_, String(node, key));
+  }
+
+  static std::string Join(const std::string& key, const std::string& name) {
+    return key.empty() ? name : key + "." + name;
+  }
+
+ private:
+  static std::string Index(const std::string& key, std::size_t i) {
+    return key + "[" + std::to_string(i) + "]";
+  }
+
+  static std::string Line(const YAML::Node& node) {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null() || mark.line < 0) return {};
+    return " (line " + std::to_string(mark.line + 1) + ")";
+  }
+
+  static std::string Describe(const YAML::Node& node) {
+    if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
+    if (node.IsSequence()) return "a list";
+    if (node.IsMap()) return "a mapping";
+    return "'" + node.Scalar() + "'";
+  }
+
+  // Plain decimal numbers, YAML's .inf / .nan and C's inf / nan spellings
+  // (the last two are then rejected as non-finite).
+  static bool ParseNumber(std::string_view text, double& value) {
+    std::string lower(text);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (lower == ".inf" || lower == "+.inf") {
+      value = std::numeric_limits<double>::infinity();
+      return true;
+    }
+    if (lower == "-.inf") {
+      value = -std::numeric_limits<double>::infinity();
+      return true;
+    }
+    if (lower == ".nan") {
+      value = std::numeric_limits<double>::quiet_NaN();
+      return true;
+    }
+    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+    if (text.empty()) return false;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ptr != end) return false;
+    if (ec == std::errc::result_out_of_range) {
+      value = std::strtod(std::string(text).c_str(), nullptr);  // +-HUGE_VAL or a denormal
+      return true;
+    }
+    return ec == std::errc();
+  }
+
+  std::string source_;
+  fs::path dir_;
+};
+
+ChainSpec ReadChain(const Reader& r, const YAML::Node& node) {
+  r.CheckMap(node, "chain", {"urdf", "base", "tip"});
+  ChainSpec chain;
+  chain.urdf = r.File(r.Require(node, "chain", "urdf"), "chain.urdf");
+  chain.base = r.String(r.Require(node, "chain", "base"), "chain.base");
+  chain.tip = r.String(r.Require(node, "chain", "tip"), "chain.tip");
+  return chain;
+}
+
+RcmSpec ReadRcm(const Reader& r, const YAML::Node& node) {
+  r.CheckMap(node, "rcm", {"trocar", "shaft_from", "shaft_to"});
+  RcmSpec rcm;
+  rcm.trocar = r.Vector(r.Require(node, "rcm", "trocar"), "rcm.trocar");
+  rcm.shaft_from = r.String(r.Require(node, "rcm", "shaft_from"), "rcm.shaft_from");
+  rcm.shaft_to = r.String(r.Require(node, "rcm", "shaft_to"), "rcm.shaft_to");
+  return rcm;
+}
+
+PathSpec ReadPath(const Reader& r, const YAML::Node& node) {
+  r.CheckMap(node, "path",
+             {"type", "center", "radius", "amplitudes", "points", "orientation", "file"});
+  PathSpec path;
+  const YAML::Node type_node = r.Require(node, "path", "type");
+  const std::string type = r.String(type_node, "path.type");
+  std::vector<const char*> required;
+  if (type == "helix") {
+    path.type = PathType::kHelix;
+    required = {"center", "radius", "points", "orientation"};
+  } else if (type == "lissajous") {
+    path.type = PathType::kLissajous;
+    required = {"center", "amplitudes", "points", "orientation"};
+  } else if (type == "csv") {
+    path.type = PathType::kCsv;
+    required = {"file"};
+  } else {
+    r.Fail(type_node, "path.type",
+           "unknown path type '" + type + "' (expected helix, lissajous or csv)");
+  }
+  // A key that the type does not use is a mistake, not something to ignore.
+  for (const auto& entry : node) {
+    const std::string& name = entry.first.Scalar();
+    if (name == "type") continue;
+    if (std::none_of(required.begin(), required.end(), [&](const char* k) { return name == k; })) {
+      r.Fail(entry.first, "path." + name,
+             "not used by path type '" + type + "'" +
+                 (path.type == PathType::kCsv ? " (the CSV file gives every pose)" : ""));
+    }
+  }
+  for (const char* key : required) r.Require(node, "path", key);
+
+  if (path.type == PathType::kCsv) {
+    path.file = r.File(node["file"], "path.file");
+    return path;
+  }
+  path.center = r.Vector(node["center"], "path.center");
+  path.points = r.Integer(node["points"], "path.points");
+  path.orientation = r.Matrix(node["orientation"], "path.orientation");
+  if (path.points < 2 || path.points > kMaxPathPoints) {
+    r.Fail(node["points"], "path.points",
+           "must be between 2 and " + std::to_string(kMaxPathPoints) + " (got " +
+               std::to_string(path.points) + ")");
+  }
+  if (const std::string m = CheckRotation(path.orientation); !m.empty()) {
+    r.Fail(node["orientation"], "path.orientation", m);
+  }
+  if (path.type == PathType::kHelix) {
+    path.radius = r.Number(node["radius"], "path.radius");
+    if (!(path.radius > 0.0)) {
+      r.Fail(node["radius"], "path.radius", "must be > 0 (got " + FormatNumber(path.radius) + ")");
+    }
+  } else {
+    path.amplitudes = r.Vector(node["amplitudes"], "path.amplitudes");
+  }
+  return path;
+}
+
+SolverSettings ReadSolver(const Reader& r, const YAML::Node& node) {
+  SolverSettings s;  // defaults: problems/settings.h
+  if (node.IsNull()) return s;
+  r.CheckMap(node, "solver",
+             {"gains", "dt", "max_error", "rcm_error_max", "max_iterations", "max_time_ms",
+              "manipulability"});
+  if (const YAML::Node gains = node["gains"]; gains.IsDefined() && !gains.IsNull()) {
+    r.CheckMap(gains, "solver.gains",
+               {"K_t1", "K_t2", "K_t3", "K_r1", "K_r2", "K_r3", "K_d1", "K_d2", "K_w1", "K_w2"});
+    const struct {
+      const char* name;
+      double* value;
+    } fields[] = {{"K_t1", &s.gains.K_t1}, {"K_t2", &s.gains.K_t2}, {"K_t3", &s.gains.K_t3},
+                  {"K_r1", &s.gains.K_r1}, {"K_r2", &s.gains.K_r2}, {"K_r3", &s.gains.K_r3},
+                  {"K_d1", &s.gains.K_d1}, {"K_d2", &s.gains.K_d2}, {"K_w1", &s.gains.K_w1},
+                  {"K_w2", &s.gains.K_w2}};
+    for (const auto& f : fields) {
+      if (const YAML::Node v = gains[f.name]; v.IsDefined()) {
+        *f.value = r.Number(v, std::string("solver.gains.") + f.name);
+      }
+    }
+  }
+  const struct {
+    const char* name;
+    double* value;
+  } numbers[] = {{"dt", &s.dt},
+                 {"max_error", &s.max_error},
+                 {"rcm_error_max", &s.rcm_error_max},
+                 {"max_time_ms", &s.max_time_ms}};
+  for (const auto& f : numbers) {
+    if (const YAML::Node v = node[f.name]; v.IsDefined()) {
+      *f.value = r.Number(v, std::string("solver.") + f.name);
+    }
+  }
+  if (const YAML::Node v = node["max_iterations"]; v.IsDefined()) {
+    s.max_iterations = r.Integer(v, "solver.max_iterations");
+  }
+  if (const YAML::Node v = node["manipulability"]; v.IsDefined()) {
+    s.manipulability = r.Bool(v, "solver.manipulability");
+  }
+  return s;
+}
+
+// ---- Checks shared by LoadScenario and InstantiateScenario ----
+
+Model LoadModel(const Scenario& scenario) {
+  const std::string source = SourceName(scenario);
+  std::error_code ec;
+  if (!fs::is_regular_file(scenario.chain.urdf, ec)) {
+    Fail(source, "chain.urdf", "cannot open URDF file '" + scenario.chain.urdf + "'");
+  }
+  try {
+    return Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip);
+  } catch (const InputError& e) {
+    Fail(source, "chain", e.what());
+  }
+}
+
+void CheckPathSpec(const Scenario& scenario) {
+  const std::string source = SourceName(scenario);
+  const PathSpec& path = scenario.path;
+  if (path.type == PathType::kCsv) {
+    if (path.file.empty()) Fail(source, "path.file", "no CSV file given");
+    std::vector<Pose> poses;
+    try {
+      poses = CsvPath(path.file);
+    } catch (const InputError& e) {
+      Fail(source, "path.file", e.what());
+    }
+    if (poses.size() < 2) {
+      Fail(source, "path.file",
+           path.file + ": the CSV path has " + std::to_string(poses.size()) +
+               " pose; a path needs at least 2");
+    }
+    return;
+  }
+  if (path.points < 2 || path.points > kMaxPathPoints) {
+    Fail(source, "path.points",
+         "must be between 2 and " + std::to_string(kMaxPathPoints) + " (got " +
+             std::to_string(path.points) + ")");
+  }
+  if (!path.center.allFinite()) Fail(source, "path.center", "is not finite");
+  if (const std::string m = CheckRotation(path.orientation); !m.empty()) {
+    Fail(source, "path.orientation", m);
+  }
+  if (path.type == PathType::kHelix && !(path.radius > 0.0 && std::isfinite(path.radius))) {
+    Fail(source, "path.radius",
+         "must be a finite number > 0 (got " + FormatNumber(path.radius) + ")");
+  }
+  if (path.type == PathType::kLissajous && !path.amplitudes.allFinite()) {
+    Fail(source, "path.amplitudes", "is not finite");
+  }
+}
+
+void CheckQ0(const Scenario& scenario, const Model& model) {
+  const std::string source = SourceName(scenario);
+  const VectorX& q0 = scenario.q0;
+  if (q0.size() != model.num_joints()) {
+    std::string names;
+    for (const Joint& j : model.joints()) names += (names.empty() ? "" : ", ") + j.name;
+    Fail(source, "q0",
+         "expected " + std::to_string(model.num_joints()) + " values, one per joint of the chain " +
+             scenario.chain.base + " -> " + scenario.chain.tip + " (" + names + "), got " +
+             std::to_string(q0.size()));
+  }
+  for (int i = 0; i < model.num_joints(); ++i) {
+    const Joint& joint = model.joints()[i];
+    const std::string key = "q0[" + std::to_string(i) + "] (" + joint.name + ")";
+    if (!std::isfinite(q0[i])) Fail(source, key, "is not finite");
+    if (q0[i] < joint.lower || q0[i] > joint.upper) {
+      Fail(source, key,
+           FormatNumber(q0[i]) + " is outside the joint limits [" + FormatNumber(joint.lower) +
+               ", " + FormatNumber(joint.upper) + "]");
+    }
+  }
+}
+
+std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model) {
+  if (!scenario.rcm) return std::nullopt;
+  const std::string source = SourceName(scenario);
+  const RcmSpec& rcm = *scenario.rcm;
+  const std::string chain = "'" + model.base_link() + "' -> '" + model.tip_link() + "'";
+  const int pre = model.FindFrame(rcm.shaft_from);
+  const int post = model.FindFrame(rcm.shaft_to);
+  if (pre < 0) {
+    Fail(source, "rcm.shaft_from", "link '" + rcm.shaft_from + "' is not on the chain " + chain);
+  }
+  if (post < 0) {
+    Fail(source, "rcm.shaft_to", "link '" + rcm.shaft_to + "' is not on the chain " + chain);
+  }
+  if (post <= pre) {
+    Fail(source, "rcm.shaft_to",
+         "link '" + rcm.shaft_to + "' must come after rcm.shaft_from '" + rcm.shaft_from +
+             "' on the chain " + chain);
+  }
+  if (!rcm.trocar.allFinite()) Fail(source, "rcm.trocar", "is not finite");
+  try {
+    return RcmGeometry::FromLinks(model, rcm.shaft_from, rcm.shaft_to, rcm.trocar);
+  } catch (const InputError& e) {
+    Fail(source, "rcm", e.what());
+  }
+}
+
+void CheckSolver(const Scenario& scenario) {
+  if (const std::string m = scenario.solver.Validate(); !m.empty()) {
+    throw InputError(SourceName(scenario) + ": solver." + m);
+  }
+}
+
+// Everything but the model: returns the validated model and RCM geometry.
+struct Checked {
+  Model model;
+  std::optional<RcmGeometry> rcm;
+};
+
+Checked CheckScenario(const Scenario& scenario) {
+  Model model = LoadModel(scenario);
+  CheckQ0(scenario, model);
+  std::optional<RcmGeometry> rcm = MakeRcm(scenario, model);
+  CheckPathSpec(scenario);
+  CheckSolver(scenario);
+  return Checked{std::move(model), rcm};
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw InputError(file + ": scenario file not found");
+  if (fs::is_directory(file, ec)) throw InputError(file + ": is a directory, not a scenario file");
+  std::ifstream in(file);
+  if (!in) throw InputError(file + ": cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null()) {
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    }
+    throw InputError(file + ": YAML syntax error" + where + ": " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    throw InputError(file + ": the file is empty (expected keys chain, q0, path)");
+  }
+
+  const Reader r(file, fs::path(file).parent_path());
+  r.CheckMap(root, "", {"description", "chain", "rcm", "q0", "path", "solver"});
+
+  Scenario scenario;
+  scenario.file = file;
+  scenario.name = fs::path(file).stem().string();
+  if (const YAML::Node d = root["description"]; d.IsDefined()) {
+    scenario.description = r.String(d, "description");
+  }
+  scenario.chain = ReadChain(r, r.Require(root, "", "chain"));
+  if (const YAML::Node rcm = root["rcm"]; rcm.IsDefined() && !rcm.IsNull()) {
+    scenario.rcm = ReadRcm(r, rcm);
+  }
+  scenario.q0 = r.Numbers(r.Require(root, "", "q0"), "q0");
+  scenario.path = ReadPath(r, r.Require(root, "", "path"));
+  if (const YAML::Node solver = root["solver"]; solver.IsDefined()) {
+    scenario.solver = ReadSolver(r, solver);
+  }
+
+  CheckScenario(scenario);  // URDF, q0, links, CSV contents, solver settings
+  return scenario;
+}
+
+ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override) {
+  Checked checked = CheckScenario(scenario);
+  if (points_override < 0) {
+    throw InputError(SourceName(scenario) + ": points override must be >= 0 (got " +
+                     std::to_string(points_override) + ")");
+  }
+  std::vector<Pose> path;
+  try {
+    path = MakePath(scenario.path, points_override);
+  } catch (const InputError& e) {
+    Fail(SourceName(scenario), "path", e.what());
+  }
+  return ScenarioInstance{scenario, std::move(checked.model), checked.rcm, std::move(path)};
+}
+
+}  // namespace rcmik

@@ -27,7 +27,8 @@ struct RcmSpec {
 
 struct Scenario {
   std::string name;  // file name without extension
-  std::string file;  // the scenario file
+  std::string file;  // the scenario file, as given to LoadScenario
+  std::string description;  // optional free text (key `description`)
   ChainSpec chain;
   std::optional<RcmSpec> rcm;  // absent: unconstrained
   VectorX q0;                  // chain order
@@ -39,7 +40,9 @@ struct Scenario {
 // (link names, q0 size and limits). Throws InputError naming the file and key
 // on a missing file, unknown or missing keys, wrong types, non-finite numbers,
 // empty or one-point paths, non-rotation orientations (tolerance 1e-6), a q0
-// of the wrong size or outside the limits, or bad links.
+// of the wrong size or outside the limits, or bad links. Messages read
+// "<file>: <key path>: <what is wrong>", e.g. "x.yaml: solver.gains.K_t1:
+// expected a number, got 'abc' (line 12)".
 Scenario LoadScenario(const std::string& file);
 
 // A scenario with its model, RCM geometry and path, ready to run.
@@ -50,6 +53,9 @@ struct ScenarioInstance {
   std::vector<Pose> path;
 };
 
+// Loads the model, builds the RCM geometry and the path (MakePath with
+// `points_override`). Validates the scenario again (it may have been built or
+// edited in code), with the same InputError messages as LoadScenario.
 ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override = 0);
 
 }  // namespace rcmik
