@@ -1,1 +1,1 @@
-target_sources(rcmik PRIVATE settings.cc path.cc scenario.cc)
+target_sources(rcmik PRIVATE settings.cc path.cc scenario.cc ik_problem.cc)

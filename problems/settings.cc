@@ -38,6 +38,7 @@ std::string SolverSettings::Validate() const {
   if (std::string m = CheckNonNegative("max_error", max_error, true); !m.empty()) return m;
   if (std::string m = CheckNonNegative("rcm_error_max", rcm_error_max, true); !m.empty()) return m;
   if (std::string m = CheckNonNegative("max_time_ms", max_time_ms, true); !m.empty()) return m;
+  if (std::string m = CheckNonNegative("max_step", max_step, true); !m.empty()) return m;
   if (max_iterations < 1) return "max_iterations must be >= 1";
   return {};
 }

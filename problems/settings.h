@@ -10,9 +10,10 @@ namespace rcmik {
 // Task weights K_t, residual gains K_r, damping K_d and slack weights K_w
 // (eq. 1). Index 1 is the RCM level, 2 the pose + manipulability level.
 struct TaskGains {
-  double K_t1 = 1.0;   // weight of the RCM task
-  double K_t2 = 1.0;   // weight of the pose task
-  double K_t3 = 1e-6;  // weight of the manipulability row (authors: 0.01 * 0.01^2; KC-2 0.001 * 0.01^2)
+  double K_t1 = 1.0;  // weight of the RCM task
+  double K_t2 = 1.0;  // weight of the pose task
+  double K_t3 =
+      1e-6;  // weight of the manipulability row (authors: 0.01 * 0.01^2; KC-2 0.001 * 0.01^2)
   double K_r1 = 1.0;   // RCM residual gain: b_1 = K_r1 (p_trocar - p_rcm)
   double K_r2 = 1.0;   // pose residual gain: b_2 = K_r2 e_ee
   double K_r3 = 2.5;   // manipulability target gain: b_3 = K_r3 m (authors: 0.025 / 0.01)
@@ -34,6 +35,10 @@ struct SolverSettings {
   int max_iterations = 10000;   // per path point
   double max_time_ms = 10.0;    // per path point, wall clock
   bool manipulability = true;   // optimise manipulability (the paper's "with optimization")
+  // rcmik addition: largest joint change per iteration, |qdot dt|_inf (rad or m).
+  // A longer step is scaled down as a whole (its direction, and so the task
+  // priorities, are kept): the linearised tasks hold only near q.
+  double max_step = 0.2;
 
   std::string Validate() const;  // empty if valid, else a message naming the field
 };

@@ -1,0 +1,86 @@
+// The pieces of one IK problem at one configuration, built from the
+// kinematics layer and shared by every solver: the tasks as least-squares rows
+// A x ~ b with their gains, and the joint-limit bounds.
+//
+//   RCM task (eqs. 15-17):  A_1 = J_rcm (3 x n),             b_1 = K_r1 (p_trocar - p_rcm)
+//   pose task (eq. 14):     A_2 = -de/dq (6 x n),            b_2 = K_r2 e,  e = Log6(X_BE^-1 X_BEd)
+//   manipulability (eq. 13): A_3 = dt grad(m)^T (1 x n),      b_3 = K_r3 m
+//   joint limits (eq. 17):  max((q^- - q)/dt, -v_max) <= qdot <= min((q^+ - q)/dt, v_max)
+//
+// The velocity limits v_max of the URDF bound qdot as well: with the authors'
+// dt = 1 they cap the step per iteration, which keeps the differential
+// iteration from overshooting when the target is far (e.g. a first path point
+// 2.8 rad away from q0's orientation).
+// The paper's b_1 is the scalar e_rcm; rcmik uses the residual vector, whose
+// norm is e_rcm, so that the row count matches J_rcm. Weights K_t, damping K_d
+// and slack weights K_w are applied by the solvers (eq. 1).
+#pragma once
+
+#include <optional>
+
+#include "kinematics/data.h"
+#include "kinematics/manipulability.h"
+#include "kinematics/rcm.h"
+#include "problems/settings.h"
+
+namespace rcmik {
+
+class IkProblem {
+ public:
+  // Keeps a reference to `model`, which must outlive this object.
+  IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
+            const SolverSettings& settings);
+
+  // Evaluates everything at q for the target pose. With `with_tasks` false
+  // only the errors and m are computed (no Jacobians, no gradient): the cheap
+  // check of a returned configuration. Does not allocate.
+  void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true);
+
+  const Model& model() const { return model_; }
+  const SolverSettings& settings() const { return settings_; }
+  bool has_rcm() const { return rcm_.has_value(); }
+  const std::optional<RcmGeometry>& rcm() const { return rcm_; }
+  int num_joints() const { return model_.num_joints(); }
+
+  // Results of the last Evaluate.
+  const Data& data() const { return data_; }
+  const Matrix6X& tip_jacobian() const { return J_ee_; }  // 6 x n, kinematics/types.h convention
+  const Vector6& pose_error_vector() const { return e_ee_; }
+  double pose_error() const { return pose_error_; }                        // |e|
+  double rcm_error() const { return has_rcm() ? rcm_state_.error : 0.0; }  // m
+  const RcmState& rcm_state() const { return rcm_state_; }
+  double manipulability() const { return manipulability_; }
+  const VectorX& manipulability_gradient() const { return gradient_; }
+  bool rcm_valid() const { return rcm_valid_; }  // false if the shaft frames coincide
+  bool Converged() const;
+
+  // Task rows (valid after Evaluate with tasks).
+  const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
+  Vector3 rcm_b() const { return settings_.gains.K_r1 * rcm_state_.residual_B; }
+  const Matrix6X& pose_A() const { return pose_A_; }
+  Vector6 pose_b() const { return settings_.gains.K_r2 * e_ee_; }
+  Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
+  double manipulability_b() const { return settings_.gains.K_r3 * manipulability_; }
+
+  // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max.
+  const VectorX& velocity_lower() const { return qdot_lower_; }
+  const VectorX& velocity_upper() const { return qdot_upper_; }
+
+ private:
+  const Model& model_;
+  std::optional<RcmGeometry> rcm_;
+  SolverSettings settings_;
+  Data data_;
+  ManipulabilityWorkspace manipulability_workspace_;
+  RcmState rcm_state_;
+  Matrix6X J_ee_, pose_A_;
+  Vector6 e_ee_ = Vector6::Zero();
+  double pose_error_ = 0.0;
+  double manipulability_ = 0.0;
+  bool rcm_valid_ = true;
+  VectorX gradient_;
+  Eigen::RowVectorXd manipulability_A_;
+  VectorX qdot_lower_, qdot_upper_;
+};
+
+}  // namespace rcmik

@@ -1,0 +1,105 @@
+#include "solvers/nsp/null_space_solver.h"
+
+#include <cmath>
+
+namespace rcmik {
+namespace {
+// Velocity bound violations below this (rad/s, m/s) are tolerated.
+constexpr double kBoundTolerance = 1e-12;
+}  // namespace
+
+void NullSpaceSolver::Level::Resize(int k, int n) {
+  JP.setZero(k, n);
+  JPpinv.setZero(n, k);
+  gram.setZero(k, k);
+  residual.setZero(k);
+  llt.compute(MatrixX::Identity(k, k));
+}
+
+void NullSpaceSolver::DoSetup() {
+  const int n = problem().num_joints();
+  rcm_level_.Resize(3, n);
+  pose_level_.Resize(6, n);
+  P_.setZero(n, n);
+  rcm_A_.setZero(3, n);
+  pose_A_.setZero(6, n);
+  x_.setZero(n);
+  bound_.setZero(n);
+  Pg_.setZero(n);
+  saturated_.setConstant(n, false);
+}
+
+void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
+                                      const Eigen::Ref<const VectorX>& b, double damping,
+                                      Level& level) {
+  level.JP.noalias() = J * P_;
+  level.gram.noalias() = level.JP * level.JP.transpose();
+  level.gram.diagonal().array() += damping;
+  level.llt.compute(level.gram);
+  // JPpinv = (J P)^T gram^-1, via the transposed solve.
+  level.JPpinv = level.JP.transpose();
+  level.llt.matrixL().solveInPlace(level.JPpinv.transpose());
+  level.llt.matrixU().solveInPlace(level.JPpinv.transpose());
+  level.residual = b;
+  level.residual.noalias() -= J * x_;
+  x_.noalias() += level.JPpinv * level.residual;
+  P_.noalias() -= level.JPpinv * level.JP;
+}
+
+void NullSpaceSolver::Cascade() {
+  const IkProblem& p = problem();
+  const TaskGains& gains = settings().gains;
+  const int n = p.num_joints();
+  P_.setZero();
+  for (int i = 0; i < n; ++i) {
+    x_[i] = saturated_[i] ? bound_[i] : 0.0;
+    P_(i, i) = saturated_[i] ? 0.0 : 1.0;
+  }
+  const bool pose_first = !p.has_rcm();
+  if (!pose_first) {
+    rcm_A_ = p.rcm_A();
+    PrioritisedStep(rcm_A_, p.rcm_b(), gains.K_d1, rcm_level_);
+  }
+  pose_A_ = p.pose_A();
+  PrioritisedStep(pose_A_, p.pose_b(), pose_first ? gains.K_d1 : gains.K_d2, pose_level_);
+
+  if (!settings().manipulability || gains.K_t3 <= 0.0) return;
+  // Gradient projection with the least-squares gain of the manipulability row.
+  const double dt = settings().dt;
+  const VectorX& g = p.manipulability_gradient();
+  Pg_.noalias() = P_ * g;
+  const double denominator = dt * dt * g.dot(Pg_) + gains.K_d2 / gains.K_t3;
+  const double k = dt * (p.manipulability_b() - p.manipulability_A().dot(x_)) / denominator;
+  x_.noalias() += k * Pg_;
+}
+
+StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
+  const IkProblem& p = problem();
+  const int n = p.num_joints();
+  const VectorX& lo = p.velocity_lower();
+  const VectorX& hi = p.velocity_upper();
+  saturated_.setConstant(false);
+  for (int round = 0; round <= n; ++round) {
+    Cascade();
+    if (!x_.allFinite()) return StepStatus::kNumericalError;
+    // Saturate the free joint that leaves its bounds the most.
+    int worst = -1;
+    double worst_violation = kBoundTolerance;
+    for (int i = 0; i < n; ++i) {
+      if (saturated_[i]) continue;
+      const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
+      if (violation > worst_violation) {
+        worst_violation = violation;
+        worst = i;
+      }
+    }
+    if (worst < 0) break;
+    saturated_[worst] = true;
+    bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+  }
+  // Bounds can exclude zero only if q started outside the limits; clamp once more.
+  qdot = x_.cwiseMax(lo).cwiseMin(hi);
+  return StepStatus::kOk;
+}
+
+}  // namespace rcmik

@@ -1,0 +1,55 @@
+// `nsp`: classic task-priority null-space projection with damped
+// pseudo-inverses, J^# = J^T (J J^T + K_d I)^-1 (the closed form of the
+// damped least squares used by the QP solvers).
+//
+// With the RCM:   qdot_1 = J_1^# b_1                                   (RCM)
+//                 qdot_2 = qdot_1 + (J_2 N_1)^# (b_2 - J_2 qdot_1)    (pose in N_1)
+//                 qdot   = qdot_2 + k N_12 grad(m)                     (gradient projection)
+// without it the pose is level 1. N_1 = I - J_1^# J_1 and N_12 the projector
+// onto the null space of [J_1; J_2]. The gain k is the least-squares step of
+// the manipulability row (eq. 13) inside N_12:
+//   k = dt (b_3 - A_3 qdot_2) / (dt^2 grad(m)^T N_12 grad(m) + K_d2 / K_t3),
+// so k = 0 when K_t3 = 0 or manipulability is off.
+//
+// Joint limits (eq. 17) are kept by saturation: a joint whose velocity would
+// leave its bounds is fixed at the bound, its column removed from every task
+// (its contribution moved into the right-hand sides), and the cascade solved
+// again, at most n times (in the spirit of Flacco et al.'s SNS).
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include "solvers/solver.h"
+
+namespace rcmik {
+
+class NullSpaceSolver final : public IkSolver {
+ public:
+  std::string_view name() const override { return "nsp"; }
+
+ protected:
+  void DoSetup() override;
+  StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
+
+ private:
+  // Scratch space for one task of k rows.
+  struct Level {
+    void Resize(int k, int n);
+    MatrixX JP, JPpinv, gram;  // k x n, n x k, k x k
+    VectorX residual;          // k
+    Eigen::LLT<MatrixX> llt;
+  };
+  // x += (J P)^# (b - J x), then P <- P - (J P)^# (J P)   (J is k x n).
+  void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
+                       double damping, Level& level);
+  // The cascade with the joints in saturated_ fixed at x's values.
+  void Cascade();
+
+  Level rcm_level_, pose_level_;
+  MatrixX P_;  // n x n: what remains free; saturated joints have zero rows and columns
+  MatrixX rcm_A_, pose_A_;
+  VectorX x_, bound_, Pg_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> saturated_;
+};
+
+}  // namespace rcmik

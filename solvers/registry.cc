@@ -1,0 +1,49 @@
+#include "solvers/registry.h"
+
+#include "kinematics/input_error.h"
+#include "solvers/nsp/null_space_solver.h"
+
+namespace rcmik {
+namespace {
+
+struct Entry {
+  const char* name;
+  const char* description;
+  std::unique_ptr<IkSolver> (*create)();
+};
+
+template <typename T>
+std::unique_ptr<IkSolver> Make() {
+  return std::make_unique<T>();
+}
+
+const Entry kSolvers[] = {
+    {"nsp", "null-space projection: damped task-priority pseudo-inverses, gradient projection",
+     &Make<NullSpaceSolver>},
+};
+
+}  // namespace
+
+std::vector<std::string> SolverNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : kSolvers) names.emplace_back(e.name);
+  return names;
+}
+
+std::string SolverDescription(std::string_view name) {
+  for (const Entry& e : kSolvers) {
+    if (name == e.name) return e.description;
+  }
+  return {};
+}
+
+std::unique_ptr<IkSolver> CreateSolver(std::string_view name) {
+  for (const Entry& e : kSolvers) {
+    if (name == e.name) return e.create();
+  }
+  std::string known;
+  for (const Entry& e : kSolvers) known += std::string(known.empty() ? "" : ", ") + e.name;
+  throw InputError("unknown solver '" + std::string(name) + "' (registered: " + known + ")");
+}
+
+}  // namespace rcmik
