@@ -1,7 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 
 # Subcommands are a library so tests can call them without a process.
-add_library(rcmik_cli STATIC arguments.cc kinematics_command.cc)
+add_library(rcmik_cli STATIC arguments.cc kinematics_command.cc track_command.cc)
 target_link_libraries(rcmik_cli PUBLIC rcmik::rcmik nlohmann_json::nlohmann_json)
 rcmik_set_warnings(rcmik_cli)
 

@@ -5,6 +5,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/kinematics_command.h"
+#include "cli/track_command.h"
 #include "kinematics/input_error.h"
 
 int main(int argc, char** argv) {
@@ -26,6 +27,18 @@ int main(int argc, char** argv) {
   kinematics->add_option("--shaft-from", kin.shaft_from, "link whose origin is p_pre");
   kinematics->add_option("--shaft-to", kin.shaft_to, "link whose origin is p_post");
 
+  TrackArguments track_args;
+  CLI::App* track = app.add_subcommand(
+      "track", "follow a scenario's path point by point with one solver; prints a JSON summary");
+  track->add_option("--scenario", track_args.scenario, "scenario file (YAML)")->required();
+  track->add_option("--solver", track_args.solver, "solver name (see rcmik solvers)")->required();
+  track->add_option("--manipulability", track_args.manipulability,
+                    "on|off: override the scenario's manipulability optimisation");
+  track->add_option("--points", track_args.points, "number of path points (overrides N)");
+  track->add_option("--out", track_args.out, "directory for points.csv");
+
+  CLI::App* solvers = app.add_subcommand("solvers", "list the registered solvers");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +52,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*kinematics) RunKinematics(kin, std::cout);
+    if (*track) std::cout << SummaryJson(RunTrack(track_args).summary).dump(2) << "\n";
+    if (*solvers) PrintSolvers(std::cout);
     return kExitOk;
   } catch (const UsageError& e) {
     std::cerr << "rcmik: " << e.what() << "\n";

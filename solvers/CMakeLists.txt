@@ -1,4 +1,4 @@
-target_sources(rcmik PRIVATE solver.cc registry.cc nsp/null_space_solver.cc)
+target_sources(rcmik PRIVATE solver.cc registry.cc tracking.cc nsp/null_space_solver.cc)
 
 foreach(family qp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)

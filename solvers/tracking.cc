@@ -1,0 +1,103 @@
+#include "solvers/tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+
+namespace rcmik {
+
+TimingSummary SummariseTimes(std::vector<double> t) {
+  TimingSummary s;
+  if (t.empty()) return s;
+  std::sort(t.begin(), t.end());
+  auto quantile = [&](double p) {  // linear interpolation between order statistics
+    const double pos = p * static_cast<double>(t.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, t.size() - 1);
+    return t[lo] + (pos - static_cast<double>(lo)) * (t[hi] - t[lo]);
+  };
+  double sum = 0.0;
+  for (double v : t) sum += v;
+  s.mean = sum / static_cast<double>(t.size());
+  s.median = quantile(0.5);
+  s.p95 = quantile(0.95);
+  s.max = t.back();
+  return s;
+}
+
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
+  const Model& model = instance.model;
+  TrackResult result;
+  TrackSummary& s = result.summary;
+  s.scenario = instance.scenario.name;
+  s.solver = std::string(solver.name());
+  s.manipulability = solver.settings().manipulability;
+  s.points = static_cast<int>(instance.path.size());
+  s.min_manipulability = std::numeric_limits<double>::infinity();
+
+  VectorX seed = instance.scenario.q0;
+  SolveResult solve;
+  solve.q.resize(model.num_joints());
+  std::vector<double> times;
+  times.reserve(instance.path.size());
+  long total_iterations = 0;
+  for (std::size_t i = 0; i < instance.path.size(); ++i) {
+    solver.Solve(instance.path[i], seed, solve);
+    PointRecord p;
+    p.index = static_cast<int>(i);
+    p.status = solve.status;
+    p.iterations = solve.iterations;
+    p.solve_us = solve.solve_time_us;
+    p.manipulability = solve.manipulability;
+    p.rcm_error_m = solve.rcm_error;
+    p.pose_error = solve.pose_error;
+    p.limit_clamps = solve.limit_clamps;
+    p.q = solve.q;
+    if (solve.status == SolveStatus::kConverged) {
+      seed = solve.q;
+      ++s.converged;
+    }
+    const bool outside = ((model.lower_limits() - p.q).array() > 0.0).any() ||
+                         ((p.q - model.upper_limits()).array() > 0.0).any();
+    s.joint_limit_violations += outside ? 1 : 0;
+    s.limit_clamps += p.limit_clamps;
+    s.avg_manipulability += p.manipulability;
+    s.max_manipulability = std::max(s.max_manipulability, p.manipulability);
+    s.min_manipulability = std::min(s.min_manipulability, p.manipulability);
+    s.avg_rcm_error_m += p.rcm_error_m;
+    s.max_rcm_error_m = std::max(s.max_rcm_error_m, p.rcm_error_m);
+    s.avg_pose_error += p.pose_error;
+    s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
+    total_iterations += p.iterations;
+    times.push_back(p.solve_us);
+    result.points.push_back(std::move(p));
+  }
+  if (s.points > 0) {
+    const double count = static_cast<double>(s.points);
+    s.avg_manipulability /= count;
+    s.avg_rcm_error_m /= count;
+    s.avg_pose_error /= count;
+    s.avg_iterations = static_cast<double>(total_iterations) / count;
+  } else {
+    s.min_manipulability = 0.0;
+  }
+  s.solve_us = SummariseTimes(std::move(times));
+  return result;
+}
+
+void WritePointsCsv(const TrackResult& result, std::ostream& out) {
+  const int n = result.points.empty() ? 0 : static_cast<int>(result.points.front().q.size());
+  out << "index,status,iterations,solve_us,manipulability,rcm_error_m,pose_error";
+  for (int j = 1; j <= n; ++j) out << ",q_" << j;
+  out << "\n" << std::setprecision(17);
+  for (const PointRecord& p : result.points) {
+    out << p.index << ',' << ToString(p.status) << ',' << p.iterations << ',' << p.solve_us << ','
+        << p.manipulability << ',' << p.rcm_error_m << ',' << p.pose_error;
+    for (int j = 0; j < n; ++j) out << ',' << p.q[j];
+    out << "\n";
+  }
+}
+
+}  // namespace rcmik

@@ -1,0 +1,60 @@
+// Following a scenario's path point by point with one solver, and the
+// metrics every comparison reports (`rcmik track`, `rcmik compare`).
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "problems/scenario.h"
+#include "solvers/solver.h"
+
+namespace rcmik {
+
+struct PointRecord {
+  int index = 0;
+  SolveStatus status = SolveStatus::kNumericalError;
+  int iterations = 0;
+  double solve_us = 0.0;
+  double manipulability = 0.0;
+  double rcm_error_m = 0.0;
+  double pose_error = 0.0;
+  int limit_clamps = 0;
+  VectorX q;
+};
+
+struct TimingSummary {
+  double mean = 0.0, median = 0.0, p95 = 0.0, max = 0.0;  // microseconds
+};
+
+struct TrackSummary {
+  std::string scenario, solver;
+  bool manipulability = false;
+  int points = 0, converged = 0;
+  double avg_manipulability = 0.0, max_manipulability = 0.0, min_manipulability = 0.0;
+  double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
+  double avg_pose_error = 0.0, max_pose_error = 0.0;
+  int joint_limit_violations = 0;  // returned q outside the limits (checked on q itself)
+  int limit_clamps = 0;            // solver steps that had to be clamped to the limits
+  double avg_iterations = 0.0;
+  TimingSummary solve_us;
+};
+
+struct TrackResult {
+  std::vector<PointRecord> points;
+  TrackSummary summary;
+};
+
+// Solves every path point in order: each is seeded with the last converged
+// solution (the first with q0), so a failed point does not poison the next.
+// `solver` must be set up for instance.model.
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
+
+// points.csv: header, then index,status,iterations,solve_us,manipulability,
+// rcm_error_m,pose_error,q_1..q_n (q in chain order).
+void WritePointsCsv(const TrackResult& result, std::ostream& out);
+
+// Mean, median, 95th percentile (linear interpolation) and max of solve times.
+TimingSummary SummariseTimes(std::vector<double> times_us);
+
+}  // namespace rcmik
