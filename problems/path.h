@@ -15,12 +15,12 @@ std::string ToString(PathType type);
 
 struct PathSpec {
   PathType type = PathType::kHelix;
-  Vector3 center = Vector3::Zero();            // p0, m (helix, lissajous)
-  double radius = 0.035;                       // A, m (helix)
-  Vector3 amplitudes{0.04, 0.04, 0.02};        // (A, B, C), m (lissajous)
-  int points = 100;                            // N (helix, lissajous)
-  Matrix3 orientation = Matrix3::Identity();   // R_d, constant along the path
-  std::string file;                            // csv: absolute path of the pose file
+  Vector3 center = Vector3::Zero();           // p0, m (helix, lissajous)
+  double radius = 0.035;                      // A, m (helix)
+  Vector3 amplitudes{0.04, 0.04, 0.02};       // (A, B, C), m (lissajous)
+  int points = 100;                           // N (helix, lissajous)
+  Matrix3 orientation = Matrix3::Identity();  // R_d, constant along the path
+  std::string file;                           // csv: absolute path of the pose file
 };
 
 // Both generators: i = 0..points-1 (the pose at s = 4 or 10 itself is not

@@ -26,8 +26,8 @@ struct RcmSpec {
 };
 
 struct Scenario {
-  std::string name;  // file name without extension
-  std::string file;  // the scenario file, as given to LoadScenario
+  std::string name;         // file name without extension
+  std::string file;         // the scenario file, as given to LoadScenario
   std::string description;  // optional free text (key `description`)
   ChainSpec chain;
   std::optional<RcmSpec> rcm;  // absent: unconstrained

@@ -113,6 +113,9 @@ struct PaperScenario {
   double K_t3;
 };
 
+// Readable parameter names in test output instead of a byte dump.
+void PrintTo(const PaperScenario& p, std::ostream* os) { *os << p.name; }
+
 class PaperScenarioTest : public ::testing::TestWithParam<PaperScenario> {};
 
 TEST_P(PaperScenarioTest, LoadsWithTheValuesOfChainsMd) {
@@ -426,6 +429,8 @@ struct ErrorCase {
   std::vector<std::pair<std::string, std::string>> edits;
   std::string message;
 };
+
+void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.name << ": " << c.message; }
 
 class ScenarioErrorTest : public ScenarioFileTest,
                           public ::testing::WithParamInterface<ErrorCase> {};
