@@ -318,7 +318,7 @@ SolverSettings ReadSolver(const Reader& r, const YAML::Node& node) {
   if (node.IsNull()) return s;
   r.CheckMap(node, "solver",
              {"gains", "dt", "max_error", "rcm_error_max", "max_iterations", "max_time_ms",
-              "manipulability"});
+              "manipulability", "max_step"});
   if (const YAML::Node gains = node["gains"]; gains.IsDefined() && !gains.IsNull()) {
     r.CheckMap(gains, "solver.gains",
                {"K_t1", "K_t2", "K_t3", "K_r1", "K_r2", "K_r3", "K_d1", "K_d2", "K_w1", "K_w2"});
@@ -341,7 +341,8 @@ SolverSettings ReadSolver(const Reader& r, const YAML::Node& node) {
   } numbers[] = {{"dt", &s.dt},
                  {"max_error", &s.max_error},
                  {"rcm_error_max", &s.rcm_error_max},
-                 {"max_time_ms", &s.max_time_ms}};
+                 {"max_time_ms", &s.max_time_ms},
+                 {"max_step", &s.max_step}};
   for (const auto& f : numbers) {
     if (const YAML::Node v = node[f.name]; v.IsDefined()) {
       *f.value = r.Number(v, std::string("solver.") + f.name);

@@ -297,6 +297,11 @@ TEST_F(ScenarioFileTest, TheBaseScenarioLoads) {
   const Scenario d = LoadScenario(Write("defaults.yaml", no_solver));
   EXPECT_EQ(d.solver.gains.K_r3, TaskGains().K_r3);
   EXPECT_EQ(d.solver.max_iterations, SolverSettings().max_iterations);
+  // rcmik's step cap is a key too.
+  const Scenario m = LoadScenario(
+      Write("max_step.yaml", Edit({{"  dt: 1.0\n", "  dt: 1.0\n  max_step: 0.05\n"}})));
+  EXPECT_EQ(m.solver.max_step, 0.05);
+  EXPECT_EQ(s.solver.max_step, SolverSettings().max_step);
 }
 
 TEST_F(ScenarioFileTest, RcmMayBeLeftOutOrNull) {
@@ -632,6 +637,9 @@ INSTANTIATE_TEST_SUITE_P(
                   {{"K_t1: 1.0", "K_t1: -1"}},
                   "solver.gains.K_t1 must be a finite number >= 0"},
         ErrorCase{"DtZero", {{"dt: 1.0", "dt: 0"}}, "solver.dt must be a finite number > 0"},
+        ErrorCase{"MaxStepZero",
+                  {{"  dt: 1.0\n", "  dt: 1.0\n  max_step: 0\n"}},
+                  "solver.max_step must be a finite number > 0"},
         ErrorCase{"MaxIterationsZero",
                   {{"max_iterations: 10000", "max_iterations: 0"}},
                   "solver.max_iterations must be >= 1"}),
