@@ -1,6 +1,6 @@
 target_sources(rcmik PRIVATE solver.cc registry.cc tracking.cc nsp/null_space_solver.cc)
 
-foreach(family qp)
+foreach(family qp nlp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

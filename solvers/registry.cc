@@ -1,6 +1,8 @@
 #include "solvers/registry.h"
 
 #include "kinematics/input_error.h"
+#include "solvers/nlp/ceres_solver.h"
+#include "solvers/nlp/nlopt_solver.h"
 #include "solvers/nsp/null_space_solver.h"
 
 namespace rcmik {
@@ -20,6 +22,10 @@ std::unique_ptr<IkSolver> Make() {
 const Entry kSolvers[] = {
     {"nsp", "null-space projection: damped task-priority pseudo-inverses, gradient projection",
      &Make<NullSpaceSolver>},
+    {"nlopt", "NLP per point: NLopt SLSQP, pose and RCM equality constraints, max m(q)",
+     &Make<NloptSolver>},
+    {"ceres", "bounded nonlinear least squares per point: Ceres Levenberg-Marquardt",
+     &Make<CeresSolver>},
 };
 
 }  // namespace

@@ -1,4 +1,4 @@
-foreach(family qp)
+foreach(family qp nlp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

@@ -1,0 +1,61 @@
+// `ipopt`: the path point's NLP (solvers/nlp/point_nlp.h) solved with the
+// interior-point method of Ipopt (3.11, MUMPS).
+//
+// Options (DoSetup): print_level 0 and `sb yes` (silent); hessian_approximation
+// limited-memory, because no exact Hessian of the Lagrangian is available:
+// the second derivatives of m(q) (eq. 9) and of Log6 are not provided by the
+// kinematics layer, and a Gauss-Newton surrogate would not be the Hessian of
+// -m (its curvature is what the maximisation is about). Started from the seed
+// with bound_push = bound_frac = 1e-8 (a warm start keeps the seed instead of
+// pushing it 1e-2 into the interior); tol 1e-8, constr_viol_tol 1e-9 (6 pose
+// rows at 1e-9 keep |e| far below max_error), acceptable levels off
+// (acceptable_iter 0); mu_strategy adaptive; max_iter from max_iterations;
+// max_cpu_time from max_time_ms, and the wall-clock budget
+// (TimeBudgetExceeded) checked in intermediate_callback, which stops Ipopt.
+//
+// Globalisation as for the other NLP backends (solvers/nlp/point_nlp.h).
+//
+// ApplicationReturnStatus -> SolveStatus:
+//   Solve_Succeeded, Solved_To_Acceptable_Level, Feasible_Point_Found,
+//   Search_Direction_Becomes_Too_Small: kConverged if the returned point meets
+//     the tolerances, else kInfeasible;
+//   Infeasible_Problem_Detected, Restoration_Failed: kInfeasible;
+//   Maximum_Iterations_Exceeded: kMaxIterations;
+//   Maximum_CpuTime_Exceeded, User_Requested_Stop (the time budget): kTimeBudget;
+//   everything else (diverging iterates, invalid numbers, step computation
+//   errors, internal errors, exceptions): kNumericalError.
+#pragma once
+
+#include <memory>
+
+#include "solvers/nlp/point_nlp.h"
+
+namespace rcmik {
+
+class IpoptSolver final : public IkSolver {
+ public:
+  IpoptSolver();
+  ~IpoptSolver() override;
+  std::string_view name() const override { return "ipopt"; }
+
+  class Tnlp;  // the Ipopt::TNLP (ipopt_solver.cc)
+  struct Impl;
+
+ protected:
+  void DoSetup() override;
+  StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
+  void DoSolve(const Pose& X_BEd, SolveResult& result) override;
+
+ private:
+  friend class Tnlp;
+  // One NLP solve from result.q (regularised toward seed_).
+  void RunNlp(const Pose& X_BEd, SolveResult& result);
+
+  PointNlp nlp_;
+  VectorX seed_, first_q_, restored_q_;
+  std::unique_ptr<Impl> impl_;
+  LinearisedStep step_;
+  Restoration restoration_;
+};
+
+}  // namespace rcmik

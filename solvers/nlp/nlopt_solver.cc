@@ -1,0 +1,181 @@
+#include "solvers/nlp/nlopt_solver.h"
+
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <stdexcept>
+
+namespace rcmik {
+namespace {
+constexpr double kXtolRel = 1e-10;
+constexpr double kFtolRel = 1e-12;
+}  // namespace
+
+NloptSolver::NloptSolver() = default;
+NloptSolver::~NloptSolver() = default;
+
+void NloptSolver::DoSetup() {
+  nlp_.Setup(mutable_problem());
+  const int n = nlp_.num_variables();
+  opt_ = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+  opt_->set_lower_bounds(std::vector<double>(nlp_.lower().data(), nlp_.lower().data() + n));
+  opt_->set_upper_bounds(std::vector<double>(nlp_.upper().data(), nlp_.upper().data() + n));
+  opt_->set_min_objective(&NloptSolver::Objective, this);
+  opt_->add_equality_mconstraint(&NloptSolver::Constraints, this,
+                                 std::vector<double>(nlp_.num_constraints(), kConstraintTol));
+  opt_->set_xtol_rel(kXtolRel);
+  opt_->set_ftol_rel(kFtolRel);
+  x_.assign(n, 0.0);
+  seed_.setZero(n);
+  first_q_.setZero(n);
+  restored_q_.setZero(n);
+  step_.Setup(problem());
+  restoration_.Setup(mutable_problem());
+}
+
+double NloptSolver::Objective(unsigned n, const double* x, double* grad, void* data) {
+  auto* self = static_cast<NloptSolver*>(data);
+  ++self->evaluations_;
+  if (!self->nlp_.Evaluate(x)) {
+    self->evaluation_failed_ = true;
+    self->opt_->force_stop();
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return std::numeric_limits<double>::max();
+  }
+  if (self->TimeBudgetExceeded()) self->opt_->force_stop();
+  if (grad) Eigen::Map<VectorX>(grad, n) = self->nlp_.gradient();
+  return self->nlp_.objective();
+}
+
+void NloptSolver::Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                              void* data) {
+  auto* self = static_cast<NloptSolver*>(data);
+  if (!self->nlp_.Evaluate(x)) {
+    self->evaluation_failed_ = true;
+    self->opt_->force_stop();
+    std::fill(result, result + m, 0.0);
+    if (grad) std::fill(grad, grad + m * n, 0.0);
+    return;
+  }
+  Eigen::Map<VectorX>(result, m) = self->nlp_.constraints();
+  // NLopt wants grad[i * n + j] = d c_i / d x_j (row-major m x n).
+  if (grad) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m, n) =
+        self->nlp_.constraint_jacobian();
+  }
+}
+
+void NloptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
+  seed_ = result.q;
+  RunNlp(X_BEd, result);
+  if (result.status == SolveStatus::kConverged || TimeBudgetExceeded()) return;
+  // Restoration (solvers/nlp/point_nlp.h), then the NLP from the restored point.
+  first_q_ = result.q;
+  const SolveStatus first_status = result.status;
+  const char* first_message = result.message;
+  const int first_iterations = result.iterations;
+  result.q = seed_;
+  int restoration_iterations = 0;
+  const bool restored = restoration_.Run(X_BEd, result.q, restoration_iterations,
+                                         [this] { return TimeBudgetExceeded(); });
+  if (!restored) {
+    result.q = first_q_;
+    result.status = first_status;
+    result.message = first_message;
+    result.iterations = first_iterations + restoration_iterations;
+    return;
+  }
+  restored_q_ = result.q;
+  RunNlp(X_BEd, result);
+  result.iterations += first_iterations + restoration_iterations;
+  if (result.status != SolveStatus::kConverged) {
+    result.q = restored_q_;
+    result.status = SolveStatus::kConverged;
+    result.message = "";
+  }
+}
+
+void NloptSolver::RunNlp(const Pose& X_BEd, SolveResult& result) {
+  evaluations_ = 0;
+  evaluation_failed_ = false;
+  result.message = "";
+  if (!nlp_.Reset(X_BEd, seed_, result.q)) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = "the seed cannot be evaluated (non-finite values or an undefined RCM)";
+    return;
+  }
+  if (nlp_.Converged() && !nlp_.manipulability_on() && nlp_.start() == nlp_.seed()) {
+    result.status = SolveStatus::kConverged;  // the seed is the minimiser of |q - seed|^2
+    return;
+  }
+  Eigen::Map<VectorX>(x_.data(), nlp_.num_variables()) = result.q;
+  // The point's budget (plus the objective callback's TimeBudgetExceeded check).
+  opt_->set_maxtime(std::max(1e-4, 1e-3 * settings().max_time_ms));
+  opt_->set_maxeval(settings().max_iterations);
+  double f = 0.0;
+  nlopt::result code = nlopt::FAILURE;
+  const char* failure = nullptr;
+  try {
+    code = opt_->optimize(x_, f);
+  } catch (const nlopt::forced_stop&) {
+    code = nlopt::FORCED_STOP;
+  } catch (const nlopt::roundoff_limited&) {
+    code = nlopt::ROUNDOFF_LIMITED;
+  } catch (const std::bad_alloc&) {
+    failure = "NLopt ran out of memory";
+  } catch (const std::invalid_argument&) {
+    failure = "NLopt rejected its arguments";
+  } catch (const std::runtime_error&) {
+    code = nlopt::FAILURE;  // e.g. an inconsistent SLSQP subproblem
+  }
+  result.iterations = evaluations_;
+  const Eigen::Map<const VectorX> x(x_.data(), nlp_.num_variables());
+  if (x.allFinite()) result.q = x;
+  if (failure != nullptr) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = failure;
+    return;
+  }
+  // The verdict is the constraint check at the returned point.
+  const bool feasible = nlp_.Evaluate(result.q.data()) && nlp_.Converged();
+  switch (code) {
+    case nlopt::SUCCESS:
+    case nlopt::STOPVAL_REACHED:
+    case nlopt::FTOL_REACHED:
+    case nlopt::XTOL_REACHED:
+    case nlopt::ROUNDOFF_LIMITED:
+      if (feasible) {
+        result.status = SolveStatus::kConverged;
+      } else {
+        result.status = SolveStatus::kInfeasible;
+        result.message = "SLSQP stopped at a point that violates the pose or RCM constraints";
+      }
+      return;
+    case nlopt::MAXEVAL_REACHED:
+      result.status = feasible ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
+      return;
+    case nlopt::MAXTIME_REACHED:
+      result.status = feasible ? SolveStatus::kConverged : SolveStatus::kTimeBudget;
+      return;
+    case nlopt::FORCED_STOP:
+      if (evaluation_failed_) {
+        result.status = SolveStatus::kNumericalError;
+        result.message = "the NLP could not be evaluated (non-finite values or an undefined RCM)";
+      } else {
+        result.status = feasible ? SolveStatus::kConverged : SolveStatus::kTimeBudget;
+      }
+      return;
+    default:
+      if (feasible) {
+        result.status = SolveStatus::kConverged;
+      } else {
+        result.status = SolveStatus::kInfeasible;
+        result.message = "SLSQP failed (inconsistent linearised constraints)";
+      }
+      return;
+  }
+}
+
+StepStatus NloptSolver::DoStep(Eigen::Ref<VectorX> qdot) { return step_.Compute(problem(), qdot); }
+
+}  // namespace rcmik

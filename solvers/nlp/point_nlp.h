@@ -1,0 +1,158 @@
+// The one nonlinear program of a path point, shared by the NLP backends
+// (`ipopt`, `nlopt`; `ceres` uses its residual pieces).
+//
+//   min_q   f(q)
+//   s.t.    e(q) = 0                       (6 rows, e = Log6(X_BE^-1 X_BEd))
+//           U^T (p_trocar - p_rcm(q)) = 0  (2 rows, with an RCM)
+//           q^- <= q <= q^+                (joint limits as variable bounds)
+//
+//   f(q) = -w_m m(q) + (w_reg / 2) |q - seed|^2    manipulability on (eq. 9)
+//   f(q) = (1 / 2) |q - seed|^2                    manipulability off
+//
+// m is the exact Yoshikawa index of eq. 8 with its analytic gradient from the
+// kinematics layer; the constraint Jacobians are -pose_A() and -U^T J_rcm.
+//
+// RCM rows: the residual p_trocar - p_rcm is always orthogonal to the shaft
+// direction s, so its 3 x n Jacobian has rank 2 at best; as three equality
+// rows it would violate LICQ (Ipopt must regularise, SLSQP's LSQ subproblem
+// becomes singular). The NLP therefore uses its components along U = [u1 u2],
+// two fixed unit vectors orthogonal to the shaft direction s0 at the seed.
+// Since the residual is orthogonal to s, U^T r = 0 implies r is parallel to
+// s0 and orthogonal to s, i.e. r = 0 as long as s stays within 90 degrees of
+// s0; U is constant during a solve, so the Jacobian -U^T J_rcm is exact.
+//
+// Weights (NlpWeights): w_m = 1 and w_reg = 0.01 by default. With unit w_m the
+// objective is of order m (0.3-0.9 on KC-1/KC-2); w_reg = 0.01 keeps the
+// problem bounded and the Hessian of the objective positive along the self-
+// motion directions far from the seed, while the pull toward the seed is
+// small next to |grad m| (about 0.1-1 per rad) so that the optimum moves
+// along the self-motion manifold to a high m. These are rcmik-internal
+// constants, not scenario keys.
+//
+// Globalisation (every backend): the NLP is solved from the seed first. If
+// that fails (a local method can stall far from the target, e.g. on a first
+// path point 2.8 rad from q0), the backend runs a restoration phase --
+// Restoration below: Levenberg-Marquardt on the pose and RCM residuals alone,
+// steps clamped to the joint limits -- and solves the
+// NLP again from the restored, feasible point, still regularised toward the
+// seed. If that second solve fails, the restored point itself is returned
+// (it meets the tolerances); if the restoration fails, the first attempt's
+// status is returned.
+//
+// Evaluations are cached: f, grad f, c and its Jacobian at the same q cost
+// one IkProblem::Evaluate.
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include "solvers/solver.h"
+
+namespace rcmik {
+
+struct NlpWeights {
+  double w_m = 1.0;     // weight of -m(q), manipulability on
+  double w_reg = 1e-2;  // weight of (1/2)|q - seed|^2, manipulability on
+};
+
+class PointNlp {
+ public:
+  // Sizes everything for `problem` (which must outlive this object).
+  void Setup(IkProblem& problem, const NlpWeights& weights = {});
+
+  // Starts a new point: target, seed (the centre of the regularisation) and
+  // start (where the iteration starts; both n values inside the limits).
+  // Evaluates at start to fix the RCM projection U. Returns false if start
+  // cannot be evaluated (non-finite values, coinciding shaft frames).
+  bool Reset(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
+             const Eigen::Ref<const VectorX>& start);
+
+  int num_variables() const { return n_; }
+  int num_constraints() const { return m_; }  // 6, or 8 with an RCM
+  const VectorX& lower() const { return lower_; }
+  const VectorX& upper() const { return upper_; }
+  const VectorX& seed() const { return seed_; }
+  const VectorX& start() const { return start_; }
+  const Pose& target() const { return X_BEd_; }
+  bool manipulability_on() const { return manipulability_on_; }
+
+  // Evaluates at q (n values) unless q is the cached point. Returns false if
+  // the values are not finite or the RCM is undefined at q.
+  bool Evaluate(const double* q);
+
+  // Results at the last Evaluate.
+  double objective() const { return f_; }
+  const VectorX& gradient() const { return grad_; }           // n
+  const VectorX& constraints() const { return c_; }           // m
+  const MatrixX& constraint_jacobian() const { return Jc_; }  // m x n
+  double max_violation() const { return c_.lpNorm<Eigen::Infinity>(); }
+  double manipulability() const { return problem_->manipulability(); }
+
+  // Pose and RCM at the last Evaluate are under the scenario's tolerances.
+  bool Converged() const { return valid_ && problem_->Converged(); }
+
+ private:
+  IkProblem* problem_ = nullptr;
+  NlpWeights weights_;
+  bool manipulability_on_ = true;
+  int n_ = 0, m_ = 0;
+  Pose X_BEd_ = Pose::Identity();
+  VectorX seed_, start_, lower_, upper_;
+  Eigen::Matrix<double, 3, 2> U_ = Eigen::Matrix<double, 3, 2>::Zero();
+  VectorX q_cached_;
+  bool cached_ = false, valid_ = false;
+  double f_ = 0.0;
+  VectorX grad_, c_;
+  MatrixX Jc_;
+};
+
+// One control cycle for the NLP solvers (IkSolver::Step). DoStep sees the
+// problem evaluated at the current q but neither q nor the target, so it
+// cannot run a full solve; it returns the first SQP step of the NLP with the
+// objective off instead: the damped minimum-norm solution of the linearised
+// equality rows, qdot = A^T (A A^T + K_d1 I)^-1 b with A = [J_rcm; pose_A],
+// b = [K_r1 (p_trocar - p_rcm); K_r2 e], clamped to the velocity bounds.
+// Solve does not use it (the backends override DoSolve).
+class Restoration {
+ public:
+  void Setup(IkProblem& problem);
+  // Minimises (1/2)(|e|^2 + |p_trocar - p_rcm|^2) from q (updated in place)
+  // until IkProblem::Converged, kMaxIterations LM iterations, a stall, or
+  // out_of_time() returns true. Returns true if converged; `iterations`
+  // counts the LM iterations.
+  template <typename OutOfTime>
+  bool Run(const Pose& X_BEd, VectorX& q, int& iterations, const OutOfTime& out_of_time) {
+    iterations = 0;
+    if (!Begin(X_BEd, q)) return false;
+    while (!converged_ && iterations < kMaxIterations && !out_of_time()) {
+      ++iterations;
+      if (!Iterate(X_BEd, q)) break;
+    }
+    return converged_;
+  }
+  static constexpr int kMaxIterations = 500;
+
+ private:
+  bool Begin(const Pose& X_BEd, const VectorX& q);
+  bool Iterate(const Pose& X_BEd, VectorX& q);  // false on a stall
+  bool Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobian);
+
+  IkProblem* problem_ = nullptr;
+  MatrixX J_, H_;
+  VectorX r_, g_, dq_, q_try_;
+  Eigen::LDLT<MatrixX> ldlt_;
+  double cost_ = 0.0, lambda_ = 1e-3;
+  bool converged_ = false;
+};
+
+class LinearisedStep {
+ public:
+  void Setup(const IkProblem& problem);
+  StepStatus Compute(const IkProblem& problem, Eigen::Ref<VectorX> qdot);
+
+ private:
+  MatrixX A_, gram_;
+  VectorX b_, y_;
+  Eigen::LLT<MatrixX> llt_;
+};
+
+}  // namespace rcmik
