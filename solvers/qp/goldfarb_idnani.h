@@ -1,0 +1,137 @@
+// rcmik's real-time dense QP backend: the dual active-set method of Goldfarb
+// and Idnani ("A numerically stable dual method for solving strictly convex
+// quadratic programs", Math. Programming 27, 1983).
+//
+// Per Solve: one Cholesky H = U^T U, J = U^-1 (= L^-T), x = -H^-1 g. Then
+// constraints are added one at a time (equalities first, then the most
+// violated inequality side), each by a dual step that keeps the multipliers
+// of active inequalities >= 0; a constraint whose multiplier would turn
+// negative is dropped. J and the triangular R (J^T N = [R; 0] for the active
+// normals N) are updated with Givens rotations on every add and drop; nothing
+// is refactorised. Bounds and both sides of every row are handled natively
+// (a bound's normal is a unit vector, so J^T n is a row of J).
+//
+// Warm start (Options::warm_start, same n and m as the previous Solve): the
+// equalities are added as in a cold start; then the previous solve's active
+// inequality sides (still finite and linearly independent) are added to the
+// factorisation, x is moved to the minimiser on that active manifold, and
+// sides with negative multipliers are dropped, most negative first, until all
+// are >= 0. The result is a primal-dual consistent pair (x minimises the QP
+// subject to the active sides), from which the ordinary dual iteration
+// continues. Any non-finite value in that phase falls back to a cold start.
+//
+// Memory: after Setup(n, m), Solve() on a problem of the same sizes does no
+// heap allocation (workspaces are preallocated; tests count allocations). A
+// Solve with other sizes calls Setup() itself first.
+//
+// Only the upper triangle of H is read.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "solvers/qp/qp_problem.h"
+
+namespace rcmik {
+
+class GoldfarbIdnaniSolver final : public QpSolver {
+ public:
+  struct Options {
+    // Cap on dual steps (constraint additions plus drops) per Solve.
+    int max_iterations = 1000;
+    // A side counts as satisfied when violated by at most this distance
+    // (violation / ||row||, so in units of x).
+    double feasibility_tolerance = 1e-9;
+    // A new normal is linearly dependent on the active ones when the part of
+    // J^T n outside the active span has norm <= this times ||J^T n||.
+    double linear_dependence_tolerance = 1e-10;
+    // H is rejected as not positive definite when a Cholesky pivot squared is
+    // <= this times the largest diagonal entry of H.
+    double positive_definite_tolerance = 1e-14;
+    // Start from the previous solve's active set when sizes match.
+    bool warm_start = true;
+  };
+
+  GoldfarbIdnaniSolver() : GoldfarbIdnaniSolver(Options{}) {}
+  explicit GoldfarbIdnaniSolver(const Options& options);
+
+  std::string_view name() const override { return "goldfarb_idnani"; }
+  void Setup(int num_variables, int num_constraints) override;
+  QpStatus Solve(const QpProblem& problem, QpSolution& solution) override;
+  std::string_view last_message() const override { return message_; }
+
+  // Forgets the previous active set: the next Solve starts cold.
+  void ResetWarmStart() { previous_count_ = -1; }
+  // Number of active sides in the last solution (bounds and rows).
+  int num_active() const { return num_active_; }
+
+  const Options& options() const { return options_; }
+  void set_options(const Options& options) { options_ = options; }
+
+ private:
+  // Outcome of one attempt to add a constraint side.
+  enum class AddResult { kAdded, kRedundant, kInfeasible, kMaxIterations, kNumericalError };
+
+  // Constraint ids: 0..n-1 are bounds, n..n+m-1 rows. side: +1 lower
+  // (normal +a, a^T x >= lo), -1 upper (normal -a, -a^T x >= -up).
+  bool CheckInputs(const QpProblem& problem);       // sets message_, input_status_
+  bool FactorizeHessian(const QpProblem& problem);  // U, or message_ on failure
+  void StartUnconstrained();                        // J = U^-1, x = -H^-1 g, q = 0
+  QpStatus SolveOnce(QpSolution& solution, bool warm, bool& warm_failed, int& iterations);
+  double Bound(int id, int side) const;                     // b of the side
+  double Slack(int id, int side) const;                     // n^T x - b (< 0: violated)
+  void ComputeJtn(int id, int side);                        // d = J^T n
+  void BackSolveR(const VectorX& rhs, VectorX& out) const;  // out = R^-1 rhs (q entries)
+  void StepPrimal(double t);                                // x += t z, Ax += t A z
+  AddResult AddConstraint(int id, int side, bool is_equality, int& iterations);
+  // Appends the side whose J^T n is in d: rotates J, writes R column q.
+  void AppendToFactorization(int id, int side, bool is_equality, double multiplier);
+  void DropActive(int k);                          // removes active position k; rotates J, R and d
+  bool SolveOnActiveManifold(int num_equalities);  // warm start: x, u for the active set
+  int SelectViolated(int& side) const;             // most violated free side or -1
+  void FillCertificate(int id, int side, QpSolution& solution) const;
+  void FillSolution(const QpProblem& problem, QpSolution& solution) const;
+
+  Options options_;
+  int n_ = -1;
+  int m_ = -1;
+  std::string_view message_ = "not solved";
+  QpStatus input_status_ = QpStatus::kNumericalError;
+
+  // Problem data copied or derived per Solve.
+  MatrixX U_;         // n x n upper Cholesky factor, H = U^T U
+  MatrixX J_;         // n x n, J = U^-1 Q
+  MatrixX R_;         // n x n, upper-left q x q block used
+  MatrixX At_;        // n x m, A transposed (rows of A as contiguous columns)
+  VectorX row_norm_;  // m, ||A_i||
+  const QpProblem* problem_ = nullptr;
+
+  // Iterate.
+  VectorX x_;                     // n
+  VectorX Ax_;                    // m
+  VectorX u_;                     // n, multipliers of the active sides (>= 0 for inequalities)
+  int q_ = 0;                     // number of active sides
+  std::vector<int> active_id_;    // n
+  std::vector<int> active_side_;  // n
+  std::vector<std::int8_t> is_equality_active_;  // n, per active position
+  std::vector<std::int8_t> state_;               // n + m: 0 free, +1/-1 active side, 2 redundant
+  std::vector<std::int8_t> is_equality_;         // n + m
+
+  // Step workspaces.
+  VectorX d_;           // n, J^T n_p
+  VectorX z_;           // n, primal direction
+  VectorX r_;           // n, dual direction
+  VectorX Az_;          // m
+  VectorX w_;           // n, scratch
+  VectorX x_equality_;  // n, x after the equality phase (warm start)
+  VectorX u_equality_;  // n, multipliers after the equality phase
+
+  // Previous solution's active inequality sides (warm start).
+  std::vector<int> previous_id_;
+  std::vector<int> previous_side_;
+  int previous_count_ = -1;
+  int num_active_ = 0;
+};
+
+}  // namespace rcmik
