@@ -2,6 +2,7 @@
 
 #include "kinematics/input_error.h"
 #include "solvers/nlp/ceres_solver.h"
+#include "solvers/nlp/ipopt_solver.h"
 #include "solvers/nlp/nlopt_solver.h"
 #include "solvers/nsp/null_space_solver.h"
 
@@ -26,6 +27,8 @@ const Entry kSolvers[] = {
      &Make<NloptSolver>},
     {"ceres", "bounded nonlinear least squares per point: Ceres Levenberg-Marquardt",
      &Make<CeresSolver>},
+    {"ipopt", "NLP per point: Ipopt interior point (L-BFGS), pose and RCM equalities, max m(q)",
+     &Make<IpoptSolver>},
 };
 
 }  // namespace

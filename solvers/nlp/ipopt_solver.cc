@@ -11,6 +11,8 @@ namespace rcmik {
 namespace {
 // Ipopt treats |bound| >= 1e19 as no bound.
 constexpr double kInfinity = 1e19;
+// Largest constraint violation (rad, m) of a start Ipopt is given directly.
+constexpr double kFarStart = 1e-2;
 }  // namespace
 
 class IpoptSolver::Tnlp final : public Ipopt::TNLP {
@@ -148,6 +150,23 @@ void IpoptSolver::DoSetup() {
 
 void IpoptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   seed_ = result.q;
+  // A start far from feasible costs Ipopt its whole budget (it spends it in
+  // its own restoration phase): restore it first with the cheap LM.
+  if (nlp_.Reset(X_BEd, seed_, seed_) && nlp_.max_violation() > kFarStart) {
+    int iterations = 0;
+    if (restoration_.Run(X_BEd, result.q, iterations, [this] { return TimeBudgetExceeded(); })) {
+      restored_q_ = result.q;
+      RunNlp(X_BEd, result);
+      result.iterations += iterations;
+      if (result.status != SolveStatus::kConverged) {
+        result.q = restored_q_;
+        result.status = SolveStatus::kConverged;
+        result.message = "";
+      }
+      return;
+    }
+    result.q = seed_;
+  }
   RunNlp(X_BEd, result);
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !impl_->initialised) {
     return;

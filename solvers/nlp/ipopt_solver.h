@@ -13,7 +13,10 @@
 // max_cpu_time from max_time_ms, and the wall-clock budget
 // (TimeBudgetExceeded) checked in intermediate_callback, which stops Ipopt.
 //
-// Globalisation as for the other NLP backends (solvers/nlp/point_nlp.h).
+// Globalisation as for the other NLP backends (solvers/nlp/point_nlp.h),
+// except that a seed violating the constraints by more than 1e-2 is restored
+// first (from a far start Ipopt spends its whole budget in its own
+// restoration phase).
 //
 // ApplicationReturnStatus -> SolveStatus:
 //   Solve_Succeeded, Solved_To_Acceptable_Level, Feasible_Point_Found,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solvers/nlp/ceres_solver.h"
+#include "solvers/nlp/ipopt_solver.h"
 #include "solvers/nlp/nlopt_solver.h"
 #include "solvers/tracking.h"
 
@@ -17,6 +18,7 @@ namespace {
 std::unique_ptr<IkSolver> MakeBackend(const std::string& name) {
   if (name == "nlopt") return std::make_unique<NloptSolver>();
   if (name == "ceres") return std::make_unique<CeresSolver>();
+  if (name == "ipopt") return std::make_unique<IpoptSolver>();
   return nullptr;
 }
 
@@ -68,7 +70,7 @@ TEST_P(NlpTrackTest, EveryPointConvergesWithinLimits) {
 
 std::vector<TrackCase> TrackCases() {
   std::vector<TrackCase> cases;
-  for (const char* backend : {"nlopt", "ceres"}) {
+  for (const char* backend : {"nlopt", "ceres", "ipopt"}) {
     for (const char* scenario :
          {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
       for (bool m : {true, false}) cases.push_back({backend, scenario, m});
@@ -123,7 +125,40 @@ TEST_P(NlpUnreachableTest, TrocarOneMetreFromTheShaft) {
   ExpectCleanFailure(*solver, instance, instance.path[0]);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest, testing::Values("nlopt", "ceres"));
+INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest, testing::Values("nlopt", "ceres", "ipopt"));
+
+// `ipopt` and `nlopt` solve the same NLP: from the same seed (the converged
+// previous point) they reach the same local optimum on a fixed set of points.
+// The objective is flat along the self-motion (w_reg = 0.01, m near its
+// maximum), so the backends' stopping rules leave q up to ~1.4e-4 rad and m
+// ~3e-6 apart (measured): the tolerances are 1e-3 rad and 1e-5.
+TEST(NlpAgreementTest, IpoptAndNloptReachTheSameOptimum) {
+  for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
+    for (bool m : {true, false}) {
+      Scenario scenario = LoadScenario(ScenarioFile(name));
+      scenario.solver.manipulability = m;
+      scenario.solver.max_time_ms = kTestTimeMs;
+      const ScenarioInstance instance = InstantiateScenario(scenario, kTrackPoints);
+      NloptSolver nlopt_solver;
+      IpoptSolver ipopt_solver;
+      nlopt_solver.Setup(instance.model, instance.rcm, instance.scenario.solver);
+      ipopt_solver.Setup(instance.model, instance.rcm, instance.scenario.solver);
+      SolveResult seed, a, b;
+      nlopt_solver.Solve(instance.path[0], instance.scenario.q0, seed);
+      ASSERT_EQ(seed.status, SolveStatus::kConverged) << name;
+      for (int i : {1, 5, 10}) {
+        nlopt_solver.Solve(instance.path[i], seed.q, a);
+        ipopt_solver.Solve(instance.path[i], seed.q, b);
+        ASSERT_EQ(a.status, SolveStatus::kConverged) << name << " point " << i;
+        ASSERT_EQ(b.status, SolveStatus::kConverged) << name << " point " << i;
+        EXPECT_LT((a.q - b.q).lpNorm<Eigen::Infinity>(), 1e-3)
+            << name << " m " << m << " point " << i;
+        EXPECT_NEAR(a.manipulability, b.manipulability, 1e-5) << name << " point " << i;
+        seed = a;
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace rcmik
