@@ -1,3 +1,5 @@
+rcmik_add_test(solver_conformance_test SOURCES solver_conformance_test.cc)
+
 foreach(family qp nlp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
