@@ -11,66 +11,55 @@ namespace rcmik {
 namespace {
 
 struct Entry {
-  const char *name;
-  const char *description;
+  const char* name;
+  const char* description;
   std::unique_ptr<IkSolver> (*create)();
 };
 
-template <typename T> std::unique_ptr<IkSolver> Make() {
+template <typename T>
+std::unique_ptr<IkSolver> Make() {
   return std::make_unique<T>();
 }
 
 const Entry kSolvers[] = {
     {"hqp", "strict hierarchical QP (the paper): RCM > pose + manipulability",
      &HierarchicalQpSolver::TwoLevel},
-    {"hqp3",
-     "strict hierarchical QP, three levels: RCM > pose > manipulability",
+    {"hqp3", "strict hierarchical QP, three levels: RCM > pose > manipulability",
      &HierarchicalQpSolver::ThreeLevel},
     {"wqp", "weighted single QP: every task in one QP, soft priorities",
      &HierarchicalQpSolver::Weighted},
-    {"nsp",
-     "null-space projection: damped task-priority pseudo-inverses, gradient "
-     "projection",
+    {"nsp", "null-space projection: damped task-priority pseudo-inverses, gradient projection",
      &Make<NullSpaceSolver>},
-    {"nlopt",
-     "NLP per point: NLopt SLSQP, pose and RCM equality constraints, max m(q)",
+    {"nlopt", "NLP per point: NLopt SLSQP, pose and RCM equality constraints, max m(q)",
      &Make<NloptSolver>},
-    {"ceres",
-     "bounded nonlinear least squares per point: Ceres Levenberg-Marquardt",
+    {"ceres", "bounded nonlinear least squares per point: Ceres Levenberg-Marquardt",
      &Make<CeresSolver>},
-    {"ipopt",
-     "NLP per point: Ipopt interior point (L-BFGS), pose and RCM equalities, "
-     "max m(q)",
+    {"ipopt", "NLP per point: Ipopt interior point (L-BFGS), pose and RCM equalities, max m(q)",
      &Make<IpoptSolver>},
 };
 
-} // namespace
+}  // namespace
 
 std::vector<std::string> SolverNames() {
   std::vector<std::string> names;
-  for (const Entry &e : kSolvers)
-    names.emplace_back(e.name);
+  for (const Entry& e : kSolvers) names.emplace_back(e.name);
   return names;
 }
 
 std::string SolverDescription(std::string_view name) {
-  for (const Entry &e : kSolvers) {
-    if (name == e.name)
-      return e.description;
+  for (const Entry& e : kSolvers) {
+    if (name == e.name) return e.description;
   }
   return {};
 }
 
 std::unique_ptr<IkSolver> CreateSolver(std::string_view name) {
-  for (const Entry &e : kSolvers) {
-    if (name == e.name)
-      return e.create();
+  for (const Entry& e : kSolvers) {
+    if (name == e.name) return e.create();
   }
   std::string known;
-  for (const Entry &e : kSolvers)
-    known += std::string(known.empty() ? "" : ", ") + e.name;
-  throw InputError("unknown solver '" + std::string(name) +
-                   "' (registered: " + known + ")");
+  for (const Entry& e : kSolvers) known += std::string(known.empty() ? "" : ", ") + e.name;
+  throw InputError("unknown solver '" + std::string(name) + "' (registered: " + known + ")");
 }
 
-} // namespace rcmik
+}  // namespace rcmik
