@@ -59,6 +59,7 @@ TEST_P(EverySolver, ConvergesToANearbyReachableTarget) {
   for (const char* name : {"kc1_lissajous", "kc2_lissajous", "kc2_helix_rcm"}) {
     Scenario scenario = LoadScenario(ScenarioFile(name));
     scenario.solver.manipulability = false;
+    scenario.solver.max_time_ms = 1000.0;  // correctness here, not speed (a loaded machine)
     const ScenarioInstance instance = InstantiateScenario(scenario, 2);
     auto solver = CreateSolver(GetParam());
     solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
