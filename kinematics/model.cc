@@ -4,6 +4,7 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -141,8 +142,8 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
         }
       }
       if (uj->limits) {
-        if (std::isnan(uj->limits->velocity)) {
-          throw InputError(where + ": <limit> velocity is not a number");
+        if (std::isnan(uj->limits->velocity) || uj->limits->velocity < 0.0) {
+          throw InputError(where + ": <limit> velocity must be a number >= 0 (0: no limit)");
         }
         if (uj->limits->velocity > 0.0) joint.max_velocity = uj->limits->velocity;
       }

@@ -19,7 +19,7 @@ struct Joint {
   JointType type = JointType::kRevolute;
   double lower = 0.0;         // rad or m; -inf for continuous joints
   double upper = 0.0;         // rad or m; +inf for continuous joints
-  double max_velocity = 0.0;  // rad/s or m/s; +inf when the URDF gives none
+  double max_velocity = 0.0;  // rad/s or m/s; +inf when the URDF gives none or 0
   int frame = -1;             // index of the frame this joint moves (its child link)
 };
 
