@@ -11,19 +11,7 @@ constexpr double kInf = kQpInfinity;
 // State of a constraint (bound or row) during a solve.
 constexpr std::int8_t kFree = 0;
 constexpr std::int8_t kRedundant = 2;  // dependent consistent equality or zero row
-
-// Columns a and b of M <- [c*a + s*b, -s*a + c*b] (M <- M G).
-void RotateColumns(MatrixX& M, int a, int b, double c, double s) {
-  double* col_a = M.col(a).data();
-  double* col_b = M.col(b).data();
-  const Eigen::Index rows = M.rows();
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    const double va = col_a[i];
-    const double vb = col_b[i];
-    col_a[i] = c * va + s * vb;
-    col_b[i] = c * vb - s * va;
-  }
-}
+constexpr std::int8_t kDeferred = 3;   // dependent equality, checked after the batch
 
 // Rotation (c, s) with c*a + s*b = h >= 0 and c*b - s*a = 0.
 void MakeGivens(double a, double b, double& c, double& s, double& h) {
@@ -37,6 +25,80 @@ void MakeGivens(double a, double b, double& c, double& s, double& h) {
   }
 }
 
+// Bottom-up chain on columns first..last of M (col-major, leading dim ld):
+// for j = last..first+1, columns (j-1, j) <- (c_j col_{j-1} + s_j col_j,
+// c_j col_j - s_j col_{j-1}). Each row block stays in registers.
+template <int kRows>
+void UpwardChainBlock(double* M, int ld, int row, int first, int last, const double* c,
+                      const double* s) {
+  using Block = Eigen::Array<double, kRows, 1>;
+  Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row);
+  for (int j = last; j > first; --j) {
+    const Block left = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j - 1) * ld + row);
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry - s[j] * left;
+    carry = c[j] * left + s[j] * carry;
+  }
+  Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row) = carry;
+}
+
+// Top-down chain on columns first..last: for j = first..last-1, columns
+// (j, j+1) <- (c_j col_j + s_j col_{j+1}, c_j col_{j+1} - s_j col_j).
+template <int kRows>
+void DownwardChainBlock(double* M, int ld, int row, int first, int last, const double* c,
+                        const double* s) {
+  using Block = Eigen::Array<double, kRows, 1>;
+  Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row);
+  for (int j = first; j < last; ++j) {
+    const Block right = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j + 1) * ld + row);
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry + s[j] * right;
+    carry = c[j] * right - s[j] * carry;
+  }
+  Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row) = carry;
+}
+
+// Applies a chain to all rows of M in blocks of 8, 4, 2 and 1 rows.
+template <template <int> class Kernel>
+void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  const int rows = static_cast<int>(M.rows());
+  double* data = M.data();
+  int row = 0;
+  for (; row + 8 <= rows; row += 8)
+    Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
+  if (row + 4 <= rows) {
+    Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
+    row += 4;
+  }
+  if (row + 2 <= rows) {
+    Kernel<2>::Run(data, rows, row, first, last, c.data(), s.data());
+    row += 2;
+  }
+  if (row < rows) Kernel<1>::Run(data, rows, row, first, last, c.data(), s.data());
+}
+
+template <int kRows>
+struct Upward {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    UpwardChainBlock<kRows>(M, ld, row, first, last, c, s);
+  }
+};
+
+template <int kRows>
+struct Downward {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    DownwardChainBlock<kRows>(M, ld, row, first, last, c, s);
+  }
+};
+
+void UpwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  ApplyChain<Upward>(M, first, last, c, s);
+}
+
+void DownwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  ApplyChain<Downward>(M, first, last, c, s);
+}
+
 }  // namespace
 
 GoldfarbIdnaniSolver::GoldfarbIdnaniSolver(const Options& options) : options_(options) {}
@@ -46,11 +108,12 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   const int m = std::max(num_constraints, 0);
   n_ = n;
   m_ = m;
-  U_.setZero(n, n);
+  L_.setZero(n, n);
+  inv_l_diagonal_.setZero(n);
   J_.setZero(n, n);
   R_.setZero(n, n);
-  At_.setZero(n, m);
-  row_norm_.setZero(m);
+  inv_r_diagonal_.setZero(n);
+  inv_row_norm_.setZero(m);
   x_.setZero(n);
   Ax_.setZero(m);
   u_.setZero(n);
@@ -58,12 +121,15 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   active_side_.assign(n, 0);
   is_equality_active_.assign(n, 0);
   state_.assign(n + m, kFree);
+  penalty_.setZero(n + m);
   is_equality_.assign(n + m, 0);
   d_.setZero(n);
   z_.setZero(n);
   r_.setZero(n);
   Az_.setZero(m);
   w_.setZero(n);
+  rotation_c_.setZero(n);
+  rotation_s_.setZero(n);
   x_equality_.setZero(n);
   u_equality_.setZero(n);
   previous_id_.assign(n, -1);
@@ -86,41 +152,41 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
   solution.constraint_multipliers.setZero();
   problem_ = &problem;
   num_active_ = 0;
+  q_ = 0;
+  previous_count_valid_ = previous_count_;
+  previous_count_ = -1;
 
-  QpStatus status = QpStatus::kNumericalError;
-  if (!CheckInputs(problem)) {
-    status = solution.status = input_status_;
-    previous_count_ = -1;
+  auto fail = [&](QpStatus status) {
+    solution.status = status;
     problem_ = nullptr;
     return status;
-  }
-  At_.noalias() = problem.A.transpose();
-  for (int i = 0; i < m; ++i) row_norm_(i) = At_.col(i).norm();
-  // A zero row is either always satisfied (ignored) or proves infeasibility.
+  };
+  if (!CheckInputs(problem)) return fail(input_status_);
+  // Inverse row norms of A; zero rows are either always satisfied (ignored)
+  // or prove infeasibility.
+  Az_.setZero();
+  for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+  const double tol = options_.feasibility_tolerance;
   for (int i = 0; i < m; ++i) {
-    if (row_norm_(i) > 0.0) continue;
-    const double tol = options_.feasibility_tolerance;
-    if (problem.lbA(i) > tol || problem.ubA(i) < -tol) {
+    const double norm = std::sqrt(Az_(i));
+    if (!std::isfinite(norm)) {
+      message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
+      return fail(QpStatus::kNumericalError);
+    }
+    inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
+    if (norm == 0.0 && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
       solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
       solution.has_certificate = true;
-      solution.status = QpStatus::kInfeasible;
       message_ = "infeasible: a zero row of A has bounds excluding 0";
-      previous_count_ = -1;
-      problem_ = nullptr;
-      return QpStatus::kInfeasible;
+      return fail(QpStatus::kInfeasible);
     }
   }
-  if (!FactorizeHessian(problem)) {
-    solution.status = QpStatus::kNumericalError;
-    previous_count_ = -1;
-    problem_ = nullptr;
-    return solution.status;
-  }
+  if (!FactorizeHessian(problem)) return fail(QpStatus::kNumericalError);
 
-  const bool warm = options_.warm_start && previous_count_ >= 0;
+  const bool warm = options_.warm_start && previous_count_valid_ >= 0;
   bool warm_failed = false;
   int iterations = 0;
-  status = SolveOnce(solution, warm, warm_failed, iterations);
+  QpStatus status = SolveOnce(solution, warm, warm_failed, iterations);
   if (warm &&
       (warm_failed || status == QpStatus::kNumericalError || status == QpStatus::kMaxIterations)) {
     status = SolveOnce(solution, false, warm_failed, iterations);
@@ -130,7 +196,6 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
   if (status != QpStatus::kInfeasible) FillSolution(problem, solution);
 
   // Remember the active inequality sides for the next warm start.
-  previous_count_ = -1;
   if (status == QpStatus::kOptimal) {
     previous_count_ = 0;
     for (int j = 0; j < q_; ++j) {
@@ -159,25 +224,30 @@ bool GoldfarbIdnaniSolver::CheckInputs(const QpProblem& problem) {
     message_ = "bad input: field sizes do not match (see QpProblem::Validate)";
     return false;
   }
-  if (!problem.H.allFinite() || !problem.g.allFinite() || !problem.A.allFinite()) {
-    message_ = "bad input: H, g or A has a non-finite entry";
+  if (!problem.g.allFinite()) {
+    message_ = "bad input: g has a non-finite entry";
     return false;
   }
-  if (problem.lb.hasNaN() || problem.ub.hasNaN() || problem.lbA.hasNaN() || problem.ubA.hasNaN()) {
-    message_ = "bad input: a bound is NaN";
-    return false;
-  }
-  for (int j = 0; j < n; ++j) {
-    if (problem.lb(j) > problem.ub(j) || problem.lb(j) == kInf || problem.ub(j) == -kInf) {
+  // !(lo <= up) is true for NaN as well as for crossed bounds.
+  auto check = [&](double lo, double up, const char* crossed) {
+    if (lo <= up && lo != kInf && up != -kInf) return true;
+    if (std::isnan(lo) || std::isnan(up)) {
+      message_ = "bad input: a bound is NaN";
+    } else {
       input_status_ = QpStatus::kInfeasible;
-      message_ = "infeasible: some lb > ub (or an infinite bound on the wrong side)";
+      message_ = crossed;
+    }
+    return false;
+  };
+  for (int j = 0; j < n; ++j) {
+    if (!check(problem.lb(j), problem.ub(j),
+               "infeasible: some lb > ub (or an infinite bound on the wrong side)")) {
       return false;
     }
   }
   for (int i = 0; i < m; ++i) {
-    if (problem.lbA(i) > problem.ubA(i) || problem.lbA(i) == kInf || problem.ubA(i) == -kInf) {
-      input_status_ = QpStatus::kInfeasible;
-      message_ = "infeasible: some lbA > ubA (or an infinite bound on the wrong side)";
+    if (!check(problem.lbA(i), problem.ubA(i),
+               "infeasible: some lbA > ubA (or an infinite bound on the wrong side)")) {
       return false;
     }
   }
@@ -189,54 +259,67 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   const MatrixX& H = problem.H;
   double max_diagonal = 0.0;
   for (int j = 0; j < n; ++j) max_diagonal = std::max(max_diagonal, H(j, j));
-  if (!(max_diagonal > 0.0)) {
-    message_ = "H is not positive definite: no positive diagonal entry";
-    return false;
-  }
   const double min_pivot = options_.positive_definite_tolerance * max_diagonal;
-  // Upper Cholesky H = U^T U, column by column (reads the upper triangle).
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < j; ++i) {
-      U_(i, j) = (H(i, j) - U_.col(i).head(i).dot(U_.col(j).head(i))) / U_(i, i);
+  // Lower Cholesky H = L L^T, left-looking: one matrix-vector product per
+  // column (reads the lower triangle). Non-finite entries make a pivot NaN or
+  // -inf and fail the test.
+  bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal);
+  for (int j = 0; j < n && ok; ++j) {
+    L_.col(j).tail(n - j) = H.col(j).tail(n - j);
+    if (j > 0) {
+      w_.head(j) = L_.row(j).head(j).transpose();
+      L_.col(j).tail(n - j).noalias() -= L_.block(j, 0, n - j, j) * w_.head(j);
     }
-    const double pivot = H(j, j) - U_.col(j).head(j).squaredNorm();
-    if (!(pivot > min_pivot)) {
-      message_ = "H is not positive definite: Cholesky pivot below positive_definite_tolerance";
-      return false;
-    }
-    U_(j, j) = std::sqrt(pivot);
+    const double pivot = L_(j, j);
+    ok = pivot > min_pivot;
+    if (!ok) break;
+    const double diagonal = std::sqrt(pivot);
+    inv_l_diagonal_(j) = 1.0 / diagonal;
+    L_(j, j) = diagonal;
+    L_.col(j).tail(n - j - 1) *= inv_l_diagonal_(j);
   }
-  return true;
+  if (!ok) {
+    bool finite = true;
+    for (int j = 0; j < n; ++j) finite = finite && H.col(j).tail(n - j).allFinite();
+    message_ = finite
+                   ? "H is not positive definite: Cholesky pivot below positive_definite_tolerance"
+                   : "bad input: H has a non-finite entry";
+  }
+  return ok;
 }
 
 void GoldfarbIdnaniSolver::StartUnconstrained() {
   const QpProblem& problem = *problem_;
   const int n = n_;
   const int m = m_;
-  // J = U^-1 (upper triangular), column c solves U j = e_c.
-  J_.setZero();
-  for (int c = 0; c < n; ++c) {
-    J_(c, c) = 1.0;
-    for (int k = c; k >= 0; --k) {
-      J_(k, c) /= U_(k, k);
-      J_.col(c).head(k) -= J_(k, c) * U_.col(k).head(k);
+  // J = L^-T (upper triangular), column by column from L J^T = I:
+  //   J(0:k, k) = -sum_{i<k} L(k, i) J(0:i, i) / L(k, k),  J(k, k) = 1 / L(k, k).
+  // (The strict lower triangle of J_ is zeroed here; rotations fill it later.)
+  for (int k = 0; k < n; ++k) {
+    double* __restrict__ jk = J_.col(k).data();
+    for (int r = 0; r < n; ++r) jk[r] = 0.0;
+    const double inverse = inv_l_diagonal_(k);
+    for (int i = 0; i < k; ++i) {
+      const double f = -inverse * L_(k, i);
+      const double* __restrict__ ji = J_.col(i).data();
+      for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
     }
+    jk[k] = inverse;
   }
-  // x = -H^-1 g = -J J^T g.
-  for (int i = 0; i < n; ++i) w_(i) = J_.col(i).head(i + 1).dot(problem.g.head(i + 1));
-  x_.setZero();
-  for (int i = 0; i < n; ++i) x_.head(i + 1) -= w_(i) * J_.col(i).head(i + 1);
-  if (m > 0) Ax_.noalias() = At_.transpose() * x_;
+  // x = -H^-1 g = -J (J^T g).
+  w_.noalias() = J_.triangularView<Eigen::Upper>().transpose() * problem.g;
+  x_.noalias() = J_.triangularView<Eigen::Upper>() * w_;
+  x_ = -x_;
 
-  R_.setZero();
+  // R_ needs no reset: every entry read is written when its column is added.
   u_.setZero();
   q_ = 0;
   for (int j = 0; j < n; ++j) {
-    state_[j] = kFree;
+    SetState(j, kFree);
     is_equality_[j] = problem.lb(j) == problem.ub(j);
   }
   for (int i = 0; i < m; ++i) {
-    state_[n + i] = row_norm_(i) > 0.0 ? kFree : kRedundant;
+    SetState(n + i, inv_row_norm_(i) > 0.0 ? kFree : kRedundant);
     is_equality_[n + i] = problem.lbA(i) == problem.ubA(i);
   }
 }
@@ -252,61 +335,90 @@ double GoldfarbIdnaniSolver::Slack(int id, int side) const {
   return side * value - Bound(id, side);
 }
 
+void GoldfarbIdnaniSolver::SetState(int id, std::int8_t state) {
+  state_[id] = state;
+  penalty_(id) = state == kFree ? 0.0 : -kInf;
+}
+
 void GoldfarbIdnaniSolver::ComputeJtn(int id, int side) {
   if (id < n_) {
     d_.noalias() = J_.row(id).transpose();
   } else {
-    d_.noalias() = J_.transpose() * At_.col(id - n_);
+    w_.noalias() = problem_->A.row(id - n_).transpose();
+    d_.noalias() = J_.transpose() * w_;
   }
   if (side < 0) d_ = -d_;
 }
 
+bool GoldfarbIdnaniSolver::IsDependent() const {
+  const int free = n_ - q_;
+  const double tol = options_.linear_dependence_tolerance;
+  const double d2 = free > 0 ? d_.tail(free).squaredNorm() : 0.0;
+  return d2 <= tol * tol * d_.squaredNorm();
+}
+
 void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out) const {
-  // out = R^-1 rhs on the leading q entries.
+  // out = R^-1 rhs on the leading q entries (column-oriented back substitution).
   const int q = q_;
-  out.head(q) = rhs.head(q);
+  double* o = out.data();
+  const double* b = rhs.data();
+  const double* inv_diagonal = inv_r_diagonal_.data();
+  for (int k = 0; k < q; ++k) o[k] = b[k];
   for (int k = q - 1; k >= 0; --k) {
-    out(k) /= R_(k, k);
-    out.head(k) -= out(k) * R_.col(k).head(k);
+    const double* rk = R_.col(k).data();
+    const double v = (o[k] *= inv_diagonal[k]);
+    for (int i = 0; i < k; ++i) o[i] -= v * rk[i];
   }
 }
 
-void GoldfarbIdnaniSolver::StepPrimal(double t) {
-  x_ += t * z_;
-  if (m_ > 0) {
-    Az_.noalias() = At_.transpose() * z_;
-    Ax_ += t * Az_;
-  }
+void GoldfarbIdnaniSolver::UpdateAx() {
+  if (m_ > 0) Ax_.noalias() = problem_->A * x_;
 }
 
 void GoldfarbIdnaniSolver::AppendToFactorization(int id, int side, bool is_equality,
                                                  double multiplier) {
-  const int n = n_;
   const int q = q_;
-  // Rotate d(q+1..n-1) into d(q), bottom up, applying each rotation to J.
-  for (int j = n - 1; j > q; --j) {
-    if (d_(j) == 0.0) continue;
-    double c, s, h;
-    MakeGivens(d_(j - 1), d_(j), c, s, h);
-    d_(j - 1) = h;
-    d_(j) = 0.0;
-    RotateColumns(J_, j - 1, j, c, s);
+  // Rotations folding d(q+1..last) into d(q), bottom up; then J <- J G.
+  // Rotation j maps (d(j-1), h_j) to (h_{j-1}, 0) with h_j = ||d(j..last)||
+  // (h_last = d(last), signed); only the sum of squares is carried from one
+  // rotation to the next, so the square roots and divisions pipeline.
+  int last = n_ - 1;
+  while (last > q && d_(last) == 0.0) --last;
+  if (last > q) {
+    double b = d_(last);
+    double sum = b * b;
+    for (int j = last; j > q; --j) {
+      const double a = d_(j - 1);
+      sum += a * a;
+      const double h = std::sqrt(sum);
+      const double inverse = h > 0.0 ? 1.0 / h : 0.0;
+      rotation_c_(j) = h > 0.0 ? a * inverse : 1.0;
+      rotation_s_(j) = b * inverse;
+      d_(j) = 0.0;
+      b = h;
+    }
+    d_(q) = b;
+    UpwardChain(J_, q, last, rotation_c_, rotation_s_);
   }
-  R_.col(q).head(q + 1) = d_.head(q + 1);
+  double* rq = R_.col(q).data();
+  for (int i = 0; i <= q; ++i) rq[i] = d_(i);
+  inv_r_diagonal_(q) = 1.0 / d_(q);
   active_id_[q] = id;
   active_side_[q] = side;
   is_equality_active_[q] = is_equality;
   u_(q) = multiplier;
-  state_[id] = static_cast<std::int8_t>(side);
+  SetState(id, static_cast<std::int8_t>(side));
   ++q_;
 }
 
 void GoldfarbIdnaniSolver::DropActive(int k) {
   const int q = q_;
-  state_[active_id_[k]] = kFree;
+  SetState(active_id_[k], kFree);
   // Remove column k; R becomes upper Hessenberg from column k on.
   for (int j = k; j < q - 1; ++j) {
-    R_.col(j).head(j + 2) = R_.col(j + 1).head(j + 2);
+    double* dst = R_.col(j).data();
+    const double* src = R_.col(j + 1).data();
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
     active_id_[j] = active_id_[j + 1];
     active_side_[j] = active_side_[j + 1];
     is_equality_active_[j] = is_equality_active_[j + 1];
@@ -318,7 +430,10 @@ void GoldfarbIdnaniSolver::DropActive(int k) {
   for (int j = k; j < q - 1; ++j) {
     double c, s, h;
     MakeGivens(R_(j, j), R_(j + 1, j), c, s, h);
+    rotation_c_(j) = c;
+    rotation_s_(j) = s;
     R_(j, j) = h;
+    inv_r_diagonal_(j) = 1.0 / h;
     R_(j + 1, j) = 0.0;
     for (int l = j + 1; l < q - 1; ++l) {
       const double a = R_(j, l);
@@ -326,24 +441,24 @@ void GoldfarbIdnaniSolver::DropActive(int k) {
       R_(j, l) = c * a + s * b;
       R_(j + 1, l) = c * b - s * a;
     }
-    RotateColumns(J_, j, j + 1, c, s);
     const double a = d_(j);
     const double b = d_(j + 1);
     d_(j) = c * a + s * b;
     d_(j + 1) = c * b - s * a;
   }
+  if (k < q - 1) DownwardChain(J_, k, q - 1, rotation_c_, rotation_s_);
   --q_;
 }
 
 GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int side,
                                                                     bool is_equality,
                                                                     int& iterations) {
+  // Needs Ax_ current on entry; leaves it stale (x moves, the caller updates).
   const int n = n_;
-  const double norm = id < n ? 1.0 : row_norm_(id - n);
-  const double dependence_tol2 =
-      options_.linear_dependence_tolerance * options_.linear_dependence_tolerance;
-  double multiplier = 0.0;  // multiplier of the side being added
-  bool have_d = false;      // d_ is still J^T n_p (kept valid through drops)
+  const double norm = id < n ? 1.0 : 1.0 / inv_row_norm_(id - n);
+  double slack = Slack(id, side);  // n_p^T x - b, tracked through the steps
+  double multiplier = 0.0;         // multiplier of the side being added
+  bool have_d = false;             // d_ is still J^T n_p (kept valid through drops)
   while (true) {
     if (iterations >= options_.max_iterations) return AddResult::kMaxIterations;
     ++iterations;
@@ -351,8 +466,7 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
     have_d = true;
     const int q = q_;
     const int free = n - q;
-    const double d2_norm2 = free > 0 ? d_.tail(free).squaredNorm() : 0.0;
-    const bool dependent = d2_norm2 <= dependence_tol2 * d_.squaredNorm();
+    const bool dependent = IsDependent();
     BackSolveR(d_, r_);
 
     // Partial step: largest dual step keeping active inequality multipliers >= 0.
@@ -366,7 +480,6 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
         drop = j;
       }
     }
-    const double slack = Slack(id, side);
     if (dependent) {
       if (is_equality && std::abs(slack) <= options_.feasibility_tolerance * norm) {
         return AddResult::kRedundant;
@@ -378,12 +491,14 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
       DropActive(drop);
       continue;
     }
-    // Full step: the primal step that makes side p active.
+    // Full step: the primal step that makes side p active. n_p^T z = ||d2||^2.
+    const double d2_norm2 = d_.tail(free).squaredNorm();
     const double t2 = std::max(-slack, 0.0) / d2_norm2;
     const double t = std::min(t1, t2);
     if (!std::isfinite(t)) return AddResult::kNumericalError;
     z_.noalias() = J_.rightCols(free) * d_.tail(free);
-    StepPrimal(t);
+    x_ += t * z_;
+    slack += t * d2_norm2;
     u_.head(q) -= t * r_.head(q);
     multiplier += t;
     if (t2 <= t1) {
@@ -395,60 +510,62 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
 }
 
 int GoldfarbIdnaniSolver::SelectViolated(int& side) const {
+  // Largest violation over free sides; penalty_ is -inf for sides that are
+  // not free, so the loops have no data-dependent branches but the rare max.
   const QpProblem& problem = *problem_;
   double worst = options_.feasibility_tolerance;
   int worst_id = -1;
+  const double* lb = problem.lb.data();
+  const double* ub = problem.ub.data();
+  const double* x = x_.data();
+  const double* penalty = penalty_.data();
   for (int j = 0; j < n_; ++j) {
-    if (state_[j] != kFree) continue;
-    const double below = problem.lb(j) - x_(j);
-    const double above = x_(j) - problem.ub(j);
-    if (below > worst) {
-      worst = below;
+    const double v = std::max(lb[j] - x[j], x[j] - ub[j]) + penalty[j];
+    if (v > worst) {
+      worst = v;
       worst_id = j;
-      side = 1;
-    } else if (above > worst) {
-      worst = above;
-      worst_id = j;
-      side = -1;
     }
   }
+  const double* lbA = problem.lbA.data();
+  const double* ubA = problem.ubA.data();
+  const double* Ax = Ax_.data();
+  const double* inv_norm = inv_row_norm_.data();
+  penalty += n_;
   for (int i = 0; i < m_; ++i) {
-    if (state_[n_ + i] != kFree) continue;
-    const double inv_norm = 1.0 / row_norm_(i);
-    const double below = (problem.lbA(i) - Ax_(i)) * inv_norm;
-    const double above = (Ax_(i) - problem.ubA(i)) * inv_norm;
-    if (below > worst) {
-      worst = below;
+    const double v = std::max(lbA[i] - Ax[i], Ax[i] - ubA[i]) * inv_norm[i] + penalty[i];
+    if (v > worst) {
+      worst = v;
       worst_id = n_ + i;
-      side = 1;
-    } else if (above > worst) {
-      worst = above;
-      worst_id = n_ + i;
-      side = -1;
     }
   }
+  if (worst_id >= 0) side = Slack(worst_id, 1) < 0.0 ? 1 : -1;
   return worst_id;
 }
 
-bool GoldfarbIdnaniSolver::SolveOnActiveManifold(int num_equalities) {
-  // With N^T x = b for the active sides and H^-1 N = J1 R:
-  //   x = x_eq + J1 R^-T (b - N^T x_eq),  u = u_eq + R^-1 R^-T (b - N^T x_eq).
+bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
+  // With N^T x = b for the active sides and H^-1 N = J1 R, starting from a
+  // base point x_equality_ (stationary for the first num_base sides with
+  // multipliers u_equality_):
+  //   x = x_b + J1 R^-T (b - N^T x_b),  u = u_b + R^-1 R^-T (b - N^T x_b).
   const int q = q_;
   for (int j = 0; j < q; ++j) {
     const int id = active_id_[j];
     const int side = active_side_[j];
-    const double value = id < n_ ? x_equality_(id) : At_.col(id - n_).dot(x_equality_);
+    const double value = id < n_ ? x_equality_(id) : problem_->A.row(id - n_).dot(x_equality_);
     r_(j) = Bound(id, side) - side * value;
   }
+  // w = R^-T r (forward substitution with the columns of R).
   for (int j = 0; j < q; ++j) {
-    w_(j) = (r_(j) - R_.col(j).head(j).dot(w_.head(j))) / R_(j, j);
+    const double* rj = R_.col(j).data();
+    double sum = r_(j);
+    for (int i = 0; i < j; ++i) sum -= rj[i] * w_(i);
+    w_(j) = sum * inv_r_diagonal_(j);
   }
-  x_.noalias() = J_.leftCols(q) * w_.head(q);
-  x_ += x_equality_;
+  x_ = x_equality_;
+  if (q > 0) x_.noalias() += J_.leftCols(q) * w_.head(q);
   BackSolveR(w_, r_);
   u_.head(q) = r_.head(q);
-  u_.head(num_equalities) += u_equality_.head(num_equalities);
-  if (m_ > 0) Ax_.noalias() = At_.transpose() * x_;
+  u_.head(num_base) += u_equality_.head(num_base);
   return x_.allFinite() && u_.head(q).allFinite();
 }
 
@@ -475,13 +592,36 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
     }
   };
 
-  // Equalities first (bounds, then rows); they are never dropped.
+  // Equalities first, as one batch (they are never dropped): factorise the
+  // independent ones, then move x once to the minimiser on their manifold.
+  // Dependent ones are deferred: redundant if satisfied there, else added
+  // one by one, which proves infeasibility with a certificate.
+  int num_deferred = 0;
   for (int id = 0; id < num_constraints; ++id) {
     if (!is_equality_[id] || state_[id] != kFree) continue;
+    if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
+    ++iterations;
+    ComputeJtn(id, 1);
+    if (q_ == n || IsDependent()) {
+      SetState(id, kDeferred);
+      ++num_deferred;
+      continue;
+    }
+    AppendToFactorization(id, 1, true, 0.0);
+  }
+  if (q_ > 0) {
+    x_equality_ = x_;
+    if (!SolveOnActiveSet(0)) return finish(AddResult::kNumericalError, -1, 0);
+  }
+  for (int id = 0; id < num_constraints && num_deferred > 0; ++id) {
+    if (state_[id] != kDeferred) continue;
+    --num_deferred;
+    SetState(id, kFree);
+    UpdateAx();
     const int side = Slack(id, 1) <= 0.0 ? 1 : -1;
     const AddResult result = AddConstraint(id, side, true, iterations);
     if (result == AddResult::kRedundant) {
-      state_[id] = kRedundant;
+      SetState(id, kRedundant);
     } else if (result != AddResult::kAdded) {
       return finish(result, id, side);
     }
@@ -491,19 +631,16 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
     const int num_equalities = q_;
     x_equality_ = x_;
     u_equality_.head(num_equalities) = u_.head(num_equalities);
-    const double dependence_tol2 =
-        options_.linear_dependence_tolerance * options_.linear_dependence_tolerance;
-    for (int k = 0; k < previous_count_ && q_ < n; ++k) {
+    for (int k = 0; k < previous_count_valid_ && q_ < n; ++k) {
       const int id = previous_id_[k];
       const int side = previous_side_[k];
       if (state_[id] != kFree || is_equality_[id] || !std::isfinite(Bound(id, side))) continue;
       ComputeJtn(id, side);
-      const int free = n - q_;
-      if (d_.tail(free).squaredNorm() <= dependence_tol2 * d_.squaredNorm()) continue;
+      if (IsDependent()) continue;
       AppendToFactorization(id, side, false, 0.0);
     }
     while (q_ > num_equalities) {
-      if (!SolveOnActiveManifold(num_equalities)) {
+      if (!SolveOnActiveSet(num_equalities)) {
         warm_failed = true;
         return QpStatus::kNumericalError;
       }
@@ -523,12 +660,12 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
     if (q_ == num_equalities) {
       x_ = x_equality_;
       u_.head(num_equalities) = u_equality_.head(num_equalities);
-      if (m_ > 0) Ax_.noalias() = At_.transpose() * x_;
     }
   }
 
   // Dual iteration: add the most violated side until none is violated.
   while (true) {
+    UpdateAx();
     int side = 0;
     const int id = SelectViolated(side);
     if (id < 0) break;
@@ -577,12 +714,12 @@ void GoldfarbIdnaniSolver::FillSolution(const QpProblem& problem, QpSolution& so
       solution.constraint_multipliers(id - n) = y;
     }
   }
-  // Objective 1/2 ||U x||^2 + g^T x.
+  // Objective 1/2 ||L^T x||^2 + g^T x.
   const VectorX& x = solution.x;
   double quadratic = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double ux = U_.row(i).tail(n - i).dot(x.tail(n - i));
-    quadratic += ux * ux;
+    const double ltx = L_.col(i).tail(n - i).dot(x.tail(n - i));
+    quadratic += ltx * ltx;
   }
   solution.objective = 0.5 * quadratic + problem.g.dot(x);
 }

@@ -2,7 +2,7 @@
 // and Idnani ("A numerically stable dual method for solving strictly convex
 // quadratic programs", Math. Programming 27, 1983).
 //
-// Per Solve: one Cholesky H = U^T U, J = U^-1 (= L^-T), x = -H^-1 g. Then
+// Per Solve: one Cholesky H = L L^T, J = L^-T, x = -H^-1 g. Then
 // constraints are added one at a time (equalities first, then the most
 // violated inequality side), each by a dual step that keeps the multipliers
 // of active inequalities >= 0; a constraint whose multiplier would turn
@@ -24,7 +24,7 @@
 // heap allocation (workspaces are preallocated; tests count allocations). A
 // Solve with other sizes calls Setup() itself first.
 //
-// Only the upper triangle of H is read.
+// Only the lower triangle of H is read.
 #pragma once
 
 #include <cstdint>
@@ -76,20 +76,23 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   // Constraint ids: 0..n-1 are bounds, n..n+m-1 rows. side: +1 lower
   // (normal +a, a^T x >= lo), -1 upper (normal -a, -a^T x >= -up).
   bool CheckInputs(const QpProblem& problem);       // sets message_, input_status_
-  bool FactorizeHessian(const QpProblem& problem);  // U, or message_ on failure
-  void StartUnconstrained();                        // J = U^-1, x = -H^-1 g, q = 0
+  bool FactorizeHessian(const QpProblem& problem);  // L, or message_ on failure
+  void StartUnconstrained();                        // J = L^-T, x = -H^-1 g, q = 0
   QpStatus SolveOnce(QpSolution& solution, bool warm, bool& warm_failed, int& iterations);
-  double Bound(int id, int side) const;                     // b of the side
-  double Slack(int id, int side) const;                     // n^T x - b (< 0: violated)
-  void ComputeJtn(int id, int side);                        // d = J^T n
+  double Bound(int id, int side) const;      // b of the side
+  double Slack(int id, int side) const;      // n^T x - b (< 0: violated)
+  void SetState(int id, std::int8_t state);  // state_ and penalty_
+  void ComputeJtn(int id, int side);         // d = J^T n
+  bool IsDependent() const;                  // d has (almost) no part outside the active span
   void BackSolveR(const VectorX& rhs, VectorX& out) const;  // out = R^-1 rhs (q entries)
-  void StepPrimal(double t);                                // x += t z, Ax += t A z
+  void UpdateAx();                                          // Ax = A x
   AddResult AddConstraint(int id, int side, bool is_equality, int& iterations);
   // Appends the side whose J^T n is in d: rotates J, writes R column q.
   void AppendToFactorization(int id, int side, bool is_equality, double multiplier);
-  void DropActive(int k);                          // removes active position k; rotates J, R and d
-  bool SolveOnActiveManifold(int num_equalities);  // warm start: x, u for the active set
-  int SelectViolated(int& side) const;             // most violated free side or -1
+  void DropActive(int k);  // removes active position k; rotates J, R and d
+  // x, u minimising on the active set from the base x_equality_ / u_equality_.
+  bool SolveOnActiveSet(int num_base);
+  int SelectViolated(int& side) const;  // most violated free side or -1
   void FillCertificate(int id, int side, QpSolution& solution) const;
   void FillSolution(const QpProblem& problem, QpSolution& solution) const;
 
@@ -100,11 +103,12 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   QpStatus input_status_ = QpStatus::kNumericalError;
 
   // Problem data copied or derived per Solve.
-  MatrixX U_;         // n x n upper Cholesky factor, H = U^T U
-  MatrixX J_;         // n x n, J = U^-1 Q
-  MatrixX R_;         // n x n, upper-left q x q block used
-  MatrixX At_;        // n x m, A transposed (rows of A as contiguous columns)
-  VectorX row_norm_;  // m, ||A_i||
+  MatrixX L_;               // n x n lower Cholesky factor, H = L L^T
+  VectorX inv_l_diagonal_;  // n, 1 / L_ii
+  MatrixX J_;               // n x n, J = L^-T Q
+  MatrixX R_;               // n x n, upper-left q x q block used
+  VectorX inv_r_diagonal_;  // n, 1 / R_jj for the active block
+  VectorX inv_row_norm_;    // m, 1 / ||A_i|| (0 for a zero row)
   const QpProblem* problem_ = nullptr;
 
   // Iterate.
@@ -115,22 +119,26 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   std::vector<int> active_id_;    // n
   std::vector<int> active_side_;  // n
   std::vector<std::int8_t> is_equality_active_;  // n, per active position
-  std::vector<std::int8_t> state_;               // n + m: 0 free, +1/-1 active side, 2 redundant
-  std::vector<std::int8_t> is_equality_;         // n + m
+  std::vector<std::int8_t> state_;        // n + m: 0 free, +-1 active side, 2 redundant, 3 deferred
+  std::vector<std::int8_t> is_equality_;  // n + m
+  VectorX penalty_;  // n + m: 0 for free sides, -inf otherwise (SelectViolated)
 
   // Step workspaces.
   VectorX d_;           // n, J^T n_p
   VectorX z_;           // n, primal direction
   VectorX r_;           // n, dual direction
-  VectorX Az_;          // m
+  VectorX Az_;          // m, scratch
   VectorX w_;           // n, scratch
-  VectorX x_equality_;  // n, x after the equality phase (warm start)
-  VectorX u_equality_;  // n, multipliers after the equality phase
+  VectorX rotation_c_;  // n, Givens cosines of one update
+  VectorX rotation_s_;  // n, Givens sines of one update
+  VectorX x_equality_;  // n, base point of SolveOnActiveSet
+  VectorX u_equality_;  // n, base multipliers of SolveOnActiveSet
 
   // Previous solution's active inequality sides (warm start).
   std::vector<int> previous_id_;
   std::vector<int> previous_side_;
-  int previous_count_ = -1;
+  int previous_count_ = -1;        // -1: no previous solution to warm start from
+  int previous_count_valid_ = -1;  // previous_count_ as seen by the running Solve
   int num_active_ = 0;
 };
 

@@ -1,0 +1,134 @@
+// QP backends on the problem sizes the IK solvers produce: IK shapes with 9
+// and 11 joints plus as many task slacks (18 / 22 variables, velocity box,
+// 3 RCM equalities, 6 limit rows), an IK shape with 24 variables / 48 rows
+// (12 joints + 12 slacks, 3 RCM equalities, 33 limit rows), and a dense
+// random 24-variable / 48-row problem (12 equalities, 36 two- or one-sided
+// rows, box on every variable; about 23 sides active at the optimum, so
+// close to a vertex: the hard case for an active-set method).
+// Cold: every solve starts from scratch on a different random problem.
+// Warm: a control-loop sequence (each problem a small perturbation of the
+// previous one) solved with the previous active set.
+//
+//   build-qp/bin/qp_benchmark --benchmark_format=json --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "solvers/qp/goldfarb_idnani.h"
+#include "solvers/qp/ipopt_qp_solver.h"
+#include "tests/solvers/qp/qp_test_problems.h"
+
+namespace rcmik {
+namespace {
+
+// Problems per pool (cycled through by the benchmark loop).
+constexpr int kPoolSize = 64;
+
+enum Shape { kIk9 = 0, kIk11 = 1, kIk24x48 = 2, kDense24x48 = 3 };
+
+QpProblem MakeProblem(Shape shape, std::mt19937& rng) {
+  switch (shape) {
+    case kIk9:
+      return testing::MakeIkQp(9, 9, 3, 6, rng);
+    case kIk11:
+      return testing::MakeIkQp(11, 11, 3, 6, rng);
+    case kIk24x48:
+      return testing::MakeIkQp(12, 12, 3, 33, rng);
+    case kDense24x48:
+      break;
+  }
+  return testing::MakeDenseQp(24, 48, rng);
+}
+
+// Independent random problems.
+std::vector<QpProblem> IndependentPool(Shape shape) {
+  std::mt19937 rng(1234 + shape);
+  std::vector<QpProblem> pool;
+  for (int k = 0; k < kPoolSize; ++k) pool.push_back(MakeProblem(shape, rng));
+  return pool;
+}
+
+// A random walk: g and the row bounds drift by ~1e-3 per step.
+std::vector<QpProblem> ControlLoopPool(Shape shape) {
+  std::mt19937 rng(4321 + shape);
+  std::normal_distribution<double> normal(0.0, 1e-3);
+  std::vector<QpProblem> pool{MakeProblem(shape, rng)};
+  for (int k = 1; k < kPoolSize; ++k) {
+    QpProblem next = pool.back();
+    for (int i = 0; i < next.g.size(); ++i) next.g(i) += normal(rng) * (1 + std::abs(next.g(i)));
+    for (int i = 0; i < next.num_constraints(); ++i) {
+      const double shift = normal(rng);
+      if (std::isfinite(next.lbA(i))) next.lbA(i) += shift;
+      if (std::isfinite(next.ubA(i))) next.ubA(i) += shift;
+    }
+    pool.push_back(next);
+  }
+  return pool;
+}
+
+void Run(benchmark::State& state, QpSolver& solver, const std::vector<QpProblem>& pool) {
+  const int n = pool.front().num_variables();
+  const int m = pool.front().num_constraints();
+  solver.Setup(n, m);
+  QpSolution solution;
+  solution.Resize(n, m);
+  std::size_t k = 0;
+  long iterations = 0;
+  long failures = 0;
+  for (auto _ : state) {
+    solver.Solve(pool[k], solution);
+    benchmark::DoNotOptimize(solution.x.data());
+    iterations += solution.iterations;
+    failures += solution.status != QpStatus::kOptimal;
+    k = (k + 1) % pool.size();
+  }
+  state.counters["qp_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["n"] = n;
+  state.counters["m"] = m;
+}
+
+void BM_GoldfarbIdnaniCold(benchmark::State& state) {
+  GoldfarbIdnaniSolver::Options options;
+  options.warm_start = false;
+  GoldfarbIdnaniSolver solver(options);
+  Run(state, solver, IndependentPool(static_cast<Shape>(state.range(0))));
+}
+
+void BM_GoldfarbIdnaniWarm(benchmark::State& state) {
+  GoldfarbIdnaniSolver solver;
+  Run(state, solver, ControlLoopPool(static_cast<Shape>(state.range(0))));
+}
+
+void BM_IpoptCold(benchmark::State& state) {
+  IpoptQpSolver solver;
+  Run(state, solver, IndependentPool(static_cast<Shape>(state.range(0))));
+}
+
+// The reference has no warm start; it runs on the control-loop sequence for
+// a like-for-like comparison with BM_GoldfarbIdnaniWarm.
+void BM_IpoptControlLoop(benchmark::State& state) {
+  IpoptQpSolver solver;
+  Run(state, solver, ControlLoopPool(static_cast<Shape>(state.range(0))));
+}
+
+void Shapes(benchmark::internal::Benchmark* b) {
+  // 0: IK 9 joints (18 x 18), 1: IK 11 joints (22 x 20), 2: IK 24 x 48, 3: dense 24 x 48.
+  b->ArgName("shape");
+  b->Arg(kIk9)->Arg(kIk11)->Arg(kIk24x48)->Arg(kDense24x48);
+  b->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_GoldfarbIdnaniCold)->Apply(Shapes);
+BENCHMARK(BM_GoldfarbIdnaniWarm)->Apply(Shapes);
+BENCHMARK(BM_IpoptCold)->Apply(Shapes);
+BENCHMARK(BM_IpoptControlLoop)->Apply(Shapes);
+
+}  // namespace
+}  // namespace rcmik
+
+BENCHMARK_MAIN();
