@@ -9,4 +9,9 @@ function(rcmik_add_benchmark name)
   rcmik_set_warnings(${name})
 endfunction()
 rcmik_add_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc)
+
+# QP backends (in-house Goldfarb-Idnani vs Ipopt reference); problem
+# generators shared with tests/solvers/qp.
+rcmik_add_benchmark(qp_benchmark SOURCES qp_benchmark.cc
+                    ${PROJECT_SOURCE_DIR}/tests/solvers/qp/qp_test_problems.cc)
 rcmik_add_benchmark(nlp_benchmark SOURCES nlp_benchmark.cc)
