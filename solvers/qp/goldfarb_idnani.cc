@@ -122,6 +122,7 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   is_equality_active_.assign(n, 0);
   state_.assign(n + m, kFree);
   penalty_.setZero(n + m);
+  zero_row_.assign(m, 0);
   is_equality_.assign(n + m, 0);
   d_.setZero(n);
   z_.setZero(n);
@@ -173,7 +174,8 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
       message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
       return fail(QpStatus::kNumericalError);
     }
-    inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
+    zero_row_[i] = norm == 0.0;
+    inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
     if (norm == 0.0 && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
       solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
       solution.has_certificate = true;
@@ -319,7 +321,7 @@ void GoldfarbIdnaniSolver::StartUnconstrained() {
     is_equality_[j] = problem.lb(j) == problem.ub(j);
   }
   for (int i = 0; i < m; ++i) {
-    SetState(n + i, inv_row_norm_(i) > 0.0 ? kFree : kRedundant);
+    SetState(n + i, zero_row_[i] ? kRedundant : kFree);
     is_equality_[n + i] = problem.lbA(i) == problem.ubA(i);
   }
 }
@@ -360,14 +362,18 @@ bool GoldfarbIdnaniSolver::IsDependent() const {
 void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out) const {
   // out = R^-1 rhs on the leading q entries (column-oriented back substitution).
   const int q = q_;
-  double* o = out.data();
-  const double* b = rhs.data();
-  const double* inv_diagonal = inv_r_diagonal_.data();
+  double* __restrict__ o = out.data();
+  const double* __restrict__ b = rhs.data();
+  const double* __restrict__ inv_diagonal = inv_r_diagonal_.data();
   for (int k = 0; k < q; ++k) o[k] = b[k];
   for (int k = q - 1; k >= 0; --k) {
-    const double* rk = R_.col(k).data();
+    const double* __restrict__ rk = R_.col(k).data();
     const double v = (o[k] *= inv_diagonal[k]);
-    for (int i = 0; i < k; ++i) o[i] -= v * rk[i];
+    if (k >= 8) {
+      Eigen::Map<VectorX>(o, k) -= v * Eigen::Map<const VectorX>(rk, k);
+    } else {
+      for (int i = 0; i < k; ++i) o[i] -= v * rk[i];
+    }
   }
 }
 
@@ -511,7 +517,7 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
 
 int GoldfarbIdnaniSolver::SelectViolated(int& side) const {
   // Largest violation over free sides; penalty_ is -inf for sides that are
-  // not free, so the loops have no data-dependent branches but the rare max.
+  // not free (and open sides give -inf), so the loops only branch on a new max.
   const QpProblem& problem = *problem_;
   double worst = options_.feasibility_tolerance;
   int worst_id = -1;

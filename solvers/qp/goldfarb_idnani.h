@@ -2,29 +2,48 @@
 // and Idnani ("A numerically stable dual method for solving strictly convex
 // quadratic programs", Math. Programming 27, 1983).
 //
-// Per Solve: one Cholesky H = L L^T, J = L^-T, x = -H^-1 g. Then
-// constraints are added one at a time (equalities first, then the most
-// violated inequality side), each by a dual step that keeps the multipliers
-// of active inequalities >= 0; a constraint whose multiplier would turn
-// negative is dropped. J and the triangular R (J^T N = [R; 0] for the active
-// normals N) are updated with Givens rotations on every add and drop; nothing
-// is refactorised. Bounds and both sides of every row are handled natively
-// (a bound's normal is a unit vector, so J^T n is a row of J).
+// Per Solve: one Cholesky H = L L^T, J = L^-T, x = -H^-1 g (the unconstrained
+// minimiser). Each constraint side is a normal n and bound b with n^T x >= b
+// (a lower side: n = a, b = lo; an upper side: n = -a, b = -up), so bounds and
+// two-sided rows are native and a row is active at one side at a time.
+// J and the upper triangular R (J^T N = [R; 0] for the active normals N) are
+// updated with Givens rotations on every add and drop; nothing is
+// refactorised.
 //
-// Warm start (Options::warm_start, same n and m as the previous Solve): the
-// equalities are added as in a cold start; then the previous solve's active
-// inequality sides (still finite and linearly independent) are added to the
-// factorisation, x is moved to the minimiser on that active manifold, and
-// sides with negative multipliers are dropped, most negative first, until all
-// are >= 0. The result is a primal-dual consistent pair (x minimises the QP
-// subject to the active sides), from which the ordinary dual iteration
-// continues. Any non-finite value in that phase falls back to a cold start.
+//  1. Equalities (lb == ub, lbA == ubA) are added first, as one batch: the
+//     independent ones are appended to the factorisation, then x jumps to the
+//     minimiser on their manifold. A dependent equality (the part of J^T n
+//     outside the active span <= linear_dependence_tolerance * ||J^T n||) is
+//     redundant if satisfied there, else it proves infeasibility.
+//  2. Dual iteration: pick the most violated side (violation / ||a||); take
+//     the dual step that keeps active inequality multipliers >= 0, dropping
+//     the side whose multiplier reaches 0 first (partial step) until the new
+//     side becomes active (full step). Equalities are never dropped.
+//  3. A violated side whose normal depends on active sides that cannot be
+//     dropped proves infeasibility: kInfeasible with a Farkas certificate in
+//     the multipliers (QpSolution::has_certificate).
+//
+// iterations counts dual steps: added equalities, constraint additions and
+// drops (plus the drops of a warm start). max_iterations caps them per
+// attempt: a warm start that fails (kMaxIterations, kNumericalError, or a
+// non-finite value while building it) is retried once from cold.
+//
+// Warm start (Options::warm_start, same n and m as the previous successful
+// Solve): after the equality phase, the previous solve's active inequality
+// sides (still finite and linearly independent) are appended to the
+// factorisation, x moves to the minimiser on that active manifold, and sides
+// with negative multipliers are dropped, most negative first, re-solving after
+// each drop, until all are >= 0. That is a primal-dual consistent start (x
+// minimises the QP subject to the active sides, with admissible multipliers),
+// from which step 2 continues.
 //
 // Memory: after Setup(n, m), Solve() on a problem of the same sizes does no
-// heap allocation (workspaces are preallocated; tests count allocations). A
-// Solve with other sizes calls Setup() itself first.
+// heap allocation (all workspaces are preallocated; a test counts
+// allocations). A Solve with other sizes calls Setup() itself first.
 //
-// Only the lower triangle of H is read.
+// Only the lower triangle of H is read. H must be positive definite: a
+// Cholesky pivot L_jj^2 <= positive_definite_tolerance * max_j H_jj gives
+// kNumericalError, with the reason in last_message().
 #pragma once
 
 #include <cstdint>
@@ -38,7 +57,7 @@ namespace rcmik {
 class GoldfarbIdnaniSolver final : public QpSolver {
  public:
   struct Options {
-    // Cap on dual steps (constraint additions plus drops) per Solve.
+    // Cap on dual steps (equalities, additions, drops) per attempt.
     int max_iterations = 1000;
     // A side counts as satisfied when violated by at most this distance
     // (violation / ||row||, so in units of x).
@@ -46,10 +65,10 @@ class GoldfarbIdnaniSolver final : public QpSolver {
     // A new normal is linearly dependent on the active ones when the part of
     // J^T n outside the active span has norm <= this times ||J^T n||.
     double linear_dependence_tolerance = 1e-10;
-    // H is rejected as not positive definite when a Cholesky pivot squared is
+    // H is rejected as not positive definite when a Cholesky pivot L_jj^2 is
     // <= this times the largest diagonal entry of H.
     double positive_definite_tolerance = 1e-14;
-    // Start from the previous solve's active set when sizes match.
+    // Start from the previous optimal solve's active set when sizes match.
     bool warm_start = true;
   };
 
@@ -103,12 +122,13 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   QpStatus input_status_ = QpStatus::kNumericalError;
 
   // Problem data copied or derived per Solve.
-  MatrixX L_;               // n x n lower Cholesky factor, H = L L^T
-  VectorX inv_l_diagonal_;  // n, 1 / L_ii
-  MatrixX J_;               // n x n, J = L^-T Q
-  MatrixX R_;               // n x n, upper-left q x q block used
-  VectorX inv_r_diagonal_;  // n, 1 / R_jj for the active block
-  VectorX inv_row_norm_;    // m, 1 / ||A_i|| (0 for a zero row)
+  MatrixX L_;                          // n x n lower Cholesky factor, H = L L^T
+  VectorX inv_l_diagonal_;             // n, 1 / L_ii
+  MatrixX J_;                          // n x n, J = L^-T Q
+  MatrixX R_;                          // n x n, upper-left q x q block used
+  VectorX inv_r_diagonal_;             // n, 1 / R_jj for the active block
+  VectorX inv_row_norm_;               // m, 1 / ||A_i|| (1 for a zero row)
+  std::vector<std::int8_t> zero_row_;  // m, A_i == 0
   const QpProblem* problem_ = nullptr;
 
   // Iterate.

@@ -20,9 +20,9 @@ enum class Backend { kGoldfarbIdnani, kIpopt };
 
 // Problems per family: many for the microsecond in-house solver, few for the
 // millisecond reference (suite runtime budget ~60 s in Release).
-constexpr int kInHouseProblemsPerFamily = 600;
-constexpr int kReferenceProblemsPerFamily = 20;
-constexpr int kAgreementProblemsPerFamily = 30;
+constexpr int kInHouseProblemsPerFamily = 2000;
+constexpr int kReferenceProblemsPerFamily = 25;
+constexpr int kAgreementProblemsPerFamily = 40;
 // Failures reported per test before it stops (keeps logs readable).
 constexpr int kMaxReportedFailures = 5;
 
