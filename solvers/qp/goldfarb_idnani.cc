@@ -615,7 +615,10 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
     }
     AppendToFactorization(id, 1, true, 0.0);
   }
-  if (q_ > 0) {
+  // A warm start solves for equalities and previous sides together (from the
+  // unconstrained x, which is a valid base), unless deferred ones need x now.
+  const bool equalities_solved = q_ > 0 && (!warm || num_deferred > 0);
+  if (equalities_solved) {
     x_equality_ = x_;
     if (!SolveOnActiveSet(0)) return finish(AddResult::kNumericalError, -1, 0);
   }
@@ -635,8 +638,9 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
 
   if (warm) {
     const int num_equalities = q_;
+    const int num_base = equalities_solved ? num_equalities : 0;
     x_equality_ = x_;
-    u_equality_.head(num_equalities) = u_.head(num_equalities);
+    u_equality_.head(num_base) = u_.head(num_base);
     for (int k = 0; k < previous_count_valid_ && q_ < n; ++k) {
       const int id = previous_id_[k];
       const int side = previous_side_[k];
@@ -645,8 +649,10 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
       if (IsDependent()) continue;
       AppendToFactorization(id, side, false, 0.0);
     }
-    while (q_ > num_equalities) {
-      if (!SolveOnActiveSet(num_equalities)) {
+    // Minimise on the active set; drop the most negative inequality
+    // multiplier and re-solve until none is negative.
+    while (q_ > num_base) {
+      if (!SolveOnActiveSet(num_base)) {
         warm_failed = true;
         return QpStatus::kNumericalError;
       }
@@ -663,9 +669,9 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
       ++iterations;
       DropActive(most_negative);
     }
-    if (q_ == num_equalities) {
+    if (q_ == num_base) {
       x_ = x_equality_;
-      u_.head(num_equalities) = u_equality_.head(num_equalities);
+      u_.head(num_base) = u_equality_.head(num_base);
     }
   }
 
