@@ -29,32 +29,38 @@ void MakeGivens(double a, double b, double& c, double& s, double& h) {
 // for j = last..first+1, columns (j-1, j) <- (c_j col_{j-1} + s_j col_j,
 // c_j col_j - s_j col_{j-1}). Each row block stays in registers.
 template <int kRows>
-void UpwardChainBlock(double* M, int ld, int row, int first, int last, const double* c,
-                      const double* s) {
-  using Block = Eigen::Array<double, kRows, 1>;
-  Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row);
-  for (int j = last; j > first; --j) {
-    const Block left = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j - 1) * ld + row);
-    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry - s[j] * left;
-    carry = c[j] * left + s[j] * carry;
+struct UpwardChainBlock {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    using Block = Eigen::Array<double, kRows, 1>;
+    Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row);
+    for (int j = last; j > first; --j) {
+      const Block left = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j - 1) * ld + row);
+      Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry - s[j] * left;
+      carry = c[j] * left + s[j] * carry;
+    }
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row) = carry;
   }
-  Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row) = carry;
-}
+};
 
 // Top-down chain on columns first..last: for j = first..last-1, columns
 // (j, j+1) <- (c_j col_j + s_j col_{j+1}, c_j col_{j+1} - s_j col_j).
 template <int kRows>
-void DownwardChainBlock(double* M, int ld, int row, int first, int last, const double* c,
-                        const double* s) {
-  using Block = Eigen::Array<double, kRows, 1>;
-  Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row);
-  for (int j = first; j < last; ++j) {
-    const Block right = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j + 1) * ld + row);
-    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry + s[j] * right;
-    carry = c[j] * right - s[j] * carry;
+struct DownwardChainBlock {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    using Block = Eigen::Array<double, kRows, 1>;
+    Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row);
+    for (int j = first; j < last; ++j) {
+      const Block right =
+          Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j + 1) * ld + row);
+      Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) =
+          c[j] * carry + s[j] * right;
+      carry = c[j] * right - s[j] * carry;
+    }
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row) = carry;
   }
-  Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row) = carry;
-}
+};
 
 // Applies a chain to all rows of M in blocks of 8, 4, 2 and 1 rows.
 template <template <int> class Kernel>
@@ -62,8 +68,9 @@ void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX
   const int rows = static_cast<int>(M.rows());
   double* data = M.data();
   int row = 0;
-  for (; row + 8 <= rows; row += 8)
+  for (; row + 8 <= rows; row += 8) {
     Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
+  }
   if (row + 4 <= rows) {
     Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
     row += 4;
@@ -75,28 +82,12 @@ void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX
   if (row < rows) Kernel<1>::Run(data, rows, row, first, last, c.data(), s.data());
 }
 
-template <int kRows>
-struct Upward {
-  static void Run(double* M, int ld, int row, int first, int last, const double* c,
-                  const double* s) {
-    UpwardChainBlock<kRows>(M, ld, row, first, last, c, s);
-  }
-};
-
-template <int kRows>
-struct Downward {
-  static void Run(double* M, int ld, int row, int first, int last, const double* c,
-                  const double* s) {
-    DownwardChainBlock<kRows>(M, ld, row, first, last, c, s);
-  }
-};
-
 void UpwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<Upward>(M, first, last, c, s);
+  ApplyChain<UpwardChainBlock>(M, first, last, c, s);
 }
 
 void DownwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<Downward>(M, first, last, c, s);
+  ApplyChain<DownwardChainBlock>(M, first, last, c, s);
 }
 
 }  // namespace
