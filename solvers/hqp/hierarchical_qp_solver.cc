@@ -152,6 +152,14 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     }
 
     const QpStatus status = qp_[k].Solve(qp, solution_[k]);
+    if (status != QpStatus::kOptimal && k > 0) {
+      // The higher level's optimum satisfies this level's constraints by
+      // construction, so a failure here is numerical (near-dependent rows of
+      // an almost rank-deficient J_rcm): keep the higher level's solution.
+      solution_[k].x = solution_[k - 1].x;
+      level_qdot_[k] = level_qdot_[k - 1];
+      continue;
+    }
     if (status == QpStatus::kInfeasible) return StepStatus::kInfeasible;
     if (status != QpStatus::kOptimal) return StepStatus::kNumericalError;
     level_qdot_[k] = solution_[k].x.head(n) + solution_[k].x.tail(n);

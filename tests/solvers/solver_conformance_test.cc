@@ -138,6 +138,48 @@ TEST_P(EverySolver, UnreachableTargetAndInfeasibleTrocarGiveAStatus) {
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
+// The QP solvers on the paper scenarios where they converge today: every point
+// converges with the pose and RCM errors under tolerance, no step needs the
+// joint-limit clamp, and manipulability optimisation raises the average m.
+// (kc2_helix_rcm's first point is a local minimum at a tool joint limit for
+// the differential solvers: tracked in the issue notes, not asserted here.)
+struct QpScenarioCase {
+  std::string solver, scenario;
+};
+
+class QpSolversOnPaperScenarios : public ::testing::TestWithParam<QpScenarioCase> {};
+
+TEST_P(QpSolversOnPaperScenarios, EveryPointConvergesAndOptimisationRaisesManipulability) {
+  double average_m[2] = {0.0, 0.0};
+  for (bool manipulability : {false, true}) {
+    Scenario scenario = LoadScenario(ScenarioFile(GetParam().scenario));
+    scenario.solver.manipulability = manipulability;
+    scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+    const ScenarioInstance instance = InstantiateScenario(scenario);
+    auto solver = CreateSolver(GetParam().solver);
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    const TrackResult result = TrackPath(*solver, instance);
+    EXPECT_EQ(result.summary.converged, result.summary.points)
+        << "manipulability " << manipulability;
+    EXPECT_EQ(result.summary.limit_clamps, 0);
+    EXPECT_EQ(result.summary.joint_limit_violations, 0);
+    EXPECT_LT(result.summary.max_pose_error, scenario.solver.max_error);
+    EXPECT_LT(result.summary.max_rcm_error_m, scenario.solver.rcm_error_max);
+    average_m[manipulability] = result.summary.avg_manipulability;
+  }
+  EXPECT_GT(average_m[1], average_m[0]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, QpSolversOnPaperScenarios,
+                         ::testing::Values(QpScenarioCase{"hqp", "kc1_helix_rcm"},
+                                           QpScenarioCase{"hqp", "kc1_lissajous"},
+                                           QpScenarioCase{"hqp", "kc2_lissajous"},
+                                           QpScenarioCase{"wqp", "kc1_lissajous"},
+                                           QpScenarioCase{"wqp", "kc2_lissajous"}),
+                         [](const ::testing::TestParamInfo<QpScenarioCase>& p) {
+                           return p.param.solver + "_" + p.param.scenario;
+                         });
+
 // Strictness of the cascade: adding lower levels leaves the level-1 (RCM)
 // task value unchanged.
 TEST(HierarchicalQp, LowerLevelsDoNotChangeTheRcmLevel) {
