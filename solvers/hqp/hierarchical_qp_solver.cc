@@ -61,6 +61,23 @@ void HierarchicalQpSolver::DoSetup() {
     qp_[k].Setup(2 * n, equality_rows);
     for (Task t : active_levels_[k]) equality_rows += TaskRowCount(t);
   }
+  // Level 1 is damped with K_d1, lower levels with K_d2, except that a level
+  // holding only the manipulability row takes the pose level's damping: the
+  // row's null-space step scales with K_t3 / K_d, and this keeps it the step
+  // hqp takes with the row beside the pose.
+  level_damping_.assign(levels, 0.0);
+  int pose_level = -1;
+  for (int k = 0; k < levels; ++k) {
+    level_damping_[k] = k == 0 ? settings().gains.K_d1 : settings().gains.K_d2;
+    for (Task t : active_levels_[k]) {
+      if (t == Task::kPose) pose_level = k;
+    }
+  }
+  for (int k = 0; k < levels; ++k) {
+    const bool manipulability_only =
+        active_levels_[k].size() == 1 && active_levels_[k][0] == Task::kManipulability;
+    if (manipulability_only && pose_level >= 0) level_damping_[k] = level_damping_[pose_level];
+  }
   task_A_.setZero(6, n);
   task_b_.setZero(6);
   M_.setZero(n, n);
@@ -101,7 +118,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   const int n = p.num_joints();
   for (int k = 0; k < num_active_levels(); ++k) {
     QpProblem& qp = problem_[k];
-    const double K_d = k == 0 ? gains.K_d1 : gains.K_d2;
+    const double K_d = level_damping_[k];
     const double K_w = k == 0 ? gains.K_w1 : gains.K_w2;
 
     // Objective of eq. 1 in x = [u; s], qdot = u + s.

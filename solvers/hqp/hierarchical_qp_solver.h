@@ -13,7 +13,8 @@
 // so a lower level can never change what a higher level achieved, slacks
 // included: each level's optimum is kept as equality rows (eq. 5's
 // null-space constraint, written on the task values) and its slack as a bound.
-// Level 1 uses K_d1, K_w1; lower levels K_d2, K_w2. The QP backend is the
+// Level 1 uses K_d1, K_w1; lower levels K_d2, K_w2 (a manipulability-only
+// level takes the pose level's K_d, see DoSetup). The QP backend is the
 // in-house Goldfarb-Idnani solver (solvers/qp/), warm-started per level.
 #pragma once
 
@@ -64,7 +65,8 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<QpProblem> problem_;
   std::vector<QpSolution> solution_;
   std::vector<VectorX> level_qdot_;
-  MatrixX task_A_;  // rows of the task being loaded (sqrt(K_t) A_t), up to 6 x n
+  std::vector<double> level_damping_;  // K_d per active level
+  MatrixX task_A_;                     // rows of the task being loaded (sqrt(K_t) A_t), up to 6 x n
   VectorX task_b_;
   int task_rows_ = 0;
   MatrixX M_;  // n x n normal matrix of the level

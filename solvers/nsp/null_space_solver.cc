@@ -68,7 +68,9 @@ void NullSpaceSolver::Cascade() {
   const double dt = settings().dt;
   const VectorX& g = p.manipulability_gradient();
   Pg_.noalias() = P_ * g;
-  const double denominator = dt * dt * g.dot(Pg_) + gains.K_d2 / gains.K_t3;
+  // Damped like the pose level, as in hqp where the row shares that level.
+  const double pose_damping = pose_first ? gains.K_d1 : gains.K_d2;
+  const double denominator = dt * dt * g.dot(Pg_) + pose_damping / gains.K_t3;
   const double k = dt * (p.manipulability_b() - p.manipulability_A().dot(x_)) / denominator;
   x_.noalias() += k * Pg_;
 }

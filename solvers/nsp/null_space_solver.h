@@ -8,7 +8,9 @@
 // without it the pose is level 1. N_1 = I - J_1^# J_1 and N_12 the projector
 // onto the null space of [J_1; J_2]. The gain k is the least-squares step of
 // the manipulability row (eq. 13) inside N_12:
-//   k = dt (b_3 - A_3 qdot_2) / (dt^2 grad(m)^T N_12 grad(m) + K_d2 / K_t3),
+//   k = dt (b_3 - A_3 qdot_2) / (dt^2 grad(m)^T N_12 grad(m) + K_d / K_t3),
+// K_d the damping of the pose's level (K_d1 without an RCM, else K_d2), the
+// same step hqp takes with the row beside the pose;
 // so k = 0 when K_t3 = 0 or manipulability is off.
 //
 // Joint limits (eq. 17) are kept by saturation: a joint whose velocity would

@@ -138,7 +138,7 @@ TEST_P(EverySolver, UnreachableTargetAndInfeasibleTrocarGiveAStatus) {
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
-// The QP solvers on the paper scenarios where they converge today: every point
+// The differential solvers on the paper scenarios where they converge today: every point
 // converges with the pose and RCM errors under tolerance, no step needs the
 // joint-limit clamp, and manipulability optimisation raises the average m.
 // (kc2_helix_rcm's first point is a local minimum at a tool joint limit for
@@ -175,7 +175,12 @@ INSTANTIATE_TEST_SUITE_P(Paper, QpSolversOnPaperScenarios,
                                            QpScenarioCase{"hqp", "kc1_lissajous"},
                                            QpScenarioCase{"hqp", "kc2_lissajous"},
                                            QpScenarioCase{"wqp", "kc1_lissajous"},
-                                           QpScenarioCase{"wqp", "kc2_lissajous"}),
+                                           QpScenarioCase{"wqp", "kc2_lissajous"},
+                                           QpScenarioCase{"hqp3", "kc1_helix_rcm"},
+                                           QpScenarioCase{"hqp3", "kc1_lissajous"},
+                                           QpScenarioCase{"hqp3", "kc2_lissajous"},
+                                           QpScenarioCase{"nsp", "kc1_lissajous"},
+                                           QpScenarioCase{"nsp", "kc2_lissajous"}),
                          [](const ::testing::TestParamInfo<QpScenarioCase>& p) {
                            return p.param.solver + "_" + p.param.scenario;
                          });
