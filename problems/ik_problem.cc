@@ -1,5 +1,7 @@
 #include "problems/ik_problem.h"
 
+#include <cmath>
+
 #include "kinematics/se3.h"
 
 namespace rcmik {
@@ -14,12 +16,14 @@ IkProblem::IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
       rcm_state_(model),
       J_ee_(6, model.num_joints()),
       pose_A_(6, model.num_joints()),
+      rcm_task_A_(2, model.num_joints()),
       gradient_(model.num_joints()),
       manipulability_A_(model.num_joints()),
       qdot_lower_(model.num_joints()),
       qdot_upper_(model.num_joints()) {
   J_ee_.setZero();
   pose_A_.setZero();
+  rcm_task_A_.setZero();
   gradient_.setZero();
   manipulability_A_.setZero();
 }
@@ -40,6 +44,19 @@ void IkProblem::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, 
                                               manipulability_workspace_, gradient_);
   manipulability_A_ = settings_.dt * gradient_.transpose();
   PoseErrorJacobian(X_BE, X_BEd, J_ee_, pose_A_);
+  if (rcm_ && rcm_valid_) {
+    // Orthonormal u, v perpendicular to the shaft direction s.
+    const Vector3 s =
+        (data_.X_BF[rcm_->post_frame].translation() - data_.X_BF[rcm_->pre_frame].translation())
+            .normalized();
+    const Vector3 helper = std::abs(s.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY();
+    const Vector3 u = s.cross(helper).normalized();
+    const Vector3 v = s.cross(u);
+    rcm_task_A_.row(0).noalias() = u.transpose() * rcm_state_.J_rcm;
+    rcm_task_A_.row(1).noalias() = v.transpose() * rcm_state_.J_rcm;
+    rcm_task_b_ = settings_.gains.K_r1 *
+                  Eigen::Vector2d(u.dot(rcm_state_.residual_B), v.dot(rcm_state_.residual_B));
+  }
   const double inv_dt = 1.0 / settings_.dt;
   qdot_lower_ = ((model_.lower_limits() - q) * inv_dt).cwiseMax(-model_.velocity_limits());
   qdot_upper_ = ((model_.upper_limits() - q) * inv_dt).cwiseMin(model_.velocity_limits());

@@ -57,6 +57,12 @@ class IkProblem {
   // Task rows (valid after Evaluate with tasks).
   const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
   Vector3 rcm_b() const { return settings_.gains.K_r1 * rcm_state_.residual_B; }
+  // The RCM task on the two directions perpendicular to the shaft (2 x n, 2):
+  // p_trocar - p_rcm is always perpendicular to the shaft, and the third row
+  // of J_rcm (p_rcm sliding along the shaft) is no part of the task; kept as
+  // a strict row it would remove a degree of freedom the pose needs.
+  const Eigen::Matrix<double, 2, Eigen::Dynamic>& rcm_task_A() const { return rcm_task_A_; }
+  const Eigen::Vector2d& rcm_task_b() const { return rcm_task_b_; }
   const Matrix6X& pose_A() const { return pose_A_; }
   Vector6 pose_b() const { return settings_.gains.K_r2 * e_ee_; }
   Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
@@ -74,6 +80,8 @@ class IkProblem {
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState rcm_state_;
   Matrix6X J_ee_, pose_A_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> rcm_task_A_;
+  Eigen::Vector2d rcm_task_b_ = Eigen::Vector2d::Zero();
   Vector6 e_ee_ = Vector6::Zero();
   double pose_error_ = 0.0;
   double manipulability_ = 0.0;

@@ -36,7 +36,7 @@ bool HierarchicalQpSolver::TaskApplies(Task task) const {
 }
 
 int HierarchicalQpSolver::TaskRowCount(Task task) const {
-  return task == Task::kRcm ? 3 : task == Task::kPose ? 6 : 1;
+  return task == Task::kRcm ? 2 : task == Task::kPose ? 6 : 1;
 }
 
 void HierarchicalQpSolver::DoSetup() {
@@ -90,9 +90,9 @@ void HierarchicalQpSolver::LoadTask(Task task) {
   switch (task) {
     case Task::kRcm: {
       const double w = std::sqrt(gains.K_t1);
-      task_rows_ = 3;
-      task_A_.topRows(3) = w * p.rcm_A();
-      task_b_.head(3) = w * p.rcm_b();
+      task_rows_ = 2;
+      task_A_.topRows(2) = w * p.rcm_task_A();
+      task_b_.head(2) = w * p.rcm_task_b();
       break;
     }
     case Task::kPose: {

@@ -18,10 +18,10 @@ void NullSpaceSolver::Level::Resize(int k, int n) {
 
 void NullSpaceSolver::DoSetup() {
   const int n = problem().num_joints();
-  rcm_level_.Resize(3, n);
+  rcm_level_.Resize(2, n);
   pose_level_.Resize(6, n);
   P_.setZero(n, n);
-  rcm_A_.setZero(3, n);
+  rcm_A_.setZero(2, n);
   pose_A_.setZero(6, n);
   x_.setZero(n);
   bound_.setZero(n);
@@ -57,8 +57,8 @@ void NullSpaceSolver::Cascade() {
   }
   const bool pose_first = !p.has_rcm();
   if (!pose_first) {
-    rcm_A_ = p.rcm_A();
-    PrioritisedStep(rcm_A_, p.rcm_b(), gains.K_d1, rcm_level_);
+    rcm_A_ = p.rcm_task_A();
+    PrioritisedStep(rcm_A_, p.rcm_task_b(), gains.K_d1, rcm_level_);
   }
   pose_A_ = p.pose_A();
   PrioritisedStep(pose_A_, p.pose_b(), pose_first ? gains.K_d1 : gains.K_d2, pose_level_);

@@ -202,8 +202,8 @@ TEST(HierarchicalQp, LowerLevelsDoNotChangeTheRcmLevel) {
     ASSERT_EQ(cascade.Step(instance.path[i], q, qdot_2), StepStatus::kOk);
     ASSERT_EQ(cascade.num_active_levels(), 2);
     const IkProblem& p = cascade.problem();
-    const double residual_1 = (p.rcm_A() * qdot_1 - p.rcm_b()).norm();
-    const double residual_2 = (p.rcm_A() * qdot_2 - p.rcm_b()).norm();
+    const double residual_1 = (p.rcm_task_A() * qdot_1 - p.rcm_task_b()).norm();
+    const double residual_2 = (p.rcm_task_A() * qdot_2 - p.rcm_task_b()).norm();
     EXPECT_NEAR(residual_2, residual_1, 1e-9) << "point " << i;
     // And the lower level did change the motion (the test can fail).
     EXPECT_GT((qdot_2 - qdot_1).norm(), 1e-6);
