@@ -15,3 +15,4 @@ rcmik_add_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc)
 rcmik_add_benchmark(qp_benchmark SOURCES qp_benchmark.cc
                     ${PROJECT_SOURCE_DIR}/tests/solvers/qp/qp_test_problems.cc)
 rcmik_add_benchmark(nlp_benchmark SOURCES nlp_benchmark.cc)
+rcmik_add_benchmark(solver_benchmark SOURCES solver_benchmark.cc)

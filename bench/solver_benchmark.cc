@@ -1,0 +1,98 @@
+// One path point per differential solver (hqp, hqp3, wqp, nsp) on the four
+// paper scenarios, manipulability on and off, and one control cycle (Step).
+// The seed is the converged solution of the previous path point, computed by
+// `ceres` (which converges on every point of every paper scenario), so every
+// solver is timed from the same configuration.
+// Usage: solver_benchmark --benchmark_format=json --benchmark_repetitions=5
+//        --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+#include "solvers/registry.h"
+#include "solvers/tracking.h"
+
+namespace {
+
+constexpr int kPoint = 10;  // the timed path point; the seed solves 0..kPoint-1
+
+struct Fixture {
+  rcmik::ScenarioInstance instance;
+  rcmik::VectorX seed;
+};
+
+Fixture Prepare(const std::string& scenario_name, bool manipulability) {
+  rcmik::Scenario scenario =
+      rcmik::LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
+  scenario.solver.manipulability = manipulability;
+  scenario.solver.max_time_ms = 1000.0;
+  Fixture f{rcmik::InstantiateScenario(scenario), scenario.q0};
+  std::unique_ptr<rcmik::IkSolver> seeder = rcmik::CreateSolver("ceres");
+  seeder->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
+  rcmik::SolveResult r;
+  for (int i = 0; i < kPoint; ++i) {
+    seeder->Solve(f.instance.path[i], f.seed, r);
+    if (r.status == rcmik::SolveStatus::kConverged) f.seed = r.q;
+  }
+  return f;
+}
+
+void BM_PathPoint(benchmark::State& state, const std::string& solver_name,
+                  const std::string& scenario_name, bool manipulability) {
+  const Fixture f = Prepare(scenario_name, manipulability);
+  std::unique_ptr<rcmik::IkSolver> solver = rcmik::CreateSolver(solver_name);
+  rcmik::SolverSettings settings = f.instance.scenario.solver;
+  settings.max_time_ms = 10.0;
+  solver->Setup(f.instance.model, f.instance.rcm, settings);
+  rcmik::SolveResult result;
+  int converged = 0, runs = 0;
+  for (auto _ : state) {
+    solver->Solve(f.instance.path[kPoint], f.seed, result);
+    benchmark::DoNotOptimize(result.q.data());
+    converged += result.status == rcmik::SolveStatus::kConverged ? 1 : 0;
+    ++runs;
+  }
+  state.counters["converged"] = runs > 0 ? static_cast<double>(converged) / runs : 0.0;
+  state.counters["solver_iterations"] = result.iterations;
+}
+
+void BM_Step(benchmark::State& state, const std::string& solver_name,
+             const std::string& scenario_name, bool manipulability) {
+  const Fixture f = Prepare(scenario_name, manipulability);
+  std::unique_ptr<rcmik::IkSolver> solver = rcmik::CreateSolver(solver_name);
+  solver->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
+  rcmik::VectorX qdot(f.seed.size());
+  for (auto _ : state) {
+    solver->Step(f.instance.path[kPoint], f.seed, qdot);
+    benchmark::DoNotOptimize(qdot.data());
+  }
+}
+
+void RegisterAll() {
+  for (const char* solver : {"hqp", "hqp3", "wqp", "nsp"}) {
+    for (const char* scenario :
+         {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
+      for (bool m : {false, true}) {
+        const std::string suffix = std::string(solver) + "/" + scenario +
+                                   (m ? "/manipulability_on" : "/manipulability_off");
+        benchmark::RegisterBenchmark(("PathPoint/" + suffix).c_str(), BM_PathPoint, solver,
+                                     scenario, m)
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(("Step/" + suffix).c_str(), BM_Step, solver, scenario, m)
+            ->Unit(benchmark::kMicrosecond);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  RegisterAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
