@@ -11,4 +11,4 @@ rcmik_add_test(chains_test SOURCES chains_test.cc)
 # lead's tests
 rcmik_add_test(se3_test SOURCES se3_test.cc)
 rcmik_add_test(derivatives_test SOURCES derivatives_test.cc)
-rcmik_add_test(allocation_test SOURCES allocation_test.cc)
+rcmik_add_test(allocation_test SOURCES allocation_test.cc LIBS rcmik_allocation_counter)

@@ -1,27 +1,12 @@
 // The per-call kinematics path must not touch the heap once Data and the
-// workspaces exist. A replaced global operator new counts allocations.
+// workspaces exist (operator new and Eigen's malloc are both counted).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "kinematics/data.h"
 #include "kinematics/manipulability.h"
 #include "kinematics/rcm.h"
 #include "kinematics/se3.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace rcmik {
 namespace {
@@ -40,7 +25,7 @@ TEST(Allocation, KinematicsCallsDoNotAllocate) {
   Pose target = Pose::Identity();
   target.translation() = Vector3(0.47, -0.02, 0.26);
 
-  const long before = g_allocations.load();
+  testing::AllocationCounter counter;
   for (int k = 0; k < 10; ++k) {
     q[k % n] += 0.01;
     ForwardKinematics(model, data, q);
@@ -50,7 +35,14 @@ TEST(Allocation, KinematicsCallsDoNotAllocate) {
     ComputeRcm(model, data, rcm, rcm_state);
     PoseErrorJacobian(data.X_BF[model.tip_frame()], target, J, A);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counter.Stop(), 0);
+}
+
+TEST(Allocation, TheCounterSeesEigenAllocations) {
+  if (!testing::CountsMalloc()) GTEST_SKIP() << "malloc is not interposed in this build";
+  testing::AllocationCounter counter;
+  VectorX v = VectorX::Random(64);
+  EXPECT_GE(counter.Stop(), 1) << v.sum();
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 rcmik_add_test(solver_conformance_test SOURCES solver_conformance_test.cc)
+rcmik_add_test(solver_allocation_test SOURCES solver_allocation_test.cc
+               LIBS rcmik_allocation_counter)
 
 foreach(family qp nlp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)

@@ -2,3 +2,8 @@ add_library(rcmik_test_support STATIC finite_difference.cc)
     target_link_libraries(rcmik_test_support PUBLIC rcmik::rcmik GTest::gtest)
         target_include_directories(rcmik_test_support PUBLIC ${PROJECT_SOURCE_DIR})
             rcmik_set_warnings(rcmik_test_support)
+
+# Replaces the global allocation functions: link only into allocation tests.
+add_library(rcmik_allocation_counter OBJECT allocation_counter.cc)
+target_include_directories(rcmik_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
+rcmik_set_warnings(rcmik_allocation_counter)

@@ -5,4 +5,5 @@ set(QP_TEST_SUPPORT qp_test_problems.cc qp_kkt.cc)
 rcmik_add_test(qp_conformance_test SOURCES qp_conformance_test.cc ${QP_TEST_SUPPORT})
 rcmik_add_test(goldfarb_idnani_test SOURCES goldfarb_idnani_test.cc ${QP_TEST_SUPPORT}
                LIBS GTest::gmock)
-rcmik_add_test(qp_allocation_test SOURCES qp_allocation_test.cc ${QP_TEST_SUPPORT})
+rcmik_add_test(qp_allocation_test SOURCES qp_allocation_test.cc ${QP_TEST_SUPPORT}
+               LIBS rcmik_allocation_counter)

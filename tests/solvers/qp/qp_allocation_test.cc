@@ -1,119 +1,13 @@
 // GoldfarbIdnaniSolver::Solve() must not touch the heap after Setup(n, m).
-// This binary replaces the global operator new family and, on glibc, also
-// interposes malloc/calloc/realloc/memalign (Eigen allocates with malloc, not
-// with operator new), and counts every call while counting is switched on.
+// Counted with tests/support/allocation_counter.h (operator new and malloc).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <vector>
 
 #include "solvers/qp/goldfarb_idnani.h"
 #include "tests/solvers/qp/qp_test_problems.h"
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-// Counts allocations made between construction and Stop().
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  long Stop() {
-    g_counting = false;
-    return g_allocations.load();
-  }
-  ~AllocationCounter() { g_counting = false; }
-};
-
-}  // namespace
-
-// The replaced operator new allocates with malloc, so free() is the match.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  Count();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  Count();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return operator new(size, tag);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  Count();
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return operator new(size, alignment);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define RCMIK_COUNTS_MALLOC 1
-// glibc exports its allocator under these names; the executable's malloc
-// interposes the library one for every caller outside libc.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-
-void* malloc(std::size_t size) {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  Count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  Count();
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 /* ENOMEM */ : 0;
-}
-}
-#else
-#define RCMIK_COUNTS_MALLOC 0
-#endif
+#include "tests/support/allocation_counter.h"
 
 namespace rcmik::testing {
 namespace {
@@ -125,7 +19,7 @@ TEST(QpAllocationTest, CounterSeesOperatorNewAndEigenAllocations) {
     delete p;
     EXPECT_GE(counter.Stop(), 1) << "operator new is not counted";
   }
-  if (RCMIK_COUNTS_MALLOC) {
+  if (CountsMalloc()) {
     AllocationCounter counter;
     VectorX v = VectorX::Random(64);
     const long count = counter.Stop();

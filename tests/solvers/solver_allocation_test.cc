@@ -1,0 +1,41 @@
+// The real-time path of the differential solvers: once Setup has run, Step
+// (one control cycle) and Solve (one path point) do not touch the heap.
+#include <gtest/gtest.h>
+
+#include "problems/scenario.h"
+#include "solvers/registry.h"
+#include "tests/support/allocation_counter.h"
+
+namespace rcmik {
+namespace {
+
+class DifferentialSolver : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DifferentialSolver, StepAndSolveDoNotAllocate) {
+  for (const char* name : {"kc1_helix_rcm", "kc2_lissajous"}) {
+    Scenario scenario =
+        LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + std::string(name) + ".yaml");
+    const ScenarioInstance instance = InstantiateScenario(scenario, 5);
+    auto solver = CreateSolver(GetParam());
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    VectorX qdot(instance.model.num_joints());
+    SolveResult result;
+    solver->Solve(instance.path[0], scenario.q0, result);  // sizes result.q, warms up
+    const VectorX seed = result.q;
+
+    testing::AllocationCounter counter;
+    for (int i = 1; i < 5; ++i) {
+      solver->Step(instance.path[i], seed, qdot);
+      solver->Solve(instance.path[i], seed, result);
+    }
+    EXPECT_EQ(counter.Stop(), 0) << name;
+    EXPECT_TRUE(result.q.allFinite());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, DifferentialSolver,
+                         ::testing::Values("hqp", "hqp3", "wqp", "nsp"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+}  // namespace
+}  // namespace rcmik
