@@ -86,8 +86,6 @@ void CeresSolver::DoSetup() {
   const int n = problem().num_joints();
   q_.setZero(n);
   seed_.setZero(n);
-  first_q_.setZero(n);
-  restored_q_.setZero(n);
   residual_ = std::make_unique<Residual>(mutable_problem());
   ceres::Problem::Options options;
   options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -108,30 +106,10 @@ void CeresSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   m_seed_ = problem().manipulability();
   RunLeastSquares(X_BEd, result);
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded()) return;
-  // Restoration (solvers/nlp/point_nlp.h), then the least squares from there.
-  first_q_ = result.q;
-  const SolveStatus first_status = result.status;
-  const char* first_message = result.message;
-  const int first_iterations = result.iterations;
-  result.q = seed_;
-  int restoration_iterations = 0;
-  const bool restored = restoration_.Run(X_BEd, result.q, restoration_iterations,
-                                         [this] { return TimeBudgetExceeded(); });
-  if (!restored) {
-    result.q = first_q_;
-    result.status = first_status;
-    result.message = first_message;
-    result.iterations = first_iterations + restoration_iterations;
-    return;
-  }
-  restored_q_ = result.q;
-  RunLeastSquares(X_BEd, result);
-  result.iterations += first_iterations + restoration_iterations;
-  if (result.status != SolveStatus::kConverged) {
-    result.q = restored_q_;
-    result.status = SolveStatus::kConverged;
-    result.message = "";
-  }
+  // Restoration (solvers/nlp/point_nlp.h), then again from the restored point.
+  restoration_.RetryFromRestoredSeed(
+      X_BEd, seed_, result, [&](SolveResult& r) { RunLeastSquares(X_BEd, r); },
+      [this] { return TimeBudgetExceeded(); });
 }
 
 void CeresSolver::RunLeastSquares(const Pose& X_BEd, SolveResult& result) {

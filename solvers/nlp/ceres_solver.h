@@ -57,7 +57,7 @@ class CeresSolver final : public IkSolver {
   void RunLeastSquares(const Pose& X_BEd, SolveResult& result);
 
   std::unique_ptr<Residual> residual_;
-  VectorX seed_, first_q_, restored_q_;
+  VectorX seed_;
   double m_seed_ = 0.0;
   std::unique_ptr<ceres::Problem> ceres_problem_;
   VectorX q_;  // the parameter block (its address is registered with Ceres)

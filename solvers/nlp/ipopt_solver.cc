@@ -128,8 +128,6 @@ void IpoptSolver::DoSetup() {
   step_.Setup(problem());
   restoration_.Setup(mutable_problem());
   seed_.setZero(nlp_.num_variables());
-  first_q_ = seed_;
-  restored_q_ = seed_;
   impl_->tnlp = new Tnlp(*this);
   impl_->tnlp->x_final.setZero(nlp_.num_variables());
   impl_->app = IpoptApplicationFactory();
@@ -155,14 +153,8 @@ void IpoptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   if (nlp_.Reset(X_BEd, seed_, seed_) && nlp_.max_violation() > kFarStart) {
     int iterations = 0;
     if (restoration_.Run(X_BEd, result.q, iterations, [this] { return TimeBudgetExceeded(); })) {
-      restored_q_ = result.q;
-      RunNlp(X_BEd, result);
-      result.iterations += iterations;
-      if (result.status != SolveStatus::kConverged) {
-        result.q = restored_q_;
-        result.status = SolveStatus::kConverged;
-        result.message = "";
-      }
+      restoration_.SolveFromRestored(
+          result, [&](SolveResult& r) { RunNlp(X_BEd, r); }, iterations);
       return;
     }
     result.q = seed_;
@@ -171,30 +163,10 @@ void IpoptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !impl_->initialised) {
     return;
   }
-  // Restoration (solvers/nlp/point_nlp.h), then the NLP from the restored point.
-  first_q_ = result.q;
-  const SolveStatus first_status = result.status;
-  const char* first_message = result.message;
-  const int first_iterations = result.iterations;
-  result.q = seed_;
-  int restoration_iterations = 0;
-  const bool restored = restoration_.Run(X_BEd, result.q, restoration_iterations,
-                                         [this] { return TimeBudgetExceeded(); });
-  if (!restored) {
-    result.q = first_q_;
-    result.status = first_status;
-    result.message = first_message;
-    result.iterations = first_iterations + restoration_iterations;
-    return;
-  }
-  restored_q_ = result.q;
-  RunNlp(X_BEd, result);
-  result.iterations += first_iterations + restoration_iterations;
-  if (result.status != SolveStatus::kConverged) {
-    result.q = restored_q_;
-    result.status = SolveStatus::kConverged;
-    result.message = "";
-  }
+  // Restoration (solvers/nlp/point_nlp.h), then again from the restored point.
+  restoration_.RetryFromRestoredSeed(
+      X_BEd, seed_, result, [&](SolveResult& r) { RunNlp(X_BEd, r); },
+      [this] { return TimeBudgetExceeded(); });
 }
 
 void IpoptSolver::RunNlp(const Pose& X_BEd, SolveResult& result) {

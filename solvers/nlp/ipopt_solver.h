@@ -55,7 +55,7 @@ class IpoptSolver final : public IkSolver {
   void RunNlp(const Pose& X_BEd, SolveResult& result);
 
   PointNlp nlp_;
-  VectorX seed_, first_q_, restored_q_;
+  VectorX seed_;
   std::unique_ptr<Impl> impl_;
   LinearisedStep step_;
   Restoration restoration_;

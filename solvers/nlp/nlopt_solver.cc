@@ -27,8 +27,6 @@ void NloptSolver::DoSetup() {
   opt_->set_ftol_rel(kFtolRel);
   x_.assign(n, 0.0);
   seed_.setZero(n);
-  first_q_.setZero(n);
-  restored_q_.setZero(n);
   step_.Setup(problem());
   restoration_.Setup(mutable_problem());
 }
@@ -69,30 +67,10 @@ void NloptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   seed_ = result.q;
   RunNlp(X_BEd, result);
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded()) return;
-  // Restoration (solvers/nlp/point_nlp.h), then the NLP from the restored point.
-  first_q_ = result.q;
-  const SolveStatus first_status = result.status;
-  const char* first_message = result.message;
-  const int first_iterations = result.iterations;
-  result.q = seed_;
-  int restoration_iterations = 0;
-  const bool restored = restoration_.Run(X_BEd, result.q, restoration_iterations,
-                                         [this] { return TimeBudgetExceeded(); });
-  if (!restored) {
-    result.q = first_q_;
-    result.status = first_status;
-    result.message = first_message;
-    result.iterations = first_iterations + restoration_iterations;
-    return;
-  }
-  restored_q_ = result.q;
-  RunNlp(X_BEd, result);
-  result.iterations += first_iterations + restoration_iterations;
-  if (result.status != SolveStatus::kConverged) {
-    result.q = restored_q_;
-    result.status = SolveStatus::kConverged;
-    result.message = "";
-  }
+  // Restoration (solvers/nlp/point_nlp.h), then again from the restored point.
+  restoration_.RetryFromRestoredSeed(
+      X_BEd, seed_, result, [&](SolveResult& r) { RunNlp(X_BEd, r); },
+      [this] { return TimeBudgetExceeded(); });
 }
 
 void NloptSolver::RunNlp(const Pose& X_BEd, SolveResult& result) {

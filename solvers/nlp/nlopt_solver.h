@@ -45,7 +45,7 @@ class NloptSolver final : public IkSolver {
   void RunNlp(const Pose& X_BEd, SolveResult& result);
 
   PointNlp nlp_;
-  VectorX seed_, first_q_, restored_q_;
+  VectorX seed_;
   std::unique_ptr<nlopt::opt> opt_;
   std::vector<double> x_;
   LinearisedStep step_;

@@ -87,6 +87,8 @@ void Restoration::Setup(IkProblem& problem) {
   r_.setZero(rows);
   g_.setZero(n);
   dq_.setZero(n);
+  first_q_.setZero(n);
+  restored_q_.setZero(n);
   q_try_.setZero(n);
   ldlt_.compute(MatrixX::Identity(n, n));
 }

@@ -131,6 +131,42 @@ class Restoration {
   }
   static constexpr int kMaxIterations = 500;
 
+  // The fallback of every NLP backend after a failed first attempt (in
+  // `result`): restore from `seed`, then solve(result) from the restored
+  // point. If the restoration fails, the first attempt stands.
+  template <typename Solve, typename OutOfTime>
+  void RetryFromRestoredSeed(const Pose& X_BEd, const VectorX& seed, SolveResult& result,
+                             const Solve& solve, const OutOfTime& out_of_time) {
+    first_q_ = result.q;
+    const SolveStatus first_status = result.status;
+    const char* first_message = result.message;
+    const int first_iterations = result.iterations;
+    result.q = seed;
+    int iterations = 0;
+    if (!Run(X_BEd, result.q, iterations, out_of_time)) {
+      result.q = first_q_;
+      result.status = first_status;
+      result.message = first_message;
+      result.iterations = first_iterations + iterations;
+      return;
+    }
+    SolveFromRestored(result, solve, first_iterations + iterations);
+  }
+
+  // solve(result) from the restored point in result.q; if that fails, the
+  // restored point itself is returned (it meets the tolerances).
+  template <typename Solve>
+  void SolveFromRestored(SolveResult& result, const Solve& solve, int earlier_iterations) {
+    restored_q_ = result.q;
+    solve(result);
+    result.iterations += earlier_iterations;
+    if (result.status != SolveStatus::kConverged) {
+      result.q = restored_q_;
+      result.status = SolveStatus::kConverged;
+      result.message = "";
+    }
+  }
+
  private:
   bool Begin(const Pose& X_BEd, const VectorX& q);
   bool Iterate(const Pose& X_BEd, VectorX& q);  // false on a stall
@@ -139,6 +175,7 @@ class Restoration {
   IkProblem* problem_ = nullptr;
   MatrixX J_, H_;
   VectorX r_, g_, dq_, q_try_;
+  VectorX first_q_, restored_q_;  // RetryFromRestoredSeed / SolveFromRestored
   Eigen::LDLT<MatrixX> ldlt_;
   double cost_ = 0.0, lambda_ = 1e-3;
   bool converged_ = false;
