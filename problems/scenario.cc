@@ -505,7 +505,7 @@ Scenario LoadScenario(const std::string& file) {
   }
 
   const Reader r(file, fs::path(file).parent_path());
-  r.CheckMap(root, "", {"description", "chain", "rcm", "q0", "path", "solver"});
+  r.CheckMap(root, "", {"description", "chain", "rcm", "q0", "start", "path", "solver"});
 
   Scenario scenario;
   scenario.file = file;
@@ -518,6 +518,14 @@ Scenario LoadScenario(const std::string& file) {
     scenario.rcm = ReadRcm(r, rcm);
   }
   scenario.q0 = r.Numbers(r.Require(root, "", "q0"), "q0");
+  if (const YAML::Node start = root["start"]; start.IsDefined()) {
+    const std::string mode = r.String(start, "start");
+    if (mode == "first_point") {
+      scenario.start = StartMode::kFirstPoint;
+    } else if (mode != "q0") {
+      r.Fail(start, "start", "unknown start '" + mode + "' (expected q0 or first_point)");
+    }
+  }
   scenario.path = ReadPath(r, r.Require(root, "", "path"));
   if (const YAML::Node solver = root["solver"]; solver.IsDefined()) {
     scenario.solver = ReadSolver(r, solver);

@@ -25,6 +25,13 @@ struct RcmSpec {
   std::string shaft_to;              // link of p_post
 };
 
+// Where every solver starts the path (key `start`, docs/scenarios.md).
+enum class StartMode {
+  kQ0,          // `q0`: from q0, the paper's protocol (the default)
+  kFirstPoint,  // `first_point`: from one common solve of the first path point
+                // from q0 (solvers/tracking.h StartConfiguration)
+};
+
 struct Scenario {
   std::string name;         // file name without extension
   std::string file;         // the scenario file, as given to LoadScenario
@@ -32,6 +39,7 @@ struct Scenario {
   ChainSpec chain;
   std::optional<RcmSpec> rcm;  // absent: unconstrained
   VectorX q0;                  // chain order
+  StartMode start = StartMode::kQ0;
   PathSpec path;
   SolverSettings solver;
 };

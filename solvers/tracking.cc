@@ -6,6 +6,9 @@
 #include <limits>
 #include <ostream>
 
+#include "kinematics/input_error.h"
+#include "solvers/nlp/point_nlp.h"
+
 namespace rcmik {
 
 TimingSummary SummariseTimes(std::vector<double> t) {
@@ -27,6 +30,24 @@ TimingSummary SummariseTimes(std::vector<double> t) {
   return s;
 }
 
+VectorX StartConfiguration(const ScenarioInstance& instance) {
+  const Scenario& scenario = instance.scenario;
+  VectorX q = scenario.q0;
+  if (scenario.start == StartMode::kQ0 || instance.path.empty()) return q;
+  IkProblem problem(instance.model, instance.rcm, scenario.solver);
+  Restoration restoration;
+  restoration.Setup(problem);
+  int iterations = 0;
+  if (!restoration.Run(instance.path.front(), q, iterations, [] { return false; })) {
+    problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
+    throw InputError(scenario.file + ": start: first_point: the solve of the first path point " +
+                     "from q0 did not converge in " + std::to_string(iterations) +
+                     " iterations (pose error " + std::to_string(problem.pose_error()) +
+                     ", RCM error " + std::to_string(problem.rcm_error()) + " m)");
+  }
+  return q;
+}
+
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   const Model& model = instance.model;
   TrackResult result;
@@ -37,7 +58,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   s.points = static_cast<int>(instance.path.size());
   s.min_manipulability = std::numeric_limits<double>::infinity();
 
-  VectorX seed = instance.scenario.q0;
+  VectorX seed = StartConfiguration(instance);
   SolveResult solve;
   solve.q.resize(model.num_joints());
   std::vector<double> times;

@@ -45,9 +45,16 @@ struct TrackResult {
   TrackSummary summary;
 };
 
+// The configuration every solver starts the path from: q0, or with
+// `start: first_point` the first path point solved once from q0 by the
+// Levenberg-Marquardt restoration of solvers/nlp/point_nlp.h (pose and RCM
+// residuals, no objective), the same for every solver. Throws InputError
+// naming the scenario if that solve does not converge.
+VectorX StartConfiguration(const ScenarioInstance& instance);
+
 // Solves every path point in order: each is seeded with the last converged
-// solution (the first with q0), so a failed point does not poison the next.
-// `solver` must be set up for instance.model.
+// solution (the first with StartConfiguration), so a failed point does not
+// poison the next. `solver` must be set up for instance.model.
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
 
 // points.csv: header, then index,status,iterations,solve_us,manipulability,

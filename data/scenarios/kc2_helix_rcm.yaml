@@ -12,6 +12,12 @@ rcm:
   shaft_to: pitch_link_1          # p_post (first tool joint)
 # rad, chain order joint_1..joint_7, joint_pitch_1..3, joint_yaw
 q0: [0.0, -0.17, 0.0, 1.31, 0.0, 1.57, 0.0, 0.0, 0.0, 0.0, 0.0]
+# At q0 the tip points near R_down (25 deg away); the first point asks R_up,
+# 163 deg away. From q0 the differential solvers (hqp, wqp, nsp) stop in a
+# local minimum against the joint_4 and yaw limits (pose error 0.17), so every
+# solver starts from one common solve of the first point from q0
+# (docs/scenarios.md "start").
+start: first_point
 path:
   type: helix
   center: [0.476, -0.025, 0.264]  # p0, m

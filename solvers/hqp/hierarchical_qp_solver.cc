@@ -61,22 +61,18 @@ void HierarchicalQpSolver::DoSetup() {
     qp_[k].Setup(2 * n, equality_rows);
     for (Task t : active_levels_[k]) equality_rows += TaskRowCount(t);
   }
-  // Level 1 is damped with K_d1, lower levels with K_d2, except that a level
-  // holding only the manipulability row takes the pose level's damping: the
-  // row's null-space step scales with K_t3 / K_d, and this keeps it the step
-  // hqp takes with the row beside the pose.
-  level_damping_.assign(levels, 0.0);
-  int pose_level = -1;
+  // Damping follows the task, not the level index: a level with only the
+  // RCM takes K_d1; any other takes the damping of the pose's level in the
+  // paper's layout (K_d2 below the RCM, K_d1 without one). The
+  // manipulability row's null-space step scales with K_t3 / K_d, so hqp, hqp3
+  // and wqp then take the same step (with K_d1 = 1e-5 the wqp row was
+  // 1e4 times weaker and gained nothing on the RCM helices).
+  const TaskGains& gains = settings().gains;
+  const double pose_damping = problem().has_rcm() ? gains.K_d2 : gains.K_d1;
+  level_damping_.assign(levels, pose_damping);
   for (int k = 0; k < levels; ++k) {
-    level_damping_[k] = k == 0 ? settings().gains.K_d1 : settings().gains.K_d2;
-    for (Task t : active_levels_[k]) {
-      if (t == Task::kPose) pose_level = k;
-    }
-  }
-  for (int k = 0; k < levels; ++k) {
-    const bool manipulability_only =
-        active_levels_[k].size() == 1 && active_levels_[k][0] == Task::kManipulability;
-    if (manipulability_only && pose_level >= 0) level_damping_[k] = level_damping_[pose_level];
+    const bool rcm_only = active_levels_[k].size() == 1 && active_levels_[k][0] == Task::kRcm;
+    if (rcm_only) level_damping_[k] = gains.K_d1;
   }
   task_A_.setZero(6, n);
   task_b_.setZero(6);

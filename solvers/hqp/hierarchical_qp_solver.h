@@ -13,8 +13,9 @@
 // so a lower level can never change what a higher level achieved, slacks
 // included: each level's optimum is kept as equality rows (eq. 5's
 // null-space constraint, written on the task values) and its slack as a bound.
-// Level 1 uses K_d1, K_w1; lower levels K_d2, K_w2 (a manipulability-only
-// level takes the pose level's K_d, see DoSetup). The QP backend is the
+// Level 1 uses K_w1, lower levels K_w2. An RCM-only level is damped with
+// K_d1, every other level with the pose's damping in the paper's layout (K_d2
+// with an RCM, K_d1 without), so wqp and hqp3 take hqp's steps (DoSetup). The QP backend is the
 // in-house Goldfarb-Idnani solver (solvers/qp/), warm-started per level.
 #pragma once
 

@@ -6,6 +6,9 @@ namespace rcmik {
 namespace {
 // Velocity bound violations below this (rad/s, m/s) are tolerated.
 constexpr double kBoundTolerance = 1e-12;
+// Regularisation of the null-space projectors: tiny against the squared
+// singular values of the task Jacobians (rad, m), only guarding the inverse.
+constexpr double kProjectorRegularisation = 1e-12;
 }  // namespace
 
 void NullSpaceSolver::Level::Resize(int k, int n) {
@@ -29,20 +32,27 @@ void NullSpaceSolver::DoSetup() {
   saturated_.setConstant(n, false);
 }
 
+void NullSpaceSolver::Level::Pinv(double regularisation) {
+  gram.noalias() = JP * JP.transpose();
+  gram.diagonal().array() += regularisation;
+  llt.compute(gram);
+  // JPpinv = (J P)^T gram^-1, via the transposed solve.
+  JPpinv = JP.transpose();
+  llt.matrixL().solveInPlace(JPpinv.transpose());
+  llt.matrixU().solveInPlace(JPpinv.transpose());
+}
+
 void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
                                       const Eigen::Ref<const VectorX>& b, double damping,
                                       Level& level) {
   level.JP.noalias() = J * P_;
-  level.gram.noalias() = level.JP * level.JP.transpose();
-  level.gram.diagonal().array() += damping;
-  level.llt.compute(level.gram);
-  // JPpinv = (J P)^T gram^-1, via the transposed solve.
-  level.JPpinv = level.JP.transpose();
-  level.llt.matrixL().solveInPlace(level.JPpinv.transpose());
-  level.llt.matrixU().solveInPlace(level.JPpinv.transpose());
+  level.Pinv(damping);
   level.residual = b;
   level.residual.noalias() -= J * x_;
   x_.noalias() += level.JPpinv * level.residual;
+  // The projector from the damped inverse would let lower levels leak a
+  // share K_d / (sigma^2 + K_d) into this task; build it nearly undamped.
+  level.Pinv(kProjectorRegularisation);
   P_.noalias() -= level.JPpinv * level.JP;
 }
 

@@ -5,9 +5,11 @@
 // With the RCM:   qdot_1 = J_1^# b_1                                   (RCM)
 //                 qdot_2 = qdot_1 + (J_2 N_1)^# (b_2 - J_2 qdot_1)    (pose in N_1)
 //                 qdot   = qdot_2 + k N_12 grad(m)                     (gradient projection)
-// without it the pose is level 1. N_1 = I - J_1^# J_1 and N_12 the projector
-// onto the null space of [J_1; J_2]. The gain k is the least-squares step of
-// the manipulability row (eq. 13) inside N_12:
+// without it the pose is level 1. N_1 = I - J_1^+ J_1 and N_12 the projector
+// onto the null space of [J_1; J_2], built from nearly undamped inverses J^+:
+// with the damped J^# a projected gradient leaks into the higher tasks and
+// kept the RCM error above 1e-5 on kc2_helix_rcm (1/100 points converged). The gain k is the
+// least-squares step of the manipulability row (eq. 13) inside N_12:
 //   k = dt (b_3 - A_3 qdot_2) / (dt^2 grad(m)^T N_12 grad(m) + K_d / K_t3),
 // K_d the damping of the pose's level (K_d1 without an RCM, else K_d2), the
 // same step hqp takes with the row beside the pose;
@@ -37,11 +39,14 @@ class NullSpaceSolver final : public IkSolver {
   // Scratch space for one task of k rows.
   struct Level {
     void Resize(int k, int n);
+    // JPpinv = JP^T (JP JP^T + regularisation I)^-1.
+    void Pinv(double regularisation);
     MatrixX JP, JPpinv, gram;  // k x n, n x k, k x k
     VectorX residual;          // k
     Eigen::LLT<MatrixX> llt;
   };
-  // x += (J P)^# (b - J x), then P <- P - (J P)^# (J P)   (J is k x n).
+  // x += (J P)^# (b - J x) with the damped inverse, then P <- P - (J P)^+ (J P)
+  // with a nearly undamped one, so that P is a true null-space projector.
   void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
                        double damping, Level& level);
   // The cascade with the joints in saturated_ fixed at x's values.

@@ -456,6 +456,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // Unknown and duplicate keys, at every level.
         ErrorCase{"UnknownTopLevelKey", {{"q0:", "colour: red\nq0:"}}, "colour: unknown key"},
+        ErrorCase{"UnknownStart",
+                  {{"q0:", "start: sideways\nq0:"}},
+                  "start: unknown start 'sideways' (expected q0 or first_point)"},
+        ErrorCase{"StartNotAString", {{"q0:", "start: [1]\nq0:"}}, "start: expected a string"},
         ErrorCase{"UnknownChainKey",
                   {{kUrdfLine, "  bass: base_link\n"}},
                   "chain.bass: unknown key (expected one of: urdf, base, tip)"},

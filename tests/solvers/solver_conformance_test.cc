@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "kinematics/input_error.h"
 #include "kinematics/se3.h"
 #include "problems/scenario.h"
 #include "solvers/hqp/hierarchical_qp_solver.h"
@@ -138,11 +139,9 @@ TEST_P(EverySolver, UnreachableTargetAndInfeasibleTrocarGiveAStatus) {
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
-// The differential solvers on the paper scenarios where they converge today: every point
-// converges with the pose and RCM errors under tolerance, no step needs the
-// joint-limit clamp, and manipulability optimisation raises the average m.
-// (kc2_helix_rcm's first point is a local minimum at a tool joint limit for
-// the differential solvers: tracked in the issue notes, not asserted here.)
+// The differential solvers on the four paper scenarios: every point converges
+// with the pose and RCM errors under tolerance, no step needs the joint-limit
+// clamp, and manipulability optimisation raises the average m.
 struct QpScenarioCase {
   std::string solver, scenario;
 };
@@ -170,20 +169,51 @@ TEST_P(QpSolversOnPaperScenarios, EveryPointConvergesAndOptimisationRaisesManipu
   EXPECT_GT(average_m[1], average_m[0]);
 }
 
+std::vector<QpScenarioCase> DifferentialSolverCases() {
+  std::vector<QpScenarioCase> cases;
+  for (const char* solver : {"hqp", "hqp3", "wqp", "nsp"}) {
+    for (const char* scenario :
+         {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
+      cases.push_back({solver, scenario});
+    }
+  }
+  return cases;
+}
+
 INSTANTIATE_TEST_SUITE_P(Paper, QpSolversOnPaperScenarios,
-                         ::testing::Values(QpScenarioCase{"hqp", "kc1_helix_rcm"},
-                                           QpScenarioCase{"hqp", "kc1_lissajous"},
-                                           QpScenarioCase{"hqp", "kc2_lissajous"},
-                                           QpScenarioCase{"wqp", "kc1_lissajous"},
-                                           QpScenarioCase{"wqp", "kc2_lissajous"},
-                                           QpScenarioCase{"hqp3", "kc1_helix_rcm"},
-                                           QpScenarioCase{"hqp3", "kc1_lissajous"},
-                                           QpScenarioCase{"hqp3", "kc2_lissajous"},
-                                           QpScenarioCase{"nsp", "kc1_lissajous"},
-                                           QpScenarioCase{"nsp", "kc2_lissajous"}),
+                         ::testing::ValuesIn(DifferentialSolverCases()),
                          [](const ::testing::TestParamInfo<QpScenarioCase>& p) {
                            return p.param.solver + "_" + p.param.scenario;
                          });
+
+// `start: first_point`: one common solve of the first point from q0, checked
+// by forward kinematics; q0 otherwise; a clear error when that solve fails.
+TEST(StartConfiguration, SolvesTheFirstPointOnceFromQ0) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
+  ASSERT_EQ(scenario.start, StartMode::kFirstPoint);
+  const ScenarioInstance instance = InstantiateScenario(scenario, 5);
+  const VectorX q = StartConfiguration(instance);
+  ASSERT_TRUE(WithinLimits(instance.model, q));
+  IkProblem problem(instance.model, instance.rcm, scenario.solver);
+  problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
+  EXPECT_LT(problem.pose_error(), scenario.solver.max_error);
+  EXPECT_LT(problem.rcm_error(), scenario.solver.rcm_error_max);
+  EXPECT_GT((q - scenario.q0).norm(), 1.0);  // far from q0: the 163 deg reorientation
+
+  scenario.start = StartMode::kQ0;
+  EXPECT_EQ(StartConfiguration(InstantiateScenario(scenario, 5)), scenario.q0);
+
+  scenario.start = StartMode::kFirstPoint;
+  scenario.rcm->trocar = Vector3(3.0, 3.0, 3.0);  // no shaft reaches it with the tip on the path
+  try {
+    StartConfiguration(InstantiateScenario(scenario, 5));
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("kc2_helix_rcm.yaml: start: first_point:"),
+              std::string::npos)
+        << e.what();
+  }
+}
 
 // Strictness of the cascade: adding lower levels leaves the level-1 (RCM)
 // task value unchanged.
