@@ -1,8 +1,21 @@
 find_package(nlohmann_json 3 REQUIRED)
 
+# How rcmik was built, for `rcmik compare`'s summary.json (cli/build_info.h):
+# compiler, build type, flags and the library versions found above.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" rcmik_build_type_upper)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${rcmik_build_type_upper}} -std=c++${CMAKE_CXX_STANDARD}"
+       RCMIK_BUILD_FLAGS)
+# urdfdom's CMake config has no version; its pkg-config file does.
+pkg_check_modules(RCMIK_URDFDOM_PC QUIET urdfdom)
+set(urdfdom_VERSION "${RCMIK_URDFDOM_PC_VERSION}")
+configure_file(build_info_config.h.in ${PROJECT_BINARY_DIR}/generated/cli/build_info_config.h @ONLY)
+
 # Subcommands are a library so tests can call them without a process.
-add_library(rcmik_cli STATIC arguments.cc kinematics_command.cc track_command.cc)
-target_link_libraries(rcmik_cli PUBLIC rcmik::rcmik nlohmann_json::nlohmann_json)
+add_library(rcmik_cli STATIC arguments.cc build_info.cc compare_command.cc kinematics_command.cc
+                             compare_report.cc track_command.cc)
+target_include_directories(rcmik_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(rcmik_cli PUBLIC rcmik::rcmik nlohmann_json::nlohmann_json
+                                PRIVATE yaml-cpp)
 rcmik_set_warnings(rcmik_cli)
 
 add_executable(rcmik_app main.cc)

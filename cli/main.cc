@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/compare_command.h"
 #include "cli/exit_codes.h"
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
@@ -34,8 +35,25 @@ int main(int argc, char** argv) {
   track->add_option("--solver", track_args.solver, "solver name (see rcmik solvers)")->required();
   track->add_option("--manipulability", track_args.manipulability,
                     "on|off: override the scenario's manipulability optimisation");
-  track->add_option("--points", track_args.points, "number of path points (overrides N)");
-  track->add_option("--out", track_args.out, "directory for points.csv");
+  int track_points = 0;
+  CLI::Option* track_points_option =
+      track->add_option("--points", track_points, "number of path points (overrides N, >= 1)");
+  track->add_option("--out", track_args.out, "directory for points.csv and geometry.csv");
+
+  CompareArguments compare_args;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "every solver, manipulability optimisation off and on, on the paper's four scenarios (or "
+      "--scenarios): points.csv per run, summary.json, results.md and figures in --out");
+  compare->add_option("--scenarios", compare_args.scenarios,
+                      "scenario files (default: the paper's four in $RCMIK_DATA_DIR/scenarios)");
+  compare->add_option("--solvers", compare_args.solvers, "solver names (default: all registered)");
+  int compare_points = 0;
+  CLI::Option* compare_points_option = compare->add_option(
+      "--points", compare_points, "number of path points of every scenario (overrides N, >= 1)");
+  compare->add_option("--out", compare_args.out, "output directory (default: results)");
+  bool no_figures = false;
+  compare->add_flag("--no-figures", no_figures, "do not run tools/plot_results.py");
 
   CLI::App* solvers = app.add_subcommand("solvers", "list the registered solvers");
 
@@ -50,9 +68,14 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  if (track_points_option->count() > 0) track_args.points = track_points;
+  if (compare_points_option->count() > 0) compare_args.points = compare_points;
+  compare_args.figures = !no_figures;
+
   try {
     if (*kinematics) RunKinematics(kin, std::cout);
-    if (*track) std::cout << SummaryJson(RunTrack(track_args).summary).dump(2) << "\n";
+    if (*track) std::cout << SummaryJson(RunTrack(track_args)).dump(2) << "\n";
+    if (*compare) RunCompare(compare_args, std::cerr);
     if (*solvers) PrintSolvers(std::cout);
     return kExitOk;
   } catch (const UsageError& e) {

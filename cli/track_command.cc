@@ -2,21 +2,38 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <ostream>
 
 #include "cli/exit_codes.h"
+#include "kinematics/data.h"
 #include "kinematics/input_error.h"
 #include "solvers/registry.h"
 
 namespace rcmik::cli {
 
-nlohmann::ordered_json SummaryJson(const TrackSummary& s) {
+nlohmann::ordered_json SummaryJson(const TrackResult& result) {
+  const TrackSummary& s = result.summary;
   nlohmann::ordered_json j;
   j["scenario"] = s.scenario;
   j["solver"] = s.solver;
   j["manipulability"] = s.manipulability;
   j["points"] = s.points;
   j["converged"] = s.converged;
+  nlohmann::ordered_json statuses;
+  for (SolveStatus status :
+       {SolveStatus::kConverged, SolveStatus::kMaxIterations, SolveStatus::kTimeBudget,
+        SolveStatus::kInfeasible, SolveStatus::kNumericalError}) {
+    statuses[std::string(ToString(status))] = 0;
+  }
+  int first_unconverged = -1;
+  for (const PointRecord& p : result.points) {
+    nlohmann::ordered_json& count = statuses[std::string(ToString(p.status))];
+    count = count.get<int>() + 1;
+    if (p.status != SolveStatus::kConverged && first_unconverged < 0) first_unconverged = p.index;
+  }
+  j["statuses"] = statuses;
+  j["first_unconverged"] = first_unconverged;
   j["avg_manipulability"] = s.avg_manipulability;
   j["max_manipulability"] = s.max_manipulability;
   j["min_manipulability"] = s.min_manipulability;
@@ -34,32 +51,88 @@ nlohmann::ordered_json SummaryJson(const TrackSummary& s) {
   return j;
 }
 
-TrackResult RunTrack(const TrackArguments& args) {
-  Scenario scenario = LoadScenario(args.scenario);
-  if (args.manipulability == "on" || args.manipulability == "off") {
-    scenario.solver.manipulability = args.manipulability == "on";
-  } else if (!args.manipulability.empty()) {
-    throw UsageError("--manipulability: expected 'on' or 'off', got '" + args.manipulability + "'");
+ScenarioInstance LoadTrackScenario(const std::string& file, std::optional<int> points) {
+  if (points && *points < 1) {
+    throw UsageError("--points: must be >= 1 (got " + std::to_string(*points) + ")");
   }
-  if (args.points < 0) throw UsageError("--points: must be positive");
-  const ScenarioInstance instance = InstantiateScenario(scenario, args.points);
+  return InstantiateScenario(LoadScenario(file), points.value_or(0));
+}
+
+std::optional<bool> ParseOnOff(const std::string& text, const std::string& option) {
+  if (text.empty()) return std::nullopt;
+  if (text == "on" || text == "off") return text == "on";
+  throw UsageError(option + ": expected 'on' or 'off', got '" + text + "'");
+}
+
+namespace {
+
+std::ofstream OpenForWriting(const std::string& dir, const std::string& name) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  const std::string file = dir + "/" + name;
+  std::ofstream out(file);
+  if (!out) throw UsageError("--out: cannot write " + file);
+  return out;
+}
+
+void WriteXyz(std::ostream& out, const Vector3& p) {
+  out << ',' << p.x() << ',' << p.y() << ',' << p.z();
+}
+
+}  // namespace
+
+void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& result,
+                      std::ostream& out) {
+  const Model& model = instance.model;
+  const std::optional<RcmGeometry>& rcm = instance.rcm;
+  out << "index,target_x,target_y,target_z,tip_x,tip_y,tip_z";
+  if (rcm) {
+    out << ",pre_x,pre_y,pre_z,post_x,post_y,post_z,rcm_x,rcm_y,rcm_z,trocar_x,trocar_y,trocar_z";
+  }
+  out << "\n" << std::setprecision(17);
+  Data data(model);
+  RcmState rcm_state(model);
+  for (const PointRecord& p : result.points) {
+    ForwardKinematics(model, data, p.q);
+    out << p.index;
+    WriteXyz(out, instance.path[static_cast<std::size_t>(p.index)].translation());
+    WriteXyz(out, data.X_BF[static_cast<std::size_t>(model.tip_frame())].translation());
+    if (rcm) {
+      ComputeRcm(model, data, *rcm, rcm_state);  // p_rcm is only drawn; its error is in points.csv
+      WriteXyz(out, data.X_BF[static_cast<std::size_t>(rcm->pre_frame)].translation());
+      WriteXyz(out, data.X_BF[static_cast<std::size_t>(rcm->post_frame)].translation());
+      WriteXyz(out, rcm_state.p_rcm_B);
+      WriteXyz(out, rcm->p_trocar_B);
+    }
+    out << "\n";
+  }
+}
+
+TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver_name,
+                             std::optional<bool> manipulability, const std::string& out) {
   std::unique_ptr<IkSolver> solver;
   try {
-    solver = CreateSolver(args.solver);
+    solver = CreateSolver(solver_name);
   } catch (const InputError& e) {
     throw UsageError(std::string("--solver: ") + e.what());
   }
-  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  SolverSettings settings = instance.scenario.solver;
+  if (manipulability) settings.manipulability = *manipulability;
+  solver->Setup(instance.model, instance.rcm, settings);
   TrackResult result = TrackPath(*solver, instance);
-  if (!args.out.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(args.out, error);
-    const std::string file = args.out + "/points.csv";
-    std::ofstream csv(file);
-    if (!csv) throw UsageError("--out: cannot write " + file);
-    WritePointsCsv(result, csv);
+  if (!out.empty()) {
+    std::ofstream points = OpenForWriting(out, "points.csv");
+    WritePointsCsv(result, points);
+    std::ofstream geometry = OpenForWriting(out, "geometry.csv");
+    WriteGeometryCsv(instance, result, geometry);
   }
   return result;
+}
+
+TrackResult RunTrack(const TrackArguments& args) {
+  const std::optional<bool> manipulability = ParseOnOff(args.manipulability, "--manipulability");
+  const ScenarioInstance instance = LoadTrackScenario(args.scenario, args.points);
+  return RunTrackScenario(instance, args.solver, manipulability, args.out);
 }
 
 void PrintSolvers(std::ostream& out) {

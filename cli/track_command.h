@@ -1,8 +1,10 @@
-// `rcmik track` and `rcmik solvers`.
+// `rcmik track` and `rcmik solvers`; RunTrackScenario is also the one code
+// path of every run of `rcmik compare`.
 #pragma once
 
 #include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "solvers/tracking.h"
@@ -13,15 +15,36 @@ struct TrackArguments {
   std::string scenario;        // scenario file
   std::string solver;          // registered name
   std::string manipulability;  // "on", "off" or "" (the scenario's setting)
-  int points = 0;              // > 0 overrides the scenario's N
-  std::string out;             // directory for points.csv ("" = none)
+  std::optional<int> points;   // overrides the scenario's N; must be >= 1
+  std::string out;             // directory for points.csv and geometry.csv ("" = none)
 };
 
-// The summary object of one run, as `rcmik track` prints it.
-nlohmann::ordered_json SummaryJson(const TrackSummary& summary);
+// The summary object of one run, as `rcmik track` prints it: the TrackSummary
+// fields plus `statuses` (the number of points per SolveStatus) and
+// `first_unconverged` (index of the first point that did not converge, -1 if none).
+nlohmann::ordered_json SummaryJson(const TrackResult& result);
 
-// Runs one scenario with one solver; writes out/points.csv if `out` is set;
-// returns the summary. Throws UsageError / InputError.
+// Loads a scenario with the command line's point count (UsageError if < 1).
+ScenarioInstance LoadTrackScenario(const std::string& file, std::optional<int> points);
+
+// "on" / "off" -> true / false, "" -> nullopt; UsageError otherwise.
+std::optional<bool> ParseOnOff(const std::string& text, const std::string& option);
+
+// One run: sets up `solver` (UsageError if unknown) on the instance, with
+// `manipulability` overriding the scenario's setting, tracks the path and,
+// if `out` is not empty, writes out/points.csv (WritePointsCsv) and
+// out/geometry.csv (WriteGeometryCsv).
+TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver,
+                             std::optional<bool> manipulability, const std::string& out);
+
+// geometry.csv, one row per path point, positions in the base frame (m):
+// index,target_x,target_y,target_z,tip_x,tip_y,tip_z and, with an RCM,
+// pre_x,pre_y,pre_z,post_x,post_y,post_z (the shaft ends p_pre, p_post at the
+// solved q), rcm_x,rcm_y,rcm_z (p_rcm) and trocar_x,trocar_y,trocar_z.
+void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& result,
+                      std::ostream& out);
+
+// `rcmik track`: LoadTrackScenario + RunTrackScenario.
 TrackResult RunTrack(const TrackArguments& args);
 
 void PrintSolvers(std::ostream& out);

@@ -1,0 +1,269 @@
+#include "cli/compare_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <set>
+
+#include "cli/build_info.h"
+#include "cli/build_info_config.h"
+#include "cli/compare_report.h"
+#include "cli/exit_codes.h"
+#include "cli/track_command.h"
+#include "solvers/registry.h"
+
+namespace rcmik::cli {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+std::string EnvOr(const char* name, const std::string& fallback) {
+  const char* value = std::getenv(name);
+  return value && *value ? std::string(value) : fallback;
+}
+
+std::string Join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
+  return text;
+}
+
+std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requested) {
+  const std::vector<std::string> registered = SolverNames();
+  if (requested.empty()) return registered;
+  std::set<std::string> seen;
+  for (const std::string& name : requested) {
+    if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
+      throw UsageError("--solvers: unknown solver '" + name +
+                       "' (registered: " + Join(registered, ", ") + ")");
+    }
+    if (!seen.insert(name).second) throw UsageError("--solvers: '" + name + "' given twice");
+  }
+  return requested;
+}
+
+// The command line that reproduces a run (for results.md).
+std::string CommandLine(const CompareArguments& args) {
+  std::string command = "rcmik compare";
+  if (!args.scenarios.empty()) command += " --scenarios " + Join(args.scenarios, " ");
+  if (!args.solvers.empty()) command += " --solvers " + Join(args.solvers, " ");
+  if (args.points) command += " --points " + std::to_string(*args.points);
+  command += " --out " + args.out;
+  if (!args.figures) command += " --no-figures";
+  return command;
+}
+
+std::string Scientific(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+std::string MatrixText(const Matrix3& R) {
+  std::string text = "[";
+  for (int r = 0; r < 3; ++r) {
+    text += r ? ", [" : "[";
+    for (int c = 0; c < 3; ++c) text += (c ? ", " : "") + Scientific(R(r, c));
+    text += "]";
+  }
+  return text + "]";
+}
+
+// How a scenario file departs from what the paper states: the target
+// orientation and the gains that differ from Table I's mapping (the
+// defaults of problems/settings.h, docs/scenarios.md "Gain mapping").
+std::vector<std::string> Differences(const ScenarioInstance& instance,
+                                     const PublishedTables& published) {
+  std::vector<std::string> differences;
+  const Scenario& scenario = instance.scenario;
+  const auto found = published.scenarios.find(scenario.name);
+  const std::string chain = found == published.scenarios.end() ? "" : found->second.chain;
+  if (scenario.path.type != PathType::kCsv &&
+      !scenario.path.orientation.isApprox(published.orientation, 1e-9)) {
+    std::string line =
+        "target orientation " + MatrixText(scenario.path.orientation) +
+        " (rows) instead of the paper's stated R_d = " + MatrixText(published.orientation) +
+        " (R_up)";
+    if (instance.rcm && chain == "KC-1") {
+      line +=
+          ": with the RCM, KC-1's two-joint +-90 deg wrist cannot tilt the jaw as far from the "
+          "shaft as R_up needs; the authors' own setup paired R_down with KC-1 (docs/chains.md, "
+          "docs/scenarios.md)";
+    }
+    differences.push_back(line + ".");
+  }
+  const auto table = published.table_i_gains.find(chain);
+  if (table == published.table_i_gains.end()) return differences;  // no Table I for this chain
+  // Gains that depart from Table I, grouped by the reason (docs/scenarios.md "Tuned gains").
+  std::string slack, manipulability, other;
+  bool manipulability_lower = false;
+  for (const GainField& field : kGainFields) {
+    const double value = scenario.solver.gains.*field.value, mapped = table->second.*field.value;
+    if (value == mapped) continue;
+    const std::string name = field.name;
+    std::string& list = name == "K_w1" || name == "K_w2" ? slack
+                        : name == "K_t3"                 ? manipulability
+                                                         : other;
+    list += (list.empty() ? "" : ", ") + name + " = " + Scientific(value) +
+            " (Table I: " + Scientific(mapped) + ")";
+    manipulability_lower |= name == "K_t3" && value < mapped;
+  }
+  const std::string source = " (docs/scenarios.md, \"Tuned gains\").";
+  if (!slack.empty()) {
+    differences.push_back(slack +
+                          ": with Table I's weight the joint-limit slack is nearly free next to "
+                          "the pose task, so steps leave the limits and the iteration stalls "
+                          "when they are clamped" +
+                          source);
+  }
+  if (!manipulability.empty()) {
+    differences.push_back(manipulability +
+                          (manipulability_lower
+                               ? ": with Table I's weight the manipulability row's null-space "
+                                 "step keeps the pose error from settling below max_error"
+                               : ": with Table I's weight the optimisation barely changes m") +
+                          source);
+  }
+  if (!other.empty()) differences.push_back(other + " (see the scenario file's comments).");
+  return differences;
+}
+
+std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string LastLine(const std::string& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Runs the figure script on `out`; fills the figures or the reason there are none.
+void DrawFigures(const CompareArguments& args, ReportInput& report, std::ostream& progress) {
+  const std::string python =
+      args.python.empty() ? EnvOr("RCMIK_PYTHON", "/usr/bin/python3") : args.python;
+  const std::string script = args.plot_script.empty()
+                                 ? EnvOr("RCMIK_PLOT_SCRIPT", RCMIK_DEFAULT_PLOT_SCRIPT)
+                                 : args.plot_script;
+  const fs::path dir = fs::path(args.out) / "figures";
+  std::error_code error;
+  fs::create_directories(dir, error);
+  fs::remove(dir / "figures.json", error);
+  if (!args.figures) {
+    report.figures_not_drawn = "not requested (--no-figures).";
+    return;
+  }
+  if (access(python.c_str(), X_OK) != 0) {
+    report.figures_not_drawn = python + " was not found (set RCMIK_PYTHON).";
+  } else if (!fs::exists(script)) {
+    report.figures_not_drawn =
+        "the figure script " + script + " was not found (set RCMIK_PLOT_SCRIPT).";
+  } else {
+    progress << "rcmik compare: drawing figures with " << script << "\n";
+    const std::string log = (dir / "plot.log").string();
+    const int status = std::system((ShellQuote(python) + " " + ShellQuote(script) + " " +
+                                    ShellQuote(args.out) + " >" + ShellQuote(log) + " 2>&1")
+                                       .c_str());
+    const fs::path index = dir / "figures.json";
+    if (status != 0 || !fs::exists(index)) {
+      report.figures_not_drawn = script + " failed (" + LastLine(log) + "; log: " + log + ").";
+    } else {
+      std::ifstream in(index);
+      for (const Json& figure : Json::parse(in)) {
+        report.figures.push_back({"figures/" + figure.at("file").get<std::string>(),
+                                  figure.at("caption").get<std::string>()});
+      }
+    }
+  }
+  if (!report.figures_not_drawn.empty()) {
+    progress << "rcmik compare: warning: figures were not drawn: " << report.figures_not_drawn
+             << "\n";
+  }
+}
+
+}  // namespace
+
+std::string DataDir() { return EnvOr("RCMIK_DATA_DIR", RCMIK_DEFAULT_DATA_DIR); }
+
+std::vector<std::string> DefaultScenarios() {
+  std::vector<std::string> files;
+  for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
+    files.push_back(DataDir() + "/scenarios/" + name + ".yaml");
+  }
+  return files;
+}
+
+Json RunCompare(const CompareArguments& args, std::ostream& progress) {
+  // Every argument is checked before the first run.
+  ReportInput report;
+  report.solvers = CheckedSolvers(args.solvers);
+  if (args.points && *args.points < 1) {
+    throw UsageError("--points: must be >= 1 (got " + std::to_string(*args.points) + ")");
+  }
+  if (args.out.empty()) throw UsageError("--out: must not be empty");
+  report.published = LoadPublishedTables(DataDir() + "/published/paper_tables.yaml");
+  std::vector<ScenarioInstance> instances;
+  std::set<std::string> names;
+  for (const std::string& file : args.scenarios.empty() ? DefaultScenarios() : args.scenarios) {
+    instances.push_back(LoadTrackScenario(file, args.points));
+    const ScenarioInstance& instance = instances.back();
+    if (!names.insert(instance.scenario.name).second) {
+      throw UsageError("--scenarios: two scenarios named '" + instance.scenario.name + "'");
+    }
+    report.scenarios.push_back({instance.scenario.name, instance.scenario.description,
+                                instance.rcm.has_value(), Differences(instance, report.published)});
+  }
+  std::error_code error;
+  fs::create_directories(args.out, error);
+  if (error) throw UsageError("--out: cannot create " + args.out + ": " + error.message());
+
+  Json runs = Json::array();
+  const std::size_t total = 2 * instances.size() * report.solvers.size();
+  for (const ScenarioInstance& instance : instances) {
+    for (const std::string& solver : report.solvers) {
+      for (bool manipulability : {false, true}) {
+        const std::string name = instance.scenario.name;
+        const std::string dir =
+            args.out + "/" + name + "/" + solver + (manipulability ? "_on" : "_off");
+        const auto start = std::chrono::steady_clock::now();
+        const TrackResult result = RunTrackScenario(instance, solver, manipulability, dir);
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+        runs.push_back(SummaryJson(result));
+        char line[64];
+        std::snprintf(line, sizeof(line), "%.1f s", elapsed.count());
+        progress << "[" << runs.size() << "/" << total << "] " << name << " " << solver
+                 << " manip=" << (manipulability ? "on" : "off") << ": " << result.summary.converged
+                 << "/" << result.summary.points << " converged, " << line << "\n"
+                 << std::flush;
+      }
+    }
+  }
+  report.summary = {{"machine", MachineJson()}, {"runs", runs}};
+  {
+    std::ofstream out(args.out + "/summary.json");
+    if (!out) throw UsageError("--out: cannot write " + args.out + "/summary.json");
+    out << report.summary.dump(2) << "\n";
+  }
+  DrawFigures(args, report, progress);
+  report.command = CommandLine(args);
+  std::ofstream markdown(args.out + "/results.md");
+  if (!markdown) throw UsageError("--out: cannot write " + args.out + "/results.md");
+  WriteResultsMarkdown(report, markdown);
+  progress << "rcmik compare: wrote " << args.out << "/results.md and " << args.out
+           << "/summary.json\n";
+  return report.summary;
+}
+
+}  // namespace rcmik::cli

@@ -1,0 +1,42 @@
+// `rcmik compare`: every solver on the same scenarios, manipulability
+// optimisation off and on, with the paper's published values beside the
+// measured ones. Each run is `rcmik track`'s code path (RunTrackScenario).
+#pragma once
+
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rcmik::cli {
+
+struct CompareArguments {
+  std::vector<std::string> scenarios;  // scenario files; empty: the paper's four (DefaultScenarios)
+  std::vector<std::string> solvers;    // registered names; empty: every registered solver
+  std::optional<int> points;           // overrides every scenario's N; must be >= 1
+  std::string out = "results";         // output directory
+  bool figures = true;                 // run the figure script
+  std::string python;                  // "": $RCMIK_PYTHON, else /usr/bin/python3
+  std::string plot_script;             // "": $RCMIK_PLOT_SCRIPT, else the source tree's
+};
+
+// The directory of the paper's scenarios and the published tables:
+// $RCMIK_DATA_DIR if set, else the source tree's data/ (fixed at configure time).
+std::string DataDir();
+
+// DataDir()/scenarios/{kc1_helix_rcm,kc2_helix_rcm,kc1_lissajous,kc2_lissajous}.yaml.
+std::vector<std::string> DefaultScenarios();
+
+// Runs every (scenario, solver, off/on) in that order, with one progress line
+// per run on `progress`, and writes into args.out:
+//   <scenario>/<solver>_<off|on>/points.csv and geometry.csv (as rcmik track),
+//   summary.json ({"machine": MachineJson(), "runs": [SummaryJson of each run]}),
+//   figures/*.png (tools/plot_results.py; a warning on `progress` if it cannot run),
+//   results.md.
+// Validates every argument before the first run: UsageError for an unknown or
+// repeated solver, a repeated scenario name or --points < 1; InputError for a
+// missing or bad scenario file or published tables file. Returns summary.json.
+nlohmann::ordered_json RunCompare(const CompareArguments& args, std::ostream& progress);
+
+}  // namespace rcmik::cli

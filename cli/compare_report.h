@@ -1,0 +1,87 @@
+// The pieces of `rcmik compare`'s results.md: the paper's published values
+// (data/published/paper_tables.yaml) and the Markdown report built from
+// summary.json, so that every measured number in the report is one of
+// summary.json's.
+#pragma once
+
+#include <iosfwd>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinematics/types.h"
+#include "problems/settings.h"
+
+namespace rcmik::cli {
+
+// Table II / III values of one run of the paper (without or with optimisation).
+struct PublishedRun {
+  std::optional<double> avg_manipulability, max_manipulability, avg_rcm_error_mm, avg_pose_error;
+};
+
+struct PublishedScenario {
+  std::string table;  // "II" or "III"
+  std::string chain;  // "KC-1", "KC-2"
+  PublishedRun off, on;
+  std::optional<double> avg_manipulability_change_percent;  // as the paper's text states it
+};
+
+struct PublishedTables {
+  std::string source;                                  // the paper and its tables
+  Matrix3 orientation;                                 // R_d as the paper states it
+  std::string timing;                                  // the paper's timing statement
+  std::map<std::string, TaskGains> table_i_gains;      // by chain, in rcmik's form
+  std::map<std::string, PublishedScenario> scenarios;  // by rcmik scenario name
+};
+
+// The gains by their scenario-file names (solver.gains.K_t1, ...).
+struct GainField {
+  const char* name;
+  double TaskGains::*value;
+};
+extern const GainField kGainFields[10];
+
+// Reads paper_tables.yaml; throws InputError naming the file and key.
+PublishedTables LoadPublishedTables(const std::string& file);
+
+// What the report needs to know about a scenario besides its runs.
+struct ReportScenario {
+  std::string name;
+  std::string description;
+  bool rcm = false;
+  // How it departs from the paper, one Markdown sentence each; the report
+  // lists a sentence once with every scenario it applies to.
+  // How it departs from the paper, one Markdown sentence each; the report
+  // lists a sentence once with every scenario it applies to.
+  std::vector<std::string> differences;
+};
+
+struct ReportFigure {
+  std::string file;  // relative to results.md
+  std::string caption;
+};
+
+struct ReportInput {
+  nlohmann::ordered_json summary;  // summary.json: {"machine": ..., "runs": [...]}
+  std::vector<ReportScenario> scenarios;
+  std::vector<std::string> solvers;
+  PublishedTables published;
+  std::vector<ReportFigure> figures;
+  std::string figures_not_drawn;  // why there are no figures ("" if drawn)
+  std::string command;            // the command line that produced the report
+};
+
+// The label of every published value in the report.
+inline constexpr const char* kPublishedLabel = "published (paper), not measured here";
+
+// results.md: Tables II and III beside the published values, the change of
+// average manipulability with optimisation, per-run timing and status
+// counts, what differs from the paper, and the figures.
+void WriteResultsMarkdown(const ReportInput& input, std::ostream& out);
+
+// Numbers as the report prints them (4 significant digits; "-" if absent).
+std::string FormatNumber(std::optional<double> value);
+
+}  // namespace rcmik::cli

@@ -1,0 +1,402 @@
+// `rcmik compare`: the files it writes, that results.md shows summary.json's
+// numbers and labels the paper's as published, reproducibility, bad
+// arguments, and one run through the built binary.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "cli/compare_command.h"
+#include "cli/compare_report.h"
+#include "cli/exit_codes.h"
+#include "kinematics/input_error.h"
+
+namespace rcmik::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::string Scenario(const std::string& name) {
+  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh directory per test, removed afterwards.
+class CompareTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rcmik_compare_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A reduced comparison: two paper scenarios (with and without the RCM),
+  // two solvers, a few points, no figures.
+  CompareArguments Reduced(const std::string& out) const {
+    CompareArguments args;
+    args.scenarios = {Scenario("kc1_helix_rcm"), Scenario("kc2_lissajous")};
+    args.solvers = {"hqp", "wqp"};
+    args.points = 4;
+    args.out = (dir_ / out).string();
+    args.figures = false;
+    return args;
+  }
+
+  fs::path dir_;
+};
+
+// The cells of a Markdown table row ("| a | b |" -> {"a", "b"}).
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line.substr(1));
+  std::string cell;
+  while (std::getline(in, cell, '|')) {
+    const std::size_t first = cell.find_first_not_of(' ');
+    const std::size_t last = cell.find_last_not_of(' ');
+    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+  }
+  return cells;
+}
+
+// The Markdown table that follows `heading` in `text`: header cells, then rows.
+std::vector<std::vector<std::string>> TableAfter(const std::string& text,
+                                                 const std::string& heading) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(text.substr(text.find(heading)));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("|", 0) == 0) {
+      if (line.rfind("|---", 0) != 0) rows.push_back(Cells(line));
+    } else if (!rows.empty()) {
+      break;
+    }
+  }
+  return rows;
+}
+
+const Json& FindRun(const Json& summary, const std::string& scenario, const std::string& solver,
+                    bool manipulability) {
+  for (const Json& run : summary.at("runs")) {
+    if (run.at("scenario") == scenario && run.at("solver") == solver &&
+        run.at("manipulability") == manipulability) {
+      return run;
+    }
+  }
+  throw std::runtime_error("no run " + scenario + " " + solver);
+}
+
+// A number printed with 4 significant digits equals the JSON value.
+void ExpectPrinted(const std::string& cell, double value, const std::string& where) {
+  ASSERT_NE(cell, "-") << where;
+  EXPECT_NEAR(std::stod(cell), value, 5e-4 * std::abs(value) + 1e-300) << where;
+}
+
+TEST_F(CompareTest, ReducedRunWritesEveryFile) {
+  std::stringstream progress;
+  const Json summary = RunCompare(Reduced("out"), progress);
+  const fs::path out = dir_ / "out";
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "results.md"));
+  EXPECT_EQ(Json::parse(ReadFile(out / "summary.json")), summary);
+  ASSERT_EQ(summary.at("runs").size(), 8u);
+  for (const char* key : {"host", "cpu", "cores", "os", "compiler", "build_type", "flags"}) {
+    EXPECT_TRUE(summary.at("machine").contains(key)) << key;
+  }
+  for (const char* library : {"eigen", "ceres", "nlopt", "ipopt", "urdfdom", "yaml-cpp"}) {
+    EXPECT_FALSE(summary.at("machine").at("libraries").at(library).get<std::string>().empty())
+        << library;
+  }
+  for (const std::string scenario : {"kc1_helix_rcm", "kc2_lissajous"}) {
+    for (const std::string run : {"hqp_off", "hqp_on", "wqp_off", "wqp_on"}) {
+      const fs::path dir = out / scenario / run;
+      const std::string points = ReadFile(dir / "points.csv");
+      const std::string geometry = ReadFile(dir / "geometry.csv");
+      EXPECT_EQ(std::count(points.begin(), points.end(), '\n'), 5) << dir;  // header + 4 points
+      EXPECT_EQ(std::count(geometry.begin(), geometry.end(), '\n'), 5) << dir;
+      // Shaft ends only where there is an RCM.
+      EXPECT_EQ(geometry.find("pre_x") != std::string::npos, scenario == "kc1_helix_rcm") << dir;
+    }
+  }
+  EXPECT_THAT(progress.str(), HasSubstr("[1/8] kc1_helix_rcm hqp manip=off: "));
+  EXPECT_THAT(progress.str(), HasSubstr("[8/8] kc2_lissajous wqp manip=on: "));
+  EXPECT_THAT(ReadFile(out / "results.md"), HasSubstr("Figures were not drawn"));
+}
+
+TEST_F(CompareTest, TablesShowTheNumbersOfSummaryJson) {
+  std::stringstream progress;
+  const Json summary = RunCompare(Reduced("out"), progress);
+  const std::string md = ReadFile(dir_ / "out" / "results.md");
+
+  const struct {
+    const char* heading;
+    const char* scenario;
+  } tables[] = {{"## Table II", "kc1_helix_rcm"}, {"## Table III", "kc2_lissajous"}};
+  const std::map<std::string, std::pair<std::string, double>> metrics = {
+      {"avg manipulability", {"avg_manipulability", 1.0}},
+      {"max manipulability", {"max_manipulability", 1.0}},
+      {"avg RCM error (mm)", {"avg_rcm_error_m", 1e3}},
+      {"avg pose error", {"avg_pose_error", 1.0}}};
+  for (const auto& table : tables) {
+    const auto rows = TableAfter(md, table.heading);
+    ASSERT_GE(rows.size(), 2u) << table.heading;
+    const std::vector<std::string>& header = rows.front();
+    int measured = 0;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const std::vector<std::string>& row = rows[r];
+      if (row[1] == kPublishedLabel) continue;
+      const std::string solver = row[1].substr(1, row[1].size() - 2);  // `hqp` -> hqp
+      const auto& [key, scale] = metrics.at(row[0]);
+      for (std::size_t c = 2; c < header.size(); ++c) {
+        ASSERT_THAT(header[c], HasSubstr(table.scenario));
+        const bool on = header[c].find("with opt.") != std::string::npos &&
+                        header[c].find("without opt.") == std::string::npos;
+        ExpectPrinted(row[c],
+                      scale * FindRun(summary, table.scenario, solver, on).at(key).get<double>(),
+                      row[0] + " " + solver + " " + header[c]);
+        ++measured;
+      }
+    }
+    EXPECT_EQ(measured, 2 * 2 * (table.scenario == std::string("kc1_helix_rcm") ? 4 : 3));
+  }
+
+  const auto runs = TableAfter(md, "## Per-point solve time");
+  ASSERT_EQ(runs.size(), 1u + summary.at("runs").size());
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    const std::vector<std::string>& row = runs[r];
+    const Json& run = FindRun(summary, row[0].substr(1, row[0].size() - 2),
+                              row[1].substr(1, row[1].size() - 2), row[2] == "on");
+    EXPECT_EQ(row[3], std::to_string(run.at("converged").get<int>()) + "/" +
+                          std::to_string(run.at("points").get<int>()));
+    EXPECT_EQ(row[4], std::to_string(run.at("statuses").at("time_budget").get<int>()));
+    ExpectPrinted(row[6], run.at("solve_us").at("median"), "median");
+    ExpectPrinted(row[7], run.at("solve_us").at("p95"), "p95");
+    ExpectPrinted(row[8], run.at("solve_us").at("max"), "max");
+    ExpectPrinted(row[9], run.at("solve_us").at("mean"), "mean");
+    ExpectPrinted(row[10], run.at("avg_iterations"), "iterations");
+    EXPECT_EQ(row[11], std::to_string(run.at("joint_limit_violations").get<int>()));
+    EXPECT_EQ(row[12], std::to_string(run.at("limit_clamps").get<int>()));
+    ExpectPrinted(row[13], run.at("min_manipulability"), "min m");
+  }
+
+  const auto change = TableAfter(md, "## Change of average manipulability");
+  ASSERT_EQ(change.size(), 4u);  // header, published, hqp, wqp
+  for (std::size_t r = 2; r < change.size(); ++r) {
+    const std::string solver = change[r][0].substr(1, change[r][0].size() - 2);
+    for (std::size_t c = 1; c < change[r].size(); ++c) {
+      const std::string scenario = c == 1 ? "kc1_helix_rcm" : "kc2_lissajous";
+      const double off = FindRun(summary, scenario, solver, false).at("avg_manipulability");
+      const double on = FindRun(summary, scenario, solver, true).at("avg_manipulability");
+      EXPECT_NEAR(std::stod(change[r][c]), 100.0 * (on / off - 1.0), 0.051) << change[r][c];
+    }
+  }
+}
+
+TEST_F(CompareTest, PublishedValuesAreLabelledAsPublished) {
+  std::stringstream progress;
+  RunCompare(Reduced("out"), progress);
+  const std::string md = ReadFile(dir_ / "out" / "results.md");
+  const PublishedTables published =
+      LoadPublishedTables(std::string(RCMIK_DATA_DIR) + "/published/paper_tables.yaml");
+  EXPECT_EQ(published.scenarios.size(), 4u);
+  // Table II's published avg manipulability row: KC-1 without / with optimisation.
+  const auto table = TableAfter(md, "## Table II");
+  ASSERT_GE(table.size(), 2u);
+  EXPECT_EQ(table[1][0], "avg manipulability");
+  EXPECT_EQ(table[1][1], "published (paper), not measured here");
+  EXPECT_EQ(std::stod(table[1][2]),
+            *published.scenarios.at("kc1_helix_rcm").off.avg_manipulability);
+  EXPECT_EQ(std::stod(table[1][3]), *published.scenarios.at("kc1_helix_rcm").on.avg_manipulability);
+  EXPECT_DOUBLE_EQ(std::stod(table[1][2]), 0.270);  // the paper's Table II
+  // The paper's +146 % (kc2_lissajous) sits in the published row of the change table.
+  const auto change = TableAfter(md, "## Change of average manipulability");
+  EXPECT_EQ(change[1][0], kPublishedLabel);
+  EXPECT_EQ(change[1][2], "+146.0 %");
+  const auto table3 = TableAfter(md, "## Table III");
+  ASSERT_GE(table3.size(), 2u);
+  EXPECT_EQ(table3[1][1], kPublishedLabel);
+  EXPECT_EQ(table3[1][3], "0.824");  // the paper's Table III, KC-2 with optimisation
+  // Each row is either the published one of its metric or a measured solver's.
+  for (const auto* rows : {&table, &table3}) {
+    int labelled = 0;
+    for (std::size_t r = 1; r < rows->size(); ++r) {
+      const std::string& source = (*rows)[r][1];
+      labelled += source == kPublishedLabel ? 1 : 0;
+      EXPECT_TRUE(source == kPublishedLabel || source == "`hqp`" || source == "`wqp`") << source;
+    }
+    EXPECT_EQ(labelled, rows == &table ? 4 : 3);
+  }
+  EXPECT_THAT(md, HasSubstr("except those labelled \"published (paper), not measured here\""));
+}
+
+// Scenario copies with a budget no point reaches, so that nothing depends on time.
+std::string WithoutTimeBudget(const fs::path& dir, const std::string& name) {
+  std::string text = ReadFile(Scenario(name));
+  const std::string budget = "max_time_ms: 10.0";
+  const std::size_t at = text.find(budget);
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, budget.size(), "max_time_ms: 1.0e6");
+  const std::string urdf = "urdf: ../urdf/";
+  text.replace(text.find(urdf), urdf.size(), "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
+  const fs::path file = dir / (name + ".yaml");
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+// points.csv without its solve_us column.
+std::string WithoutTimes(const std::string& csv) {
+  std::stringstream in(csv), out;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string field;
+    for (int column = 0; std::getline(fields, field, ','); ++column) {
+      if (column != 3) out << field << ',';
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+TEST_F(CompareTest, TwoRunsGiveIdenticalNumbersTimingsAside) {
+  CompareArguments args;
+  args.scenarios = {WithoutTimeBudget(dir_, "kc1_helix_rcm"),
+                    WithoutTimeBudget(dir_, "kc2_lissajous")};
+  args.solvers = {"hqp", "wqp", "nsp"};
+  args.points = 12;
+  args.figures = false;
+  std::stringstream progress;
+  args.out = (dir_ / "a").string();
+  Json first = RunCompare(args, progress);
+  args.out = (dir_ / "b").string();
+  Json second = RunCompare(args, progress);
+  for (Json* summary : {&first, &second}) {
+    for (Json& run : summary->at("runs")) {
+      EXPECT_EQ(run.at("statuses").at("time_budget"), 0);
+      run.erase("solve_us");
+    }
+  }
+  EXPECT_EQ(first.at("runs"), second.at("runs"));
+  for (const std::string scenario : {"kc1_helix_rcm", "kc2_lissajous"}) {
+    for (const std::string run : {"nsp_off", "nsp_on", "hqp_on"}) {
+      const fs::path a = dir_ / "a" / scenario / run, b = dir_ / "b" / scenario / run;
+      EXPECT_EQ(WithoutTimes(ReadFile(a / "points.csv")), WithoutTimes(ReadFile(b / "points.csv")));
+      EXPECT_EQ(ReadFile(a / "geometry.csv"), ReadFile(b / "geometry.csv"));
+    }
+  }
+}
+
+TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {
+  std::stringstream progress;
+  CompareArguments args = Reduced("out");
+  args.solvers = {"hqp", "nope"};
+  try {
+    RunCompare(args, progress);
+    ADD_FAILURE() << "no error for an unknown solver";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--solvers: unknown solver 'nope' (registered: hqp"));
+  }
+  args = Reduced("out");
+  args.solvers = {"hqp", "hqp"};
+  EXPECT_THROW(RunCompare(args, progress), UsageError);
+  args = Reduced("out");
+  args.points = 0;
+  try {
+    RunCompare(args, progress);
+    ADD_FAILURE() << "no error for --points 0";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--points: must be >= 1 (got 0)"));
+  }
+  args = Reduced("out");
+  args.scenarios.push_back((dir_ / "missing.yaml").string());
+  try {
+    RunCompare(args, progress);
+    ADD_FAILURE() << "no error for a missing scenario";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("missing.yaml: scenario file not found"));
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));  // nothing ran
+  EXPECT_EQ(progress.str(), "");
+}
+
+TEST_F(CompareTest, WithoutPythonItStillSucceedsAndSaysSo) {
+  CompareArguments args = Reduced("out");
+  args.figures = true;
+  args.python = (dir_ / "no_python3").string();
+  std::stringstream progress;
+  RunCompare(args, progress);
+  EXPECT_THAT(progress.str(), HasSubstr("warning: figures were not drawn"));
+  const std::string md = ReadFile(dir_ / "out" / "results.md");
+  EXPECT_THAT(md, HasSubstr("Figures were not drawn: " + args.python + " was not found"));
+  EXPECT_THAT(md, Not(HasSubstr(".png")));
+}
+
+// ---- The binary ----
+
+struct ProcessRun {
+  int exit_code;
+  std::string err;
+};
+
+ProcessRun Rcmik(const fs::path& dir, const std::string& arguments) {
+  const fs::path err = dir / "stderr.txt";
+  const int status = std::system(
+      (std::string(RCMIK_CLI) + " " + arguments + " >/dev/null 2>'" + err.string() + "'").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(err)};
+}
+
+TEST_F(CompareTest, BinaryWritesResultsWithFigures) {
+  const fs::path out = dir_ / "out";
+  const ProcessRun run = Rcmik(dir_, "compare --scenarios " + Scenario("kc1_helix_rcm") +
+                                         " --solvers hqp --points 3 --out " + out.string());
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("[2/2] kc1_helix_rcm hqp manip=on: "));
+  const std::string md = ReadFile(out / "results.md");
+  const bool matplotlib = std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
+  if (matplotlib) {
+    for (const char* png : {"manipulability_kc1_helix_rcm.png", "average_manipulability.png",
+                            "solve_times.png", "path_3d_kc1_helix_rcm.png"}) {
+      EXPECT_TRUE(fs::exists(out / "figures" / png)) << png;
+      EXPECT_THAT(md, HasSubstr(std::string("](figures/") + png + ")"));
+    }
+  } else {
+    EXPECT_THAT(run.err, HasSubstr("warning: figures were not drawn"));
+    EXPECT_THAT(md, HasSubstr("Figures were not drawn"));
+  }
+}
+
+TEST_F(CompareTest, BinaryExitCodesForBadArguments) {
+  const std::string scenario = " --scenarios " + Scenario("kc1_helix_rcm");
+  const std::string out = " --out " + (dir_ / "out").string();
+  ProcessRun run = Rcmik(dir_, "compare --solvers nope" + scenario + out);
+  EXPECT_EQ(run.exit_code, kExitUsage);
+  EXPECT_THAT(run.err, HasSubstr("rcmik: --solvers: unknown solver 'nope'"));
+  run = Rcmik(dir_, "compare --points 0" + scenario + out);
+  EXPECT_EQ(run.exit_code, kExitUsage);
+  EXPECT_THAT(run.err, HasSubstr("rcmik: --points: must be >= 1 (got 0)"));
+  run = Rcmik(dir_, "compare --scenarios " + (dir_ / "missing.yaml").string() + out);
+  EXPECT_EQ(run.exit_code, kExitInputFile);
+  EXPECT_THAT(run.err, HasSubstr("missing.yaml: scenario file not found"));
+  run = Rcmik(dir_, "compare --points" + scenario + out);
+  EXPECT_EQ(run.exit_code, kExitUsage);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace
+}  // namespace rcmik::cli

@@ -1,0 +1,200 @@
+#!/usr/bin/python3
+"""Figures of an `rcmik compare` output directory (the paper's Figs. 1-7).
+
+Usage: /usr/bin/python3 tools/plot_results.py DIR
+
+Reads DIR/summary.json and each run's DIR/<scenario>/<solver>_<off|on>/points.csv
+and geometry.csv (cli/track_command.h documents the columns), writes PNGs into
+DIR/figures/ and DIR/figures/figures.json, the list of [{"file", "caption"}]
+that `rcmik compare` embeds in results.md. Exits 2 if matplotlib is missing.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("plot_results.py: matplotlib is not installed (apt-get install python3-matplotlib)",
+          file=sys.stderr)
+    sys.exit(2)
+
+DPI = 80
+OFF_COLOUR, ON_COLOUR = "tab:red", "tab:blue"  # the paper: red without, blue with optimisation
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def run_dir(root, run):
+    return os.path.join(root, run["scenario"], run["solver"] + ("_on" if run["manipulability"] else "_off"))
+
+
+def ordered(items):
+    """Unique items in first-seen order."""
+    seen = []
+    for item in items:
+        if item not in seen:
+            seen.append(item)
+    return seen
+
+
+def panels(count, columns, width, height, sharey=False):
+    """A figure with `count` panels on a grid `columns` wide; returns it and the used axes."""
+    rows, cols = int(math.ceil(count / columns)), min(count, columns)
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False,
+                             sharey=sharey)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:count])
+
+
+def save(fig, out, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=DPI)
+    plt.close(fig)
+    return name
+
+
+def manipulability_per_point(root, runs, scenario, solvers, out):
+    """Figs. 3 and 5: m per path point, without and with optimisation, one panel per solver."""
+    fig, axes = panels(len(solvers), 4, 3.2, 2.4, sharey=True)
+    for ax, solver in zip(axes, solvers):
+        for on, colour, label in ((False, OFF_COLOUR, "without opt."), (True, ON_COLOUR, "with opt.")):
+            run = runs.get((scenario, solver, on))
+            if run is None:
+                continue
+            points = read_csv(os.path.join(run_dir(root, run), "points.csv"))
+            ax.plot([int(p["index"]) for p in points], [float(p["manipulability"]) for p in points],
+                    color=colour, label=label, linewidth=1.2)
+        ax.set_title(solver, fontsize=9)
+        ax.set_xlabel("path point", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("manipulability m", fontsize=8)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(scenario + ": manipulability per path point", fontsize=10)
+    name = save(fig, out, "manipulability_%s.png" % scenario)
+    return name, ("Manipulability per path point on %s, without (red) and with (blue) "
+                  "optimisation, per solver (the paper's Figs. 3 and 5)." % scenario)
+
+
+def average_manipulability(runs, scenarios, solvers, out):
+    """Figs. 4 and 6: average m per solver as bars, without and with optimisation."""
+    fig, axes = panels(len(scenarios), 2, 5.0, 2.8)
+    width = 0.4
+    for ax, scenario in zip(axes, scenarios):
+        for offset, on, colour, label in ((-width / 2, False, OFF_COLOUR, "without opt."),
+                                          (width / 2, True, ON_COLOUR, "with opt.")):
+            values = [runs[(scenario, s, on)]["avg_manipulability"] if (scenario, s, on) in runs else 0.0
+                      for s in solvers]
+            ax.bar([i + offset for i in range(len(solvers))], values, width, color=colour, label=label)
+        ax.set_xticks(range(len(solvers)))
+        ax.set_xticklabels(solvers, fontsize=8)
+        ax.set_title(scenario, fontsize=9)
+        ax.set_ylabel("average m", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    name = save(fig, out, "average_manipulability.png")
+    return name, ("Average manipulability per solver, without (red) and with (blue) optimisation "
+                  "(the paper's Figs. 4 and 6).")
+
+
+def solve_times(root, runs, scenarios, solvers, out):
+    """Fig. 7: per-point solve-time distributions per solver, log scale."""
+    fig, axes = panels(len(scenarios), 2, 5.0, 2.8, sharey=True)
+    for ax, scenario in zip(axes, scenarios):
+        for offset, on, colour in ((-0.2, False, OFF_COLOUR), (0.2, True, ON_COLOUR)):
+            data, positions = [], []
+            for i, solver in enumerate(solvers):
+                run = runs.get((scenario, solver, on))
+                if run is None:
+                    continue
+                points = read_csv(os.path.join(run_dir(root, run), "points.csv"))
+                data.append([max(float(p["solve_us"]), 1e-3) for p in points])
+                positions.append(i + offset)
+            if data:
+                ax.boxplot(data, positions=positions, widths=0.35, sym=".", patch_artist=True,
+                           boxprops={"facecolor": colour, "alpha": 0.5},
+                           medianprops={"color": "black"}, flierprops={"markersize": 2})
+        ax.set_yscale("log")
+        ax.set_xticks(range(len(solvers)))
+        ax.set_xticklabels(solvers, fontsize=8)
+        ax.set_xlim(-0.6, len(solvers) - 0.4)
+        ax.set_title(scenario, fontsize=9)
+        ax.set_ylabel("solve time per point (us)", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(axis="y", alpha=0.3)
+    name = save(fig, out, "solve_times.png")
+    return name, ("Solve time per path point (log scale) per solver, without (red) and with (blue) "
+                  "optimisation (the paper's Fig. 7); boxes: quartiles, whiskers: 1.5 IQR.")
+
+
+def xyz(rows, prefix):
+    """The x, y and z columns prefix_x, prefix_y, prefix_z of geometry.csv rows."""
+    return [[float(r[prefix + "_" + a]) for r in rows] for a in "xyz"]
+
+
+def path_3d(root, run, out, shafts=10):
+    """Figs. 1-2: the target path, the tip, the trocar and the tool shaft at sampled points."""
+    rows = read_csv(os.path.join(run_dir(root, run), "geometry.csv"))
+    fig = plt.figure(figsize=(4.8, 4.4))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*xyz(rows, "target"), color="tab:blue", linewidth=1.2, label="target path")
+    ax.plot(*xyz(rows, "tip"), color="black", linestyle="none", marker=".", markersize=2, label="tip")
+    if "pre_x" in rows[0]:
+        step = max(1, len(rows) // shafts)
+        for k, r in enumerate(rows[::step]):
+            ax.plot(*[[float(r["pre_" + a]), float(r["post_" + a])] for a in "xyz"], color="grey",
+                    linewidth=1.0, label="tool shaft" if k == 0 else None)
+        trocar = [float(rows[0]["trocar_" + a]) for a in "xyz"]
+        ax.scatter(*trocar, color="magenta", s=30, label="trocar (RCM)")
+    ax.set_xlabel("x (m)", fontsize=7)
+    ax.set_ylabel("y (m)", fontsize=7)
+    ax.set_zlabel("z (m)", fontsize=7)
+    ax.tick_params(labelsize=6)
+    ax.legend(fontsize=7, loc="upper left")
+    mode = "with" if run["manipulability"] else "without"
+    ax.set_title("%s: %s, %s opt." % (run["scenario"], run["solver"], mode), fontsize=9)
+    name = save(fig, out, "path_3d_%s.png" % run["scenario"])
+    caption = "%s: target path (blue), tip positions (black)" % run["scenario"]
+    if "pre_x" in rows[0]:
+        caption += ", trocar (magenta) and the tool shaft p_pre-p_post at every %d. point (grey)" % step
+    return name, caption + ", solved by %s %s optimisation (the paper's Figs. 1-2)." % (run["solver"], mode)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_results.py DIR (an rcmik compare output directory)")
+    root = sys.argv[1]
+    with open(os.path.join(root, "summary.json")) as f:
+        summary = json.load(f)
+    runs = {(r["scenario"], r["solver"], r["manipulability"]): r for r in summary["runs"]}
+    scenarios = ordered(r["scenario"] for r in summary["runs"])
+    solvers = ordered(r["solver"] for r in summary["runs"])
+    out = os.path.join(root, "figures")
+    os.makedirs(out, exist_ok=True)
+    figures = [manipulability_per_point(root, runs, s, solvers, out) for s in scenarios]
+    figures.append(average_manipulability(runs, scenarios, solvers, out))
+    figures.append(solve_times(root, runs, scenarios, solvers, out))
+    shown = "hqp" if "hqp" in solvers else solvers[0]  # the paper's method where it was run
+    for s in scenarios:
+        run = runs.get((s, shown, True)) or runs.get((s, shown, False))
+        if run is not None:
+            figures.append(path_3d(root, run, out))
+    with open(os.path.join(out, "figures.json"), "w") as f:
+        json.dump([{"file": name, "caption": caption} for name, caption in figures], f, indent=2)
+        f.write("\n")
+    print("plot_results.py: wrote %d figures to %s" % (len(figures), out))
+
+
+if __name__ == "__main__":
+    main()
