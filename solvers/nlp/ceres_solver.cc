@@ -8,6 +8,40 @@
 namespace rcmik {
 namespace {
 constexpr double kMinManipulabilityTarget = 0.1;
+// Relative gain of m per successful iteration below which the manipulability
+// pull has stalled (StopWhenReached).
+constexpr double kManipulabilityStall = 1e-5;
+
+// Ends the solve at the first successful iteration at which the pose and RCM
+// meet the scenario's tolerances and, with manipulability on, m(q) gained
+// less than kManipulabilityStall (relative) in the iteration. The
+// manipulability residual pulls toward m_ref = K_r3 m(seed), above any
+// reachable m, so without this LM creeps along the self-motion until
+// max_num_iterations (measured on kc1_lissajous: 1000 iterations, ~20 ms
+// per point; docs/nlp_solvers.md).
+class StopWhenReached final : public ceres::IterationCallback {
+ public:
+  StopWhenReached(IkProblem& problem, const Pose& X_BEd, const VectorX& q, bool manipulability)
+      : problem_(problem), X_BEd_(X_BEd), q_(q), manipulability_(manipulability) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (summary.iteration > 0 && !summary.step_is_successful) return ceres::SOLVER_CONTINUE;
+    problem_.Evaluate(q_, X_BEd_, /*with_tasks=*/false);
+    const double m = problem_.manipulability();
+    const bool stalled = !manipulability_ || m - m_last_ <= kManipulabilityStall * m_last_;
+    m_last_ = m;
+    return summary.iteration > 0 && stalled && problem_.Converged()
+               ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+               : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  IkProblem& problem_;
+  const Pose& X_BEd_;
+  const VectorX& q_;  // the parameter block, current with update_state_every_iteration
+  bool manipulability_;
+  double m_last_ = 0.0;
+};
 }  // namespace
 
 class CeresSolver::Residual final : public ceres::CostFunction {
@@ -136,6 +170,9 @@ void CeresSolver::RunLeastSquares(const Pose& X_BEd, SolveResult& result) {
   options.function_tolerance = 1e-14;
   options.gradient_tolerance = 1e-16;
   options.parameter_tolerance = 1e-12;
+  StopWhenReached stop(p, X_BEd, q_, settings().manipulability && settings().gains.K_t3 > 0.0);
+  options.update_state_every_iteration = true;
+  options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(options, ceres_problem_.get(), &summary);
 

@@ -17,14 +17,24 @@ constexpr double kFarStart = 1e-2;
 
 class IpoptSolver::Tnlp final : public Ipopt::TNLP {
  public:
-  explicit Tnlp(IpoptSolver& solver) : solver_(solver), nlp_(solver.nlp_) {}
+  explicit Tnlp(IpoptSolver& solver)
+      : solver_(solver),
+        nlp_(solver.nlp_),
+        exact_hessian_(solver.options_.hessian == IpoptOptions::Hessian::kDifferences) {
+    const int n = nlp_.num_variables();
+    H_.setZero(n, n);
+    x_final.setZero(n);
+    warm_z_L.setZero(n);
+    warm_z_U.setZero(n);
+    warm_lambda.setZero(nlp_.num_constraints());
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = nlp_.num_variables();
     m = nlp_.num_constraints();
-    nnz_jac_g = n * m;  // dense
-    nnz_h_lag = 0;      // limited-memory Hessian
+    nnz_jac_g = n * m;                                 // dense
+    nnz_h_lag = exact_hessian_ ? n * (n + 1) / 2 : 0;  // dense lower triangle
     index_style = C_STYLE;
     return true;
   }
@@ -40,11 +50,19 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
     return true;
   }
 
+  // x: the start; with warm_start_init_point, the multipliers of the last
+  // solve that ended at an optimum (the previous path point), else zero
+  // (Ipopt pushes bound multipliers to at least warm_start_mult_bound_push).
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
-                          Ipopt::Number*) override {
-    if (!init_x || init_z || init_lambda) return false;
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override {
+    if (!init_x) return false;
     std::copy(nlp_.start().data(), nlp_.start().data() + n, x);
+    if (init_z) {
+      Eigen::Map<VectorX>(z_L, n) = warm_z_L;
+      Eigen::Map<VectorX>(z_U, n) = warm_z_U;
+    }
+    if (init_lambda) Eigen::Map<VectorX>(lambda, m) = warm_lambda;
     return true;
   }
 
@@ -84,6 +102,25 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
     return true;
   }
 
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow,
+              Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (values == nullptr) {  // structure: dense lower triangle, row by row
+      for (Ipopt::Index i = 0, k = 0; i < n; ++i) {
+        for (Ipopt::Index j = 0; j <= i; ++j, ++k) {
+          iRow[k] = i;
+          jCol[k] = j;
+        }
+      }
+      return true;
+    }
+    if (!nlp_.LagrangianHessian(x, obj_factor, lambda, H_)) return false;
+    for (Ipopt::Index i = 0, k = 0; i < n; ++i) {
+      for (Ipopt::Index j = 0; j <= i; ++j, ++k) values[k] = H_(i, j);
+    }
+    return true;
+  }
+
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
@@ -96,13 +133,21 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_final = Eigen::Map<const VectorX>(x, n);
     has_solution = true;
+    if (status == Ipopt::SUCCESS) {
+      warm_z_L = Eigen::Map<const VectorX>(z_L, n);
+      warm_z_U = Eigen::Map<const VectorX>(z_U, n);
+      warm_lambda = Eigen::Map<const VectorX>(lambda, m);
+    }
   }
+
+  // Multipliers for the next warm start (zero until a solve succeeds).
+  VectorX warm_z_L, warm_z_U, warm_lambda;
 
   VectorX x_final;
   bool has_solution = false;
@@ -112,15 +157,19 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
  private:
   IpoptSolver& solver_;
   PointNlp& nlp_;
+  bool exact_hessian_;
+  MatrixX H_;
 };
 
 struct IpoptSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<Tnlp> tnlp;
   bool initialised = false;
+  bool optimised_once = false;  // then ReOptimizeTNLP reuses the algorithm objects
 };
 
-IpoptSolver::IpoptSolver() : impl_(std::make_unique<Impl>()) {}
+IpoptSolver::IpoptSolver(const IpoptOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>()) {}
 IpoptSolver::~IpoptSolver() = default;
 
 void IpoptSolver::DoSetup() {
@@ -129,21 +178,45 @@ void IpoptSolver::DoSetup() {
   restoration_.Setup(mutable_problem());
   seed_.setZero(nlp_.num_variables());
   impl_->tnlp = new Tnlp(*this);
-  impl_->tnlp->x_final.setZero(nlp_.num_variables());
   impl_->app = IpoptApplicationFactory();
+  impl_->optimised_once = false;
   Ipopt::OptionsList& o = *impl_->app->Options();
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");
-  o.SetStringValue("hessian_approximation", "limited-memory");
-  o.SetStringValue("mu_strategy", "adaptive");
-  o.SetNumericValue("tol", 1e-8);
+  if (options_.hessian == IpoptOptions::Hessian::kLimitedMemory) {
+    o.SetStringValue("hessian_approximation", "limited-memory");
+    o.SetIntegerValue("limited_memory_max_history", options_.limited_memory_max_history);
+  } else {
+    o.SetStringValue("hessian_approximation", "exact");
+  }
+  o.SetStringValue("mu_strategy", options_.adaptive_mu ? "adaptive" : "monotone");
+  o.SetNumericValue("mu_init", options_.mu_init);
+  o.SetNumericValue("tol", options_.tol);
   o.SetNumericValue("constr_viol_tol", 1e-9);
   o.SetIntegerValue("acceptable_iter", 0);
+  // Keep the start: push it at most 1e-8 into the interior (default 1e-2).
   o.SetNumericValue("bound_push", 1e-8);
   o.SetNumericValue("bound_frac", 1e-8);
+  // Each MUMPS call costs ~0.3 M instructions whatever the size (MUMPS 5.5's
+  // per-call bookkeeping, docs/nlp_solvers.md): no refinement solve unless
+  // the residual asks for one, and no least-squares multiplier estimate.
+  o.SetIntegerValue("min_refinement_steps", 0);
+  o.SetNumericValue("constr_mult_init_max", 0.0);
+  if (options_.warm_start) {
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("warm_start_bound_push", 1e-8);
+    o.SetNumericValue("warm_start_bound_frac", 1e-8);
+    o.SetNumericValue("warm_start_slack_bound_push", 1e-8);
+    o.SetNumericValue("warm_start_slack_bound_frac", 1e-8);
+  }
   o.SetIntegerValue("max_iter", std::max(1, settings().max_iterations));
-  o.SetNumericValue("max_cpu_time", std::max(1e-3, 1e-3 * settings().max_time_ms));
-  impl_->initialised = impl_->app->Initialize() == Ipopt::Solve_Succeeded;
+  // Not max_cpu_time: Ipopt 3.11 measures it from the IpoptData's creation,
+  // which ReOptimizeTNLP keeps, so after the first solves every call would
+  // end at once with Maximum_CpuTime_Exceeded. The budget is the wall clock
+  // of IkSolver (max_time_ms), checked in intermediate_callback.
+  o.SetNumericValue("max_cpu_time", 1e9);
+  // "": no options file (Ipopt would read ./ipopt.opt otherwise).
+  impl_->initialised = impl_->app->Initialize("") == Ipopt::Solve_Succeeded;
 }
 
 void IpoptSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
@@ -191,7 +264,12 @@ void IpoptSolver::RunNlp(const Pose& X_BEd, SolveResult& result) {
   tnlp.iterations = 0;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   try {
-    status = impl_->app->OptimizeTNLP(impl_->tnlp);
+    // The same TNLP with the same structure every time (Ipopt's condition
+    // for ReOptimizeTNLP, which keeps the algorithm and MUMPS objects).
+    const Ipopt::SmartPtr<Ipopt::TNLP> tnlp_ptr = GetRawPtr(impl_->tnlp);
+    status = impl_->optimised_once ? impl_->app->ReOptimizeTNLP(tnlp_ptr)
+                                   : impl_->app->OptimizeTNLP(tnlp_ptr);
+    impl_->optimised_once = true;
   } catch (...) {
     status = Ipopt::NonIpopt_Exception_Thrown;
   }

@@ -35,9 +35,28 @@
 
 namespace rcmik {
 
+// The measured choices (docs/nlp_solvers.md, bench/nlp_benchmark.cc); the
+// defaults are the chosen configuration.
+struct IpoptOptions {
+  // kDifferences: the Hessian of the Lagrangian from forward differences of
+  // its analytic gradient (PointNlp::LagrangianHessian); kLimitedMemory:
+  // Ipopt's L-BFGS approximation (3-4x more instructions per point, mostly
+  // MUMPS calls for the low-rank update).
+  enum class Hessian { kDifferences, kLimitedMemory };
+  Hessian hessian = Hessian::kDifferences;
+  bool adaptive_mu = false;  // mu_strategy adaptive instead of monotone
+  // Initial barrier parameter: small, since the start is the previous
+  // point's optimum (Ipopt's default 0.1 costs 2-3 barrier iterations).
+  double mu_init = 1e-7;
+  double tol = 1e-6;  // Ipopt's optimality tolerance (constr_viol_tol is 1e-9)
+  // Start from the previous converged solve's multipliers.
+  bool warm_start = true;
+  int limited_memory_max_history = 6;  // Ipopt's default
+};
+
 class IpoptSolver final : public IkSolver {
  public:
-  IpoptSolver();
+  explicit IpoptSolver(const IpoptOptions& options = {});
   ~IpoptSolver() override;
   std::string_view name() const override { return "ipopt"; }
 
@@ -54,6 +73,7 @@ class IpoptSolver final : public IkSolver {
   // One NLP solve from result.q (regularised toward seed_).
   void RunNlp(const Pose& X_BEd, SolveResult& result);
 
+  IpoptOptions options_;
   PointNlp nlp_;
   VectorX seed_;
   std::unique_ptr<Impl> impl_;

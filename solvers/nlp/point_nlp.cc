@@ -18,6 +18,9 @@ void PointNlp::Setup(IkProblem& problem, const NlpWeights& weights) {
   grad_.setZero(n_);
   c_.setZero(m_);
   Jc_.setZero(m_, n_);
+  q_step_.setZero(n_);
+  grad_plus_.setZero(n_);
+  grad_minus_.setZero(n_);
   cached_ = false;
   valid_ = false;
 }
@@ -78,14 +81,42 @@ bool PointNlp::Evaluate(const double* q) {
   return valid_;
 }
 
+bool PointNlp::LagrangianGradient(const double* q, double sigma, const double* lambda,
+                                  VectorX& out) {
+  if (!Evaluate(q)) return false;
+  out = sigma * grad_;
+  out.noalias() += Jc_.transpose() * Eigen::Map<const VectorX>(lambda, m_);
+  return true;
+}
+
+bool PointNlp::LagrangianHessian(const double* q, double sigma, const double* lambda, MatrixX& H) {
+  if (!LagrangianGradient(q, sigma, lambda, grad_minus_)) return false;  // at q
+  q_step_ = Eigen::Map<const VectorX>(q, n_);
+  for (int j = 0; j < n_; ++j) {
+    const double qj = q_step_[j];
+    q_step_[j] = qj + kHessianStep;
+    const bool ok = LagrangianGradient(q_step_.data(), sigma, lambda, grad_plus_);
+    q_step_[j] = qj;
+    if (!ok) return false;
+    H.col(j) = (grad_plus_ - grad_minus_) / kHessianStep;
+  }
+  for (int j = 0; j < n_; ++j) {
+    for (int i = j + 1; i < n_; ++i) H(i, j) = H(j, i) = 0.5 * (H(i, j) + H(j, i));
+  }
+  return Evaluate(q) && H.allFinite();
+}
+
 void Restoration::Setup(IkProblem& problem) {
   problem_ = &problem;
   const int rows = problem.has_rcm() ? 9 : 6;
   const int n = problem.num_joints();
   J_.setZero(rows, n);
   H_.setZero(n, n);
+  JtJ_.setZero(n, n);
   r_.setZero(rows);
   g_.setZero(n);
+  g_held_.setZero(n);
+  held_.setConstant(n, false);
   dq_.setZero(n);
   first_q_.setZero(n);
   restored_q_.setZero(n);
@@ -113,15 +144,41 @@ bool Restoration::Begin(const Pose& X_BEd, const VectorX& q) {
   return Residual(X_BEd, q, /*with_jacobian=*/true);
 }
 
+void Restoration::BoundedStep(const VectorX& q) {
+  const VectorX& lower = problem_->model().lower_limits();
+  const VectorX& upper = problem_->model().upper_limits();
+  held_.setConstant(false);
+  for (int pass = 0; pass <= held_.size(); ++pass) {
+    H_ = JtJ_;
+    H_.diagonal().array() += lambda_;
+    g_held_ = g_;
+    for (Eigen::Index i = 0; i < held_.size(); ++i) {
+      if (!held_[i]) continue;
+      H_.row(i).setZero();
+      H_.col(i).setZero();
+      H_(i, i) = 1.0;
+      g_held_[i] = 0.0;
+    }
+    ldlt_.compute(H_);
+    dq_ = -ldlt_.solve(g_held_);
+    bool changed = false;
+    for (Eigen::Index i = 0; i < held_.size(); ++i) {
+      if (!held_[i] && ((q[i] <= lower[i] && dq_[i] < 0.0) || (q[i] >= upper[i] && dq_[i] > 0.0))) {
+        held_[i] = true;
+        changed = true;
+      }
+    }
+    if (!changed) return;
+  }
+}
+
 bool Restoration::Iterate(const Pose& X_BEd, VectorX& q) {
   const IkProblem& p = *problem_;
   const double cost = cost_;
   g_.noalias() = J_.transpose() * r_;
-  H_.noalias() = J_.transpose() * J_;
+  JtJ_.noalias() = J_.transpose() * J_;
   for (int attempt = 0; attempt < 30; ++attempt) {
-    H_.diagonal() = (J_.transpose() * J_).diagonal().array() + lambda_;
-    ldlt_.compute(H_);
-    dq_ = -ldlt_.solve(g_);
+    BoundedStep(q);
     q_try_ = (q + dq_).cwiseMax(p.model().lower_limits()).cwiseMin(p.model().upper_limits());
     if (dq_.allFinite() && Residual(X_BEd, q_try_, /*with_jacobian=*/false) && cost_ < cost) {
       q = q_try_;

@@ -90,6 +90,20 @@ class PointNlp {
   // Pose and RCM at the last Evaluate are under the scenario's tolerances.
   bool Converged() const { return valid_ && problem_->Converged(); }
 
+  // Gradient of the Lagrangian sigma f + lambda^T c at q (analytic first
+  // derivatives): sigma grad f + Jc^T lambda. False if q cannot be evaluated.
+  bool LagrangianGradient(const double* q, double sigma, const double* lambda, VectorX& out);
+
+  // Hessian of the Lagrangian at q by forward differences of its analytic
+  // gradient (n + 1 evaluations, step kHessianStep ~ sqrt(machine epsilon),
+  // error O(h) ~ 1e-7 relative), symmetrised. The
+  // kinematics layer has no second derivatives of m(q), Log6 or p_rcm(q)
+  // (the Hessian of m needs third derivatives of the forward kinematics), so
+  // this is how `ipopt` gets the Newton Hessian (ipopt_solver.h). Leaves the
+  // NLP evaluated at q. False if a perturbed point cannot be evaluated.
+  bool LagrangianHessian(const double* q, double sigma, const double* lambda, MatrixX& H);
+  static constexpr double kHessianStep = 1e-7;
+
  private:
   IkProblem* problem_ = nullptr;
   NlpWeights weights_;
@@ -103,6 +117,7 @@ class PointNlp {
   double f_ = 0.0;
   VectorX grad_, c_;
   MatrixX Jc_;
+  VectorX q_step_, grad_plus_, grad_minus_;  // LagrangianHessian: q + h e_j, grad L there, at q
 };
 
 // One control cycle for the NLP solvers (IkSolver::Step). DoStep sees the
@@ -170,11 +185,17 @@ class Restoration {
  private:
   bool Begin(const Pose& X_BEd, const VectorX& q);
   bool Iterate(const Pose& X_BEd, VectorX& q);  // false on a stall
+  // dq_: the LM step at lambda_ with the joints that sit at a limit and whose
+  // step points out of it held (their rows and columns of the normal
+  // equations replaced by the identity). Clamping such a step instead stalls
+  // at the limit while the free joints could still reduce the residual.
+  void BoundedStep(const VectorX& q);
   bool Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobian);
 
   IkProblem* problem_ = nullptr;
-  MatrixX J_, H_;
-  VectorX r_, g_, dq_, q_try_;
+  MatrixX J_, H_, JtJ_;
+  VectorX r_, g_, g_held_, dq_, q_try_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> held_;
   VectorX first_q_, restored_q_;  // RetryFromRestoredSeed / SolveFromRestored
   Eigen::LDLT<MatrixX> ldlt_;
   double cost_ = 0.0, lambda_ = 1e-3;

@@ -26,13 +26,18 @@ std::string ScenarioFile(const std::string& name) {
   return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
 }
 
-// Points per scenario in the tracking test (the scenarios have 100).
-constexpr int kTrackPoints = 20;
-// The first point is far from q0 (up to 2.8 rad in orientation): the tests
-// give every point 200 ms instead of the scenarios' 10 ms so that a slow
-// first solve on a loaded machine does not fail the test; the measured times
-// are in docs/nlp_solvers.md.
-constexpr double kTestTimeMs = 200.0;
+// Budgets of every test here: an iteration budget and a time budget so large
+// that it is never reached, so that the outcome does not depend on the speed
+// of the machine (sanitizers, load); the scenarios' own 10 ms wall-clock
+// budget is measured by bench/nlp_benchmark.cc, and the time budget's
+// mapping onto kTimeBudget by NlpTimeBudgetTest below.
+constexpr int kTestIterations = 1000;
+constexpr double kTestTimeMs = 1e4;
+
+void UseTestBudgets(Scenario& scenario) {
+  scenario.solver.max_iterations = kTestIterations;
+  scenario.solver.max_time_ms = kTestTimeMs;
+}
 
 struct TrackCase {
   std::string backend, scenario;
@@ -49,8 +54,8 @@ TEST_P(NlpTrackTest, EveryPointConvergesWithinLimits) {
   const TrackCase& c = GetParam();
   Scenario scenario = LoadScenario(ScenarioFile(c.scenario));
   scenario.solver.manipulability = c.manipulability;
-  scenario.solver.max_time_ms = kTestTimeMs;
-  const ScenarioInstance instance = InstantiateScenario(scenario, kTrackPoints);
+  UseTestBudgets(scenario);
+  const ScenarioInstance instance = InstantiateScenario(scenario);  // all 100 points
   auto solver = MakeBackend(c.backend);
   ASSERT_NE(solver, nullptr);
   solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
@@ -81,34 +86,38 @@ std::vector<TrackCase> TrackCases() {
 
 INSTANTIATE_TEST_SUITE_P(PaperScenarios, NlpTrackTest, testing::ValuesIn(TrackCases()), CaseName);
 
-// Unreachable targets end in a non-converged status, within the budget,
-// with a finite q inside the limits and no exception.
+// Unreachable targets end in a non-converged status (by the iteration
+// budget or a stall, not the clock), with a finite q inside the limits and
+// no exception.
 class NlpUnreachableTest : public testing::TestWithParam<std::string> {};
 
 void ExpectCleanFailure(IkSolver& solver, const ScenarioInstance& instance, const Pose& target) {
   SolveResult result;
   ASSERT_NO_THROW(solver.Solve(target, instance.scenario.q0, result));
   EXPECT_NE(result.status, SolveStatus::kConverged);
+  EXPECT_NE(result.status, SolveStatus::kTimeBudget) << "the test's time budget is never reached";
   EXPECT_TRUE(result.q.allFinite());
   EXPECT_TRUE(std::isfinite(result.pose_error));
   EXPECT_TRUE(std::isfinite(result.rcm_error));
   EXPECT_TRUE(((result.q - instance.model.lower_limits()).array() >= 0.0).all());
   EXPECT_TRUE(((instance.model.upper_limits() - result.q).array() >= 0.0).all());
-  // The budget plus the granularity of one iteration and of the backends' clocks.
-  EXPECT_LT(result.solve_time_us, 1e3 * (solver.settings().max_time_ms + 20.0));
+}
+
+ScenarioInstance TestInstance(const std::string& name, int points = 2) {
+  Scenario scenario = LoadScenario(ScenarioFile(name));
+  UseTestBudgets(scenario);
+  return InstantiateScenario(scenario, points);
 }
 
 TEST_P(NlpUnreachableTest, TargetThreeMetresAway) {
-  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
-  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  const ScenarioInstance instance = TestInstance("kc1_helix_rcm");
   auto solver = MakeBackend(GetParam());
   solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
   Pose target = instance.path[0];
   target.translation() += Vector3(3.0, 0.0, 0.0);
   ExpectCleanFailure(*solver, instance, target);
 
-  Scenario free_scenario = LoadScenario(ScenarioFile("kc2_lissajous"));
-  const ScenarioInstance free_instance = InstantiateScenario(free_scenario, 2);
+  const ScenarioInstance free_instance = TestInstance("kc2_lissajous");
   auto free_solver = MakeBackend(GetParam());
   free_solver->Setup(free_instance.model, free_instance.rcm, free_instance.scenario.solver);
   Pose free_target = free_instance.path[0];
@@ -119,6 +128,7 @@ TEST_P(NlpUnreachableTest, TargetThreeMetresAway) {
 TEST_P(NlpUnreachableTest, TrocarOneMetreFromTheShaft) {
   Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
   scenario.rcm->trocar += Vector3(0.0, 0.0, -1.0);
+  UseTestBudgets(scenario);
   const ScenarioInstance instance = InstantiateScenario(scenario, 2);
   auto solver = MakeBackend(GetParam());
   solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
@@ -127,18 +137,46 @@ TEST_P(NlpUnreachableTest, TrocarOneMetreFromTheShaft) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest, testing::Values("nlopt", "ceres", "ipopt"));
 
+// A tiny time budget ends in kTimeBudget (or converged, on a fast machine)
+// within a bounded wall time: each backend checks the clock at least once per
+// iteration (Ipopt's intermediate_callback, NLopt's maxtime and objective,
+// Ceres' max_solver_time_in_seconds, the restoration's out_of_time). The
+// bound is generous (50x the budget + 100 ms): this is not a speed test.
+class NlpTimeBudgetTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
+  // The first helix point is far from q0 (2.8 rad of reorientation on
+  // KC-2): a solve takes milliseconds, far over the 0.05 ms budget.
+  for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm"}) {
+    Scenario scenario = LoadScenario(ScenarioFile(name));
+    scenario.solver.max_time_ms = 0.05;
+    const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+    auto solver = MakeBackend(GetParam());
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    SolveResult result;
+    solver->Solve(instance.path[0], instance.scenario.q0, result);
+    EXPECT_TRUE(result.status == SolveStatus::kTimeBudget ||
+                result.status == SolveStatus::kConverged)
+        << name << ": " << ToString(result.status) << " " << result.message;
+    EXPECT_LT(result.solve_time_us, 1e3 * (50.0 * scenario.solver.max_time_ms + 100.0)) << name;
+    EXPECT_TRUE(result.q.allFinite());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpTimeBudgetTest, testing::Values("nlopt", "ceres", "ipopt"));
+
 // `ipopt` and `nlopt` solve the same NLP: from the same seed (the converged
 // previous point) they reach the same local optimum on a fixed set of points.
 // The objective is flat along the self-motion (w_reg = 0.01, m near its
-// maximum), so the backends' stopping rules leave q up to ~1.4e-4 rad and m
-// ~3e-6 apart (measured): the tolerances are 1e-3 rad and 1e-5.
+// maximum), so the backends' stopping rules leave q and m slightly apart
+// (docs/nlp_solvers.md): the tolerances are 1e-3 rad and 1e-5.
 TEST(NlpAgreementTest, IpoptAndNloptReachTheSameOptimum) {
   for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
     for (bool m : {true, false}) {
       Scenario scenario = LoadScenario(ScenarioFile(name));
       scenario.solver.manipulability = m;
-      scenario.solver.max_time_ms = kTestTimeMs;
-      const ScenarioInstance instance = InstantiateScenario(scenario, kTrackPoints);
+      UseTestBudgets(scenario);
+      const ScenarioInstance instance = InstantiateScenario(scenario);
       NloptSolver nlopt_solver;
       IpoptSolver ipopt_solver;
       nlopt_solver.Setup(instance.model, instance.rcm, instance.scenario.solver);
