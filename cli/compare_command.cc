@@ -99,6 +99,13 @@ std::vector<std::string> Differences(const ScenarioInstance& instance,
     }
     differences.push_back(line + ".");
   }
+  if (scenario.start == StartMode::kFirstPoint) {
+    differences.push_back(
+        "every solver starts from one common solve of the first path point from q0 "
+        "(`start: first_point`, by rcmik's Levenberg-Marquardt IK, not timed), not from q0 as in "
+        "the paper: from q0 the differential solvers stop in a local minimum at the joint limits "
+        "(docs/scenarios.md, \"Start of kc2_helix_rcm\").");
+  }
   const auto table = published.table_i_gains.find(chain);
   if (table == published.table_i_gains.end()) return differences;  // no Table I for this chain
   // Gains that depart from Table I, grouped by the reason (docs/scenarios.md "Tuned gains").

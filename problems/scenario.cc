@@ -18,6 +18,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "kinematics/data.h"
 #include "kinematics/input_error.h"
 
 namespace rcmik {
@@ -450,6 +451,18 @@ std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model)
              "' on the chain " + chain);
   }
   if (!rcm.trocar.allFinite()) Fail(source, "rcm.trocar", "is not finite");
+  // Eqs. 15-17 need two distinct points on the shaft: links whose origins
+  // coincide at q0 (e.g. joined by a fixed joint without offset) leave the
+  // shaft line undefined from the first path point on.
+  Data data(model);
+  ForwardKinematics(model, data, scenario.q0);
+  const double shaft_length = (data.X_BF[post].translation() - data.X_BF[pre].translation()).norm();
+  if (!(shaft_length >= kMinShaftLength)) {
+    Fail(source, "rcm",
+         "the origins of shaft links '" + rcm.shaft_from + "' and '" + rcm.shaft_to +
+             "' coincide at q0 (" + FormatNumber(shaft_length) +
+             " m apart): the shaft line is undefined");
+  }
   try {
     return RcmGeometry::FromLinks(model, rcm.shaft_from, rcm.shaft_to, rcm.trocar);
   } catch (const InputError& e) {

@@ -56,8 +56,8 @@ def panels(count, columns, width, height, sharey=False):
     return fig, list(axes.flat[:count])
 
 
-def save(fig, out, name):
-    fig.tight_layout()
+def save(fig, out, name, top=1.0):
+    fig.tight_layout(rect=(0, 0, 1, top))
     fig.savefig(os.path.join(out, name), dpi=DPI)
     plt.close(fig)
     return name
@@ -102,8 +102,8 @@ def average_manipulability(runs, scenarios, solvers, out):
         ax.set_ylabel("average m", fontsize=8)
         ax.tick_params(labelsize=7)
         ax.grid(axis="y", alpha=0.3)
-    axes[0].legend(fontsize=7)
-    name = save(fig, out, "average_manipulability.png")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="upper center", ncol=2, fontsize=8)
+    name = save(fig, out, "average_manipulability.png", top=0.93)
     return name, ("Average manipulability per solver, without (red) and with (blue) optimisation "
                   "(the paper's Figs. 4 and 6).")
 
