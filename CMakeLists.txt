@@ -15,6 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(RCMIK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RCMIK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(RCMIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RCMIK_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # ---- Dependencies (all Debian 12 packages, see README) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -28,6 +29,15 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 if(RCMIK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(RCMIK_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RCMIK_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -58,6 +68,9 @@ if(RCMIK_BUILD_TESTS)
 endif()
 if(RCMIK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(RCMIK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- Install and export, so find_package(rcmik) works ----

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rcmik needs, if any is missing (needs root).
+# With the argument "fuzz", also clang and its libFuzzer runtime (for
+# tools/run_fuzzers.sh only; the main build uses g++).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
@@ -8,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev liborocos-kdl-dev
   python3-numpy python3-matplotlib python3-yaml
 )
+if [ "${1:-}" = fuzz ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,7 @@
 #include "solvers/nlp/ipopt_solver.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,6 +13,23 @@ namespace rcmik {
 namespace {
 // Ipopt treats |bound| >= 1e19 as no bound.
 constexpr double kInfinity = 1e19;
+// glibc malloc: keep freed memory instead of returning it to the kernel.
+// MUMPS allocates and frees its workspace in every call (several per Ipopt
+// iteration); with glibc's dynamic defaults each free trims the heap (brk)
+// and the next call faults the pages in again, which measured about 2/3 of
+// the wall time of a point (docs/nlp_solvers.md). Process-wide, set once:
+// freed blocks up to kMallocTrim stay in the heap, blocks up to kMallocMmap
+// come from the heap rather than mmap.
+constexpr int kMallocMmap = 32 << 20;
+constexpr int kMallocTrim = 64 << 20;
+void KeepFreedMemory() {
+  static const bool once = [] {
+    mallopt(M_MMAP_THRESHOLD, kMallocMmap);
+    mallopt(M_TRIM_THRESHOLD, kMallocTrim);
+    return true;
+  }();
+  (void)once;
+}
 // Largest constraint violation (rad, m) of a start Ipopt is given directly.
 constexpr double kFarStart = 1e-2;
 }  // namespace
@@ -173,6 +192,7 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
 IpoptSolver::~IpoptSolver() = default;
 
 void IpoptSolver::DoSetup() {
+  KeepFreedMemory();
   nlp_.Setup(mutable_problem());
   step_.Setup(problem());
   restoration_.Setup(mutable_problem());

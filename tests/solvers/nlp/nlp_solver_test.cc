@@ -10,7 +10,9 @@
 #include "solvers/nlp/ceres_solver.h"
 #include "solvers/nlp/ipopt_solver.h"
 #include "solvers/nlp/nlopt_solver.h"
+#include "solvers/nlp/point_nlp.h"
 #include "solvers/tracking.h"
+#include "tests/support/finite_difference.h"
 
 namespace rcmik {
 namespace {
@@ -44,11 +46,11 @@ struct TrackCase {
   bool manipulability;
 };
 
-std::string CaseName(const testing::TestParamInfo<TrackCase>& info) {
+std::string CaseName(const ::testing::TestParamInfo<TrackCase>& info) {
   return info.param.backend + "_" + info.param.scenario + (info.param.manipulability ? "_m" : "");
 }
 
-class NlpTrackTest : public testing::TestWithParam<TrackCase> {};
+class NlpTrackTest : public ::testing::TestWithParam<TrackCase> {};
 
 TEST_P(NlpTrackTest, EveryPointConvergesWithinLimits) {
   const TrackCase& c = GetParam();
@@ -84,12 +86,12 @@ std::vector<TrackCase> TrackCases() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperScenarios, NlpTrackTest, testing::ValuesIn(TrackCases()), CaseName);
+INSTANTIATE_TEST_SUITE_P(PaperScenarios, NlpTrackTest, ::testing::ValuesIn(TrackCases()), CaseName);
 
 // Unreachable targets end in a non-converged status (by the iteration
 // budget or a stall, not the clock), with a finite q inside the limits and
 // no exception.
-class NlpUnreachableTest : public testing::TestWithParam<std::string> {};
+class NlpUnreachableTest : public ::testing::TestWithParam<std::string> {};
 
 void ExpectCleanFailure(IkSolver& solver, const ScenarioInstance& instance, const Pose& target) {
   SolveResult result;
@@ -135,14 +137,15 @@ TEST_P(NlpUnreachableTest, TrocarOneMetreFromTheShaft) {
   ExpectCleanFailure(*solver, instance, instance.path[0]);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest, testing::Values("nlopt", "ceres", "ipopt"));
+INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest,
+                         ::testing::Values("nlopt", "ceres", "ipopt"));
 
 // A tiny time budget ends in kTimeBudget (or converged, on a fast machine)
 // within a bounded wall time: each backend checks the clock at least once per
 // iteration (Ipopt's intermediate_callback, NLopt's maxtime and objective,
 // Ceres' max_solver_time_in_seconds, the restoration's out_of_time). The
 // bound is generous (50x the budget + 100 ms): this is not a speed test.
-class NlpTimeBudgetTest : public testing::TestWithParam<std::string> {};
+class NlpTimeBudgetTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
   // The first helix point is far from q0 (2.8 rad of reorientation on
@@ -163,7 +166,7 @@ TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, NlpTimeBudgetTest, testing::Values("nlopt", "ceres", "ipopt"));
+INSTANTIATE_TEST_SUITE_P(Backends, NlpTimeBudgetTest, ::testing::Values("nlopt", "ceres", "ipopt"));
 
 // `ipopt` and `nlopt` solve the same NLP: from the same seed (the converged
 // previous point) they reach the same local optimum on a fixed set of points.
@@ -193,6 +196,43 @@ TEST(NlpAgreementTest, IpoptAndNloptReachTheSameOptimum) {
             << name << " m " << m << " point " << i;
         EXPECT_NEAR(a.manipulability, b.manipulability, 1e-5) << name << " point " << i;
         seed = a;
+      }
+    }
+  }
+}
+
+// PointNlp's Lagrangian Hessian (forward differences, step 1e-7, what
+// `ipopt` uses) against the central-difference Jacobian of the analytic
+// Lagrangian gradient (tests/support), at random configurations with random
+// multipliers, on both chains with manipulability on (where the Hessian of -m
+// enters) and off.
+TEST(PointNlpTest, LagrangianHessianMatchesCentralDifferences) {
+  for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm"}) {
+    for (bool m : {true, false}) {
+      Scenario scenario = LoadScenario(ScenarioFile(name));
+      scenario.solver.manipulability = m;
+      const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+      IkProblem problem(instance.model, instance.rcm, instance.scenario.solver);
+      PointNlp nlp;
+      nlp.Setup(problem);
+      const int n = nlp.num_variables();
+      for (unsigned seed = 1; seed <= 3; ++seed) {
+        const VectorX q = rcmik::testing::RandomConfiguration(instance.model.lower_limits(),
+                                                              instance.model.upper_limits(), seed);
+        ASSERT_TRUE(nlp.Reset(instance.path[0], instance.scenario.q0, q));
+        const VectorX lambda = VectorX::Random(nlp.num_constraints());
+        const double sigma = 0.7;
+        MatrixX H(n, n);
+        ASSERT_TRUE(nlp.LagrangianHessian(q.data(), sigma, lambda.data(), H));
+        EXPECT_TRUE(H.isApprox(H.transpose()));
+        const auto gradient = [&](const VectorX& x) {
+          VectorX g(n);
+          EXPECT_TRUE(nlp.LagrangianGradient(x.data(), sigma, lambda.data(), g));
+          return g;
+        };
+        // Forward differences: error O(h |d3 L|) + O(eps / h), about 1e-6 here.
+        EXPECT_TRUE(rcmik::testing::MatchesCentralDifference(gradient, q, H, 1e-5))
+            << name << " m " << m << " seed " << seed;
       }
     }
   }

@@ -1,0 +1,312 @@
+// Every registered solver on hostile inputs (issue 6, part 2): far, huge and
+// non-finite targets, far trocars, singular and out-of-limit seeds, a shaft
+// that coincides. Each Solve must end with a status, a finite q inside the
+// joint limits, and within its time budget plus a generous slack (the slack
+// checks that nothing hangs, not speed: the machine is shared and the test
+// may run under sanitizers; speed is measured in bench/). TrackPath must
+// restart after a failed point from the last converged configuration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "kinematics/data.h"
+#include "kinematics/input_error.h"
+#include "problems/scenario.h"
+#include "solvers/registry.h"
+#include "solvers/tracking.h"
+#include "tests/hardening/hardening_support.h"
+
+namespace rcmik {
+namespace {
+
+using testing::DataFile;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Per-point budget of these tests, and the slack allowed on top of it.
+constexpr double kBudgetMs = 5.0;
+constexpr double kSlackMs = 500.0;
+
+bool WithinLimits(const Model& model, const VectorX& q) {
+  return q.size() == model.num_joints() && q.allFinite() &&
+         (q.array() >= model.lower_limits().array()).all() &&
+         (q.array() <= model.upper_limits().array()).all();
+}
+
+// One hostile input: a target and a seed for a scenario, possibly edited.
+struct Hostile {
+  std::string name;
+  Pose target;
+  VectorX seed;
+};
+
+class HostileInputs : public ::testing::TestWithParam<std::string> {
+ protected:
+  // kc2_helix_rcm with a short budget, optionally with the trocar moved.
+  static ScenarioInstance Instance(const Vector3& trocar_offset = Vector3::Zero()) {
+    Scenario scenario = LoadScenario(DataFile("scenarios/kc2_helix_rcm.yaml"));
+    scenario.solver.max_time_ms = kBudgetMs;
+    scenario.rcm->trocar += trocar_offset;
+    return InstantiateScenario(scenario, 2);
+  }
+
+  // Solves every case with a fresh solver and checks status, q and time.
+  void Check(const ScenarioInstance& instance, const std::vector<Hostile>& cases, bool must_fail) {
+    auto solver = CreateSolver(GetParam());
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    for (const Hostile& c : cases) {
+      SCOPED_TRACE(GetParam() + ": " + c.name);
+      SolveResult result;
+      solver->Solve(c.target, c.seed, result);
+      if (must_fail) {
+        EXPECT_NE(result.status, SolveStatus::kConverged) << result.message;
+      }
+      EXPECT_TRUE(WithinLimits(instance.model, result.q)) << result.q.transpose();
+      EXPECT_TRUE(std::isfinite(result.manipulability));
+      EXPECT_LT(result.solve_time_us, 1e3 * (kBudgetMs + kSlackMs));
+      if (result.status == SolveStatus::kConverged) {  // Solve re-verified it by FK
+        EXPECT_LT(result.pose_error, instance.scenario.solver.max_error);
+        EXPECT_LT(result.rcm_error, instance.scenario.solver.rcm_error_max);
+      }
+    }
+  }
+};
+
+TEST_P(HostileInputs, TargetsFarOutsideTheWorkspace) {
+  const ScenarioInstance instance = Instance();
+  const VectorX& q0 = instance.scenario.q0;
+  std::vector<Hostile> cases;
+  for (double distance : {3.0, 1e3, 1e6, 1e300}) {
+    Pose far = instance.path[0];
+    far.translation() += Vector3(distance, -distance, distance);
+    cases.push_back({"translation +" + std::to_string(distance) + " m", far, q0});
+  }
+  Pose flipped = instance.path[0];  // reachable position, orientation turned by pi
+  flipped.linear() = flipped.linear() * Eigen::AngleAxisd(M_PI, Vector3::UnitX()).matrix();
+  cases.push_back({"orientation turned by pi", flipped, q0});
+  Check(instance, cases, /*must_fail=*/false);
+  cases.pop_back();
+  Check(instance, cases, /*must_fail=*/true);
+}
+
+TEST_P(HostileInputs, NonFiniteTargetsAreANumericalError) {
+  const ScenarioInstance instance = Instance();
+  const VectorX& q0 = instance.scenario.q0;
+  std::vector<Hostile> cases;
+  for (double bad : {kNaN, kInf, -kInf}) {
+    Pose translation = instance.path[0];
+    translation.translation().y() = bad;
+    Pose rotation = instance.path[0];
+    rotation.linear()(2, 1) = bad;
+    cases.push_back({"translation " + std::to_string(bad), translation, q0});
+    cases.push_back({"rotation " + std::to_string(bad), rotation, q0});
+  }
+  Check(instance, cases, /*must_fail=*/true);
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  for (const Hostile& c : cases) {
+    SolveResult result;
+    solver->Solve(c.target, c.seed, result);
+    EXPECT_EQ(result.status, SolveStatus::kNumericalError) << c.name;
+  }
+}
+
+// BUG (solvers/solver.cc, IkSolver::Solve; reported to the lead): on a
+// non-finite target Solve returns q = 0 (clamped to the limits) instead of
+// the seed, so a controller applying result.q would jump to the zero pose.
+// The seed is finite and inside the limits here; it should come back as is.
+TEST_P(HostileInputs, DISABLED_NonFiniteTargetReturnsTheSeed) {
+  const ScenarioInstance instance = Instance();
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  Pose target = instance.path[0];
+  target.translation().x() = kNaN;
+  SolveResult result;
+  solver->Solve(target, instance.scenario.q0, result);
+  EXPECT_EQ(result.status, SolveStatus::kNumericalError);
+  EXPECT_EQ(result.q, instance.scenario.q0);
+}
+
+// A linear part that is not a rotation (scaled by 2): the pose error is then
+// meaningless, but the answer must still be safe.
+TEST_P(HostileInputs, TargetWhoseRotationIsNotARotation) {
+  const ScenarioInstance instance = Instance();
+  Pose scaled = instance.path[0];
+  scaled.linear() *= 2.0;
+  Check(instance, {{"rotation scaled by 2", scaled, instance.scenario.q0}}, /*must_fail=*/false);
+}
+
+TEST_P(HostileInputs, TrocarFarFromAnyReachableShaft) {
+  for (double distance : {1.0, 1e3, 1e6}) {
+    const ScenarioInstance instance = Instance(Vector3(distance, distance, -distance));
+    // The shaft is an infinite line (p_rcm is not bounded to the segment),
+    // so even a far trocar may be met: a convergence must hold by FK.
+    Check(instance,
+          {{"trocar " + std::to_string(distance) + " m away", instance.path[0],
+            instance.scenario.q0}},
+          /*must_fail=*/false);
+  }
+}
+
+// Seeds at singular configurations (stretched arm: q = 0, joints 1, 3, 5, 7
+// aligned; aligned wrist: joint_6 = 0 at q0's elbow) and outside the limits.
+TEST_P(HostileInputs, SingularAndOutOfLimitSeeds) {
+  const ScenarioInstance instance = Instance();
+  const int n = instance.model.num_joints();
+  const VectorX stretched = VectorX::Zero(n);
+  VectorX aligned_wrist = instance.scenario.q0;
+  aligned_wrist[5] = 0.0;
+  const VectorX beyond_limits = 10.0 * VectorX::Ones(n);
+  const VectorX below_limits = -10.0 * VectorX::Ones(n);
+  Check(instance,
+        {{"stretched arm seed", instance.path[0], stretched},
+         {"aligned wrist seed", instance.path[0], aligned_wrist},
+         {"seed above every upper limit", instance.path[0], beyond_limits},
+         {"seed below every lower limit", instance.path[0], below_limits}},
+        /*must_fail=*/false);
+}
+
+// A model whose shaft frames always coincide, given to the solver directly
+// (LoadScenario rejects it): the RCM is undefined, so no solve converges.
+TEST_P(HostileInputs, CoincidentShaftFramesAreNotConverged) {
+  const Model model =
+      Model::FromUrdfString(testing::CoincidentShaftUrdf(), "base", "tip", "coincident.urdf");
+  const RcmGeometry rcm =
+      RcmGeometry::FromLinks(model, "shaft_a", "shaft_b", Vector3(0.0, 0.05, 0.75));
+  SolverSettings settings;
+  settings.max_time_ms = kBudgetMs;
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(model, rcm, settings);
+  Pose target = Pose::Identity();
+  target.translation() = Vector3(0.0, 0.0, 0.8);
+  SolveResult result;
+  solver->Solve(target, VectorX::Zero(8), result);
+  EXPECT_NE(result.status, SolveStatus::kConverged);
+  EXPECT_TRUE(WithinLimits(model, result.q));
+  EXPECT_LT(result.solve_time_us, 1e3 * (kBudgetMs + kSlackMs));
+}
+
+// A chain with fewer joints (6: data/urdf/test_mixed.urdf) than the NLPs
+// have equality constraints with an RCM (6 pose + 2 RCM): Setup may refuse
+// it with an InputError, otherwise Solve must give a status.
+// BUG (solvers/nlp/nlopt_solver.cc, NloptSolver::DoSetup; reported to the
+// NLP engineer): nlopt's Setup throws std::invalid_argument ("too many
+// equality constraints"), which `rcmik track` reports as an internal error
+// (exit 1) for any 6-joint arm with an RCM. Skipped for nlopt until fixed.
+TEST_P(HostileInputs, ChainWithFewerJointsThanConstraints) {
+  if (GetParam() == "nlopt") GTEST_SKIP() << "known bug: see the comment above this test";
+  const Model model = Model::FromUrdfFile(DataFile("urdf/test_mixed.urdf"), "base", "tip");
+  const VectorX q0 = VectorX::Zero(model.num_joints());
+  Data data(model);
+  ForwardKinematics(model, data, q0);
+  const int pre = model.FrameIndex("l4"), post = model.FrameIndex("l6");
+  const Vector3 trocar = 0.5 * (data.X_BF[pre].translation() + data.X_BF[post].translation());
+  const RcmGeometry rcm = RcmGeometry::FromLinks(model, "l4", "l6", trocar);
+  SolverSettings settings;
+  settings.max_time_ms = kBudgetMs;
+  auto solver = CreateSolver(GetParam());
+  try {
+    solver->Setup(model, rcm, settings);
+  } catch (const InputError& e) {
+    SUCCEED() << "refused with an InputError: " << e.what();
+    return;
+  }
+  Pose target = data.X_BF[model.tip_frame()];
+  target.translation() += Vector3(0.0, 0.0, 0.01);
+  SolveResult result;
+  solver->Solve(target, q0, result);
+  EXPECT_TRUE(WithinLimits(model, result.q));
+  EXPECT_LT(result.solve_time_us, 1e3 * (kBudgetMs + kSlackMs));
+}
+
+// A path with a NaN point and an unreachable point in the middle: those two
+// fail with a status, and tracking carries on from the last converged q.
+TEST_P(HostileInputs, TrackingRecoversAfterFailedPoints) {
+  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"));
+  scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  ScenarioInstance instance = InstantiateScenario(scenario, 8);
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  const TrackResult reference = TrackPath(*solver, instance);
+  instance.path[3].translation().x() = kNaN;
+  instance.path[5].translation() += Vector3(5.0, 0.0, 0.0);
+  solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  const TrackResult result = TrackPath(*solver, instance);
+  EXPECT_EQ(result.points[3].status, SolveStatus::kNumericalError);
+  EXPECT_NE(result.points[5].status, SolveStatus::kConverged);
+  EXPECT_EQ(result.summary.joint_limit_violations, 0);
+  for (int i : {4, 6, 7}) {
+    if (reference.points[i].status == SolveStatus::kConverged) {
+      EXPECT_EQ(result.points[i].status, SolveStatus::kConverged) << "point " << i;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, HostileInputs, ::testing::ValuesIn(SolverNames()),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+// ---- TrackPath's seeding, exactly: a scripted solver ----
+
+// Records every seed; "converges" to a known q_i on every point except the
+// failing ones, where it returns a different (in-limits) configuration.
+class ScriptedSolver : public IkSolver {
+ public:
+  ScriptedSolver(std::vector<VectorX> answers, std::set<int> failing)
+      : answers_(std::move(answers)), failing_(std::move(failing)) {}
+  std::string_view name() const override { return "scripted"; }
+  std::vector<VectorX> seeds;
+
+ protected:
+  void DoSetup() override {}
+  StepStatus DoStep(Eigen::Ref<VectorX>) override { return StepStatus::kNumericalError; }
+  void DoSolve(const Pose&, SolveResult& result) override {
+    const int point = static_cast<int>(seeds.size());
+    seeds.push_back(result.q);
+    if (failing_.count(point)) {
+      result.q = problem().model().lower_limits();  // a configuration far from the path
+      result.status = SolveStatus::kMaxIterations;
+      return;
+    }
+    result.q = answers_[point];
+    result.status = SolveStatus::kConverged;
+  }
+
+ private:
+  std::vector<VectorX> answers_;
+  std::set<int> failing_;
+};
+
+TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
+  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"));
+  scenario.rcm.reset();  // the scripted answers are exact for the pose alone
+  const Model model =
+      Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip);
+  const int n = model.num_joints();
+  std::vector<VectorX> answers;
+  std::vector<Pose> path;
+  Data data(model);
+  for (int i = 0; i < 7; ++i) {
+    answers.push_back(scenario.q0 + 0.01 * (i + 1) * VectorX::Ones(n));
+    ForwardKinematics(model, data, answers.back());
+    path.push_back(data.X_BF[model.tip_frame()]);
+  }
+  const ScenarioInstance instance{scenario, model, std::nullopt, path};
+  ScriptedSolver solver(answers, /*failing=*/{0, 3, 4});
+  solver.Setup(instance.model, instance.rcm, scenario.solver);
+  const TrackResult result = TrackPath(solver, instance);
+  ASSERT_EQ(solver.seeds.size(), 7u);
+  // Point 0 fails: point 1 starts from q0 again; 3 and 4 fail: 4 and 5 start from q_2.
+  const std::vector<VectorX> expected = {scenario.q0, scenario.q0, answers[1], answers[2],
+                                         answers[2],  answers[2],  answers[5]};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(solver.seeds[i], expected[i]) << "point " << i;
+  EXPECT_EQ(result.summary.converged, 4);
+  EXPECT_EQ(result.summary.joint_limit_violations, 0);
+}
+
+}  // namespace
+}  // namespace rcmik
