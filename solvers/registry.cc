@@ -34,7 +34,7 @@ const Entry kSolvers[] = {
      &Make<NloptSolver>},
     {"ceres", "bounded nonlinear least squares per point: Ceres Levenberg-Marquardt",
      &Make<CeresSolver>},
-    {"ipopt", "NLP per point: Ipopt interior point (L-BFGS), pose and RCM equalities, max m(q)",
+    {"ipopt", "NLP per point: Ipopt interior point, pose and RCM equalities, max m(q)",
      &Make<IpoptSolver>},
 };
 

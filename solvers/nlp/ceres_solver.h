@@ -13,7 +13,7 @@
 // K_r3 m(seed) (with a floor of 0.1 so that a singular seed still has a
 // target), fixed during the solve. It is smooth, its Gauss-Newton Hessian
 // K_t3 grad(m) grad(m)^T is rank one along grad(m), and with the scenario's
-// small K_t3 (1e-6 KC-1, 1e-7 KC-2) its pull on the pose and RCM rows keeps
+// small K_t3 (1e-9 helices, 1e-6 Lissajous) its pull on the pose and RCM rows keeps
 // their residuals near K_t3 |grad m| (m_ref - m) ~ 1e-7, far under the
 // tolerances. (1/m or -log m barriers were rejected: they are not
 // residuals of a least-squares form and blow up at singularities.)

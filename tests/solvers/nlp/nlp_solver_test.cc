@@ -11,6 +11,7 @@
 #include "solvers/nlp/ipopt_solver.h"
 #include "solvers/nlp/nlopt_solver.h"
 #include "solvers/nlp/point_nlp.h"
+#include "solvers/registry.h"
 #include "solvers/tracking.h"
 #include "tests/support/finite_difference.h"
 
@@ -198,6 +199,27 @@ TEST(NlpAgreementTest, IpoptAndNloptReachTheSameOptimum) {
         seed = a;
       }
     }
+  }
+}
+
+// With manipulability on, `ipopt` maximises the exact m(q) at every point,
+// while `hqp` follows its linearisation (eq. 13): along the same path its
+// average m is at least hqp's (docs/nlp_solvers.md lists the values).
+TEST(NlpManipulabilityTest, IpoptAverageAtLeastHqp) {
+  for (const char* name : {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
+    Scenario scenario = LoadScenario(ScenarioFile(name));
+    scenario.solver.manipulability = true;
+    UseTestBudgets(scenario);
+    const ScenarioInstance instance = InstantiateScenario(scenario);
+    IpoptSolver ipopt_solver;
+    std::unique_ptr<IkSolver> hqp = CreateSolver("hqp");
+    ipopt_solver.Setup(instance.model, instance.rcm, instance.scenario.solver);
+    hqp->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    const TrackSummary ipopt_summary = TrackPath(ipopt_solver, instance).summary;
+    const TrackSummary hqp_summary = TrackPath(*hqp, instance).summary;
+    ASSERT_EQ(ipopt_summary.converged, ipopt_summary.points) << name;
+    ASSERT_EQ(hqp_summary.converged, hqp_summary.points) << name;
+    EXPECT_GE(ipopt_summary.avg_manipulability, hqp_summary.avg_manipulability) << name;
   }
 }
 
