@@ -2,8 +2,15 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # How rcmik was built, for `rcmik compare`'s summary.json (cli/build_info.h):
 # compiler, build type, flags and the library versions found above.
+# The flags are the build type's plus the project-wide add_compile_options /
+# add_compile_definitions (e.g. -march=native, sanitizers).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" rcmik_build_type_upper)
-string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${rcmik_build_type_upper}} -std=c++${CMAKE_CXX_STANDARD}"
+get_directory_property(rcmik_compile_options COMPILE_OPTIONS)
+get_directory_property(rcmik_compile_definitions COMPILE_DEFINITIONS)
+list(TRANSFORM rcmik_compile_definitions PREPEND "-D")
+list(JOIN rcmik_compile_options " " rcmik_compile_options)
+list(JOIN rcmik_compile_definitions " " rcmik_compile_definitions)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${rcmik_build_type_upper}} -std=c++${CMAKE_CXX_STANDARD} ${rcmik_compile_options} ${rcmik_compile_definitions}"
        RCMIK_BUILD_FLAGS)
 # urdfdom's CMake config has no version; its pkg-config file does.
 pkg_check_modules(RCMIK_URDFDOM_PC QUIET urdfdom)
