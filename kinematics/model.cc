@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "kinematics/input_error.h"
@@ -81,8 +82,15 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
   if (!urdf->getLink(tip_link)) throw InputError(src + ": no link named '" + tip_link + "'");
 
   // Walk up from the tip to the base, then reverse into chain order.
+  // urdfdom accepts a joint cycle away from the root (e.g. a link that is
+  // its own parent), which would make this walk endless: each link once.
   std::vector<urdf::LinkConstSharedPtr> links;
+  std::set<std::string> visited;
   for (urdf::LinkConstSharedPtr link = urdf->getLink(tip_link); link; link = link->getParent()) {
+    if (!visited.insert(link->name).second) {
+      throw InputError(src + ": link '" + link->name +
+                       "' is its own ancestor: the joints above it form a cycle");
+    }
     links.push_back(link);
     if (link->name == base_link) break;
   }

@@ -29,6 +29,23 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char kKc1Orientation[] = "orientation: [[0, 0, 1], [1, 0, 0], [0, 1, 0]]";
 
+// ---- URDF ----
+
+// Found by fuzz_urdf (tests/data/fuzz_regressions/urdf-joint-cycle-*): a
+// joint whose parent is its own child link passes urdfdom, and the walk from
+// the tip to the base never ended.
+TEST(UrdfInputTest, JointCycleIsAnInputErrorNamingTheLink) {
+  const std::string urdf = R"(<robot name="cycle">
+  <link name="base"/><link name="a"/><link name="b"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="0" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="0" velocity="1"/></joint>
+</robot>)";
+  EXPECT_THAT(InputErrorOf([&] { Model::FromUrdfString(urdf, "base", "b", "cycle.urdf"); }),
+              HasSubstr("cycle.urdf: link 'b' is its own ancestor"));
+}
+
 // ---- Scenario files ----
 
 // |R^T R - I|_F <= 1e-6 is a rotation: a row perturbed by d gives about
