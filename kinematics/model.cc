@@ -74,6 +74,15 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
   const std::string& src = source_name;
   std::string parse_error;
   const urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(xml, parse_error);
+  // A joint cycle (see the walk below) is a cycle of shared_ptrs in urdfdom's
+  // tree that would never be freed: clear every link's references on exit.
+  const struct TreeReleaser {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~TreeReleaser() {
+      if (!model) return;
+      for (auto& entry : model->links_) entry.second->clear();
+    }
+  } release_tree{urdf};
   if (!urdf) {
     throw InputError(src + ": not a valid URDF" +
                      (parse_error.empty() ? std::string() : " (" + parse_error + ")"));
