@@ -16,6 +16,7 @@ option(RCMIK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RCMIK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(RCMIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RCMIK_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(RCMIK_NATIVE_ARCH "Compile for this machine's CPU (-march=native without AVX-512)" ON)
 
 # ---- Dependencies (all Debian 12 packages, see README) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -31,6 +32,23 @@ if(RCMIK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# rcmik is built from source where it runs, so by default it uses the CPU's
+# vector units (AVX2 + FMA here: the QP and kinematics kernels gain ~25 %,
+# docs/qp_backend.md). AVX-512 stays off (GCC 12 warns falsely on Eigen's
+# AVX-512 kernels), and with AVX GCC 12 reports Eigen's packet loops on
+# fixed-size vectors as -Warray-bounds although Eigen checks the size first
+# (GCC PR 106247, Eigen issue 2506), so that one warning is off; the sanitizer build in
+# tools/run_sanitizer_tests.sh checks bounds for real. Eigen's alignment stays at
+# the 16 bytes of Debian's generic builds (Ceres, KDL), so objects that
+# cross into those libraries keep one memory layout.
+if(RCMIK_NATIVE_ARCH)
+  add_compile_options(-march=native -mno-avx512f)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-array-bounds)
+  endif()
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 endif()
 
 if(RCMIK_BUILD_FUZZERS)

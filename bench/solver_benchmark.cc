@@ -1,10 +1,11 @@
-// One path point per differential solver (hqp, hqp3, wqp, nsp) on the four
-// paper scenarios, manipulability on and off, and one control cycle (Step).
-// The seed is the converged solution of the previous path point, computed by
-// `ceres` (which converges on every point of every paper scenario), so every
-// solver is timed from the same configuration.
-// Usage: solver_benchmark --benchmark_format=json --benchmark_repetitions=5
-//        --benchmark_report_aggregates_only=true
+// One path point per registered solver on the four paper scenarios,
+// manipulability on and off, and one control cycle (Step) of each. The seed
+// is the converged solution of the previous path point, computed by `ceres`
+// from the scenario's start (which converges on every point of every paper
+// scenario), so every solver is timed from the same configuration.
+// Usage: bench/run_solver_benchmarks.sh (writes docs/solver_timings.md), or
+//   solver_benchmark --benchmark_format=json --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -27,7 +28,8 @@ Fixture Prepare(const std::string& scenario_name, bool manipulability) {
       rcmik::LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
   scenario.solver.manipulability = manipulability;
   scenario.solver.max_time_ms = 1000.0;
-  Fixture f{rcmik::InstantiateScenario(scenario), scenario.q0};
+  Fixture f{rcmik::InstantiateScenario(scenario), {}};
+  f.seed = rcmik::StartConfiguration(f.instance);
   std::unique_ptr<rcmik::IkSolver> seeder = rcmik::CreateSolver("ceres");
   seeder->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
   rcmik::SolveResult r;
@@ -70,12 +72,12 @@ void BM_Step(benchmark::State& state, const std::string& solver_name,
 }
 
 void RegisterAll() {
-  for (const char* solver : {"hqp", "hqp3", "wqp", "nsp"}) {
+  for (const std::string& solver : rcmik::SolverNames()) {
     for (const char* scenario :
          {"kc1_helix_rcm", "kc2_helix_rcm", "kc1_lissajous", "kc2_lissajous"}) {
       for (bool m : {false, true}) {
-        const std::string suffix = std::string(solver) + "/" + scenario +
-                                   (m ? "/manipulability_on" : "/manipulability_off");
+        const std::string suffix =
+            solver + "/" + scenario + (m ? "/manipulability_on" : "/manipulability_off");
         benchmark::RegisterBenchmark(("PathPoint/" + suffix).c_str(), BM_PathPoint, solver,
                                      scenario, m)
             ->Unit(benchmark::kMicrosecond);

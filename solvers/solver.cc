@@ -48,10 +48,17 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
   result.iterations = 0;
   result.limit_clamps = 0;
   result.message = "";
-  if (seed.size() != model.num_joints() || !seed.allFinite() || !X_BEd.matrix().allFinite()) {
-    result.q.setZero();
+  const bool seed_ok = seed.size() == model.num_joints() && seed.allFinite();
+  if (!seed_ok || !X_BEd.matrix().allFinite()) {
+    // Never move: a valid seed comes back as it is (clamped to the limits).
+    if (seed_ok) {
+      result.q = seed;
+    } else {
+      result.q.setZero();
+    }
     result.status = SolveStatus::kNumericalError;
-    result.message = "seed or target is not finite or has the wrong size";
+    result.message =
+        seed_ok ? "the target is not finite" : "the seed is not finite or has the wrong size";
   } else {
     // Start inside the limits: a seed outside them is clamped first.
     result.q = seed.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());

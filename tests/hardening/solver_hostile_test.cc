@@ -115,11 +115,9 @@ TEST_P(HostileInputs, NonFiniteTargetsAreANumericalError) {
   }
 }
 
-// BUG (solvers/solver.cc, IkSolver::Solve; reported to the lead): on a
-// non-finite target Solve returns q = 0 (clamped to the limits) instead of
-// the seed, so a controller applying result.q would jump to the zero pose.
-// The seed is finite and inside the limits here; it should come back as is.
-TEST_P(HostileInputs, DISABLED_NonFiniteTargetReturnsTheSeed) {
+// On a non-finite target Solve returns the seed (finite and inside the
+// limits here), so a controller applying result.q does not move.
+TEST_P(HostileInputs, NonFiniteTargetReturnsTheSeed) {
   const ScenarioInstance instance = Instance();
   auto solver = CreateSolver(GetParam());
   solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
