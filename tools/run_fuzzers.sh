@@ -30,7 +30,8 @@ for target in "${targets[@]}"; do
   esac
   echo "rcmik: fuzz_$target for $seconds s" >&2
   # -timeout: an input that runs longer than 10 s is a hang (a finding).
-  "$build/bin/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # fuzz/lsan.supp: urdfdom's own leak on trees it rejects (docs/reliability.md).
+  LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0" "$build/bin/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" "$seeds" \
     2>"$build/fuzz_$target.log" || status=1
   grep -E "^stat::|^#[0-9]+ +DONE" "$build/fuzz_$target.log" >&2 || true
