@@ -1,8 +1,9 @@
 // One path point per registered solver on the four paper scenarios,
-// manipulability on and off, and one control cycle (Step) of each. The seed
-// is the converged solution of the previous path point, computed by `ceres`
-// from the scenario's start (which converges on every point of every paper
-// scenario), so every solver is timed from the same configuration.
+// manipulability on and off, and one control cycle (Step) of each, in
+// tracking conditions: the seed is the solver's own converged solution of the
+// previous point, tracked from the scenario's start (a common seed from
+// another solver would time the move onto this solver's self-motion optimum
+// instead: 5 instead of 2-3 iterations for hqp with manipulability on).
 // Usage: bench/run_solver_benchmarks.sh (writes docs/solver_timings.md), or
 //   solver_benchmark --benchmark_format=json --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
@@ -23,14 +24,15 @@ struct Fixture {
   rcmik::VectorX seed;
 };
 
-Fixture Prepare(const std::string& scenario_name, bool manipulability) {
+Fixture Prepare(const std::string& solver_name, const std::string& scenario_name,
+                bool manipulability) {
   rcmik::Scenario scenario =
       rcmik::LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
   scenario.solver.manipulability = manipulability;
   scenario.solver.max_time_ms = 1000.0;
   Fixture f{rcmik::InstantiateScenario(scenario), {}};
   f.seed = rcmik::StartConfiguration(f.instance);
-  std::unique_ptr<rcmik::IkSolver> seeder = rcmik::CreateSolver("ceres");
+  std::unique_ptr<rcmik::IkSolver> seeder = rcmik::CreateSolver(solver_name);
   seeder->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
   rcmik::SolveResult r;
   for (int i = 0; i < kPoint; ++i) {
@@ -42,7 +44,7 @@ Fixture Prepare(const std::string& scenario_name, bool manipulability) {
 
 void BM_PathPoint(benchmark::State& state, const std::string& solver_name,
                   const std::string& scenario_name, bool manipulability) {
-  const Fixture f = Prepare(scenario_name, manipulability);
+  const Fixture f = Prepare(solver_name, scenario_name, manipulability);
   std::unique_ptr<rcmik::IkSolver> solver = rcmik::CreateSolver(solver_name);
   rcmik::SolverSettings settings = f.instance.scenario.solver;
   settings.max_time_ms = 10.0;
@@ -61,7 +63,7 @@ void BM_PathPoint(benchmark::State& state, const std::string& solver_name,
 
 void BM_Step(benchmark::State& state, const std::string& solver_name,
              const std::string& scenario_name, bool manipulability) {
-  const Fixture f = Prepare(scenario_name, manipulability);
+  const Fixture f = Prepare(solver_name, scenario_name, manipulability);
   std::unique_ptr<rcmik::IkSolver> solver = rcmik::CreateSolver(solver_name);
   solver->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
   rcmik::VectorX qdot(f.seed.size());
