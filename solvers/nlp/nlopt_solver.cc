@@ -5,6 +5,8 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "kinematics/input_error.h"
+
 namespace rcmik {
 namespace {
 constexpr double kXtolRel = 1e-10;
@@ -17,6 +19,12 @@ NloptSolver::~NloptSolver() = default;
 void NloptSolver::DoSetup() {
   nlp_.Setup(mutable_problem());
   const int n = nlp_.num_variables();
+  if (nlp_.num_constraints() > n) {
+    // SLSQP refuses more equality constraints than variables.
+    throw InputError("nlopt: the chain has " + std::to_string(n) +
+                     " joints but the point NLP has " + std::to_string(nlp_.num_constraints()) +
+                     " equality constraints (pose and RCM); SLSQP needs at least as many joints");
+  }
   opt_ = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, static_cast<unsigned>(n));
   opt_->set_lower_bounds(std::vector<double>(nlp_.lower().data(), nlp_.lower().data() + n));
   opt_->set_upper_bounds(std::vector<double>(nlp_.upper().data(), nlp_.upper().data() + n));

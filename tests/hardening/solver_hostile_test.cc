@@ -190,13 +190,9 @@ TEST_P(HostileInputs, CoincidentShaftFramesAreNotConverged) {
 
 // A chain with fewer joints (6: data/urdf/test_mixed.urdf) than the NLPs
 // have equality constraints with an RCM (6 pose + 2 RCM): Setup may refuse
-// it with an InputError, otherwise Solve must give a status.
-// BUG (solvers/nlp/nlopt_solver.cc, NloptSolver::DoSetup; reported to the
-// NLP engineer): nlopt's Setup throws std::invalid_argument ("too many
-// equality constraints"), which `rcmik track` reports as an internal error
-// (exit 1) for any 6-joint arm with an RCM. Skipped for nlopt until fixed.
+// it with an InputError (nlopt: SLSQP needs as many variables as
+// equalities), otherwise Solve must give a status.
 TEST_P(HostileInputs, ChainWithFewerJointsThanConstraints) {
-  if (GetParam() == "nlopt") GTEST_SKIP() << "known bug: see the comment above this test";
   const Model model = Model::FromUrdfFile(DataFile("urdf/test_mixed.urdf"), "base", "tip");
   const VectorX q0 = VectorX::Zero(model.num_joints());
   Data data(model);

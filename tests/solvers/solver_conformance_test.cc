@@ -17,9 +17,10 @@ namespace {
 
 constexpr int kPathPoints = 15;
 // Solve may overrun max_time_ms by one iteration plus the final FK check; the
-// slack is generous because the machine may be loaded (this checks that no
-// solve hangs, not how fast it is: speed is measured in bench/).
-constexpr double kTimeBudgetSlackMs = 50.0;
+// slack is generous because the machine may be loaded and the suite also runs
+// under ASan + UBSan (one ipopt iteration took up to 100 ms there): this
+// checks that no solve hangs, not how fast it is (speed is measured in bench/).
+constexpr double kTimeBudgetSlackMs = 1000.0;
 
 std::string ScenarioFile(const std::string& name) {
   return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
