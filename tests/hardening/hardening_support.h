@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kinematics/input_error.h"
+#include "tests/support/input_error_message.h"
 
 namespace rcmik::testing {
 
@@ -45,19 +46,5 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
-
-// The message of the InputError thrown by `call`, or a marker that no
-// HasSubstr check matches ("<did not throw>", "<threw ...>").
-template <typename Call>
-std::string InputErrorOf(Call&& call) {
-  try {
-    call();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<threw a non-InputError exception: ") + e.what() + ">";
-  }
-  return "<did not throw>";
-}
 
 }  // namespace rcmik::testing

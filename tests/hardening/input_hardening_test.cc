@@ -21,7 +21,6 @@ namespace {
 using ::testing::AllOf;
 using testing::DataFile;
 using ::testing::HasSubstr;
-using testing::InputErrorOf;
 using testing::ScenarioText;
 using testing::TempDir;
 
@@ -42,7 +41,7 @@ TEST(UrdfInputTest, JointCycleIsAnInputErrorNamingTheLink) {
   <joint name="j2" type="revolute"><parent link="b"/><child link="b"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="0" velocity="1"/></joint>
 </robot>)";
-  EXPECT_THAT(InputErrorOf([&] { Model::FromUrdfString(urdf, "base", "b", "cycle.urdf"); }),
+  EXPECT_THAT(InputErrorMessage([&] { Model::FromUrdfString(urdf, "base", "b", "cycle.urdf"); }),
               HasSubstr("cycle.urdf: link 'b' is its own ancestor"));
 }
 
@@ -61,7 +60,7 @@ TEST(ScenarioInputTest, OrientationToleranceIs1e6) {
       "outside.yaml", ScenarioText("kc1_helix_rcm", {{kKc1Orientation,
                                                       "orientation: [[0, 0, 1], [1, 0, 0], "
                                                       "[0, 1, 1.0e-6]]"}}));
-  EXPECT_THAT(InputErrorOf([&] { LoadScenario(outside); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadScenario(outside); }),
               HasSubstr(outside + ": path.orientation: is not a rotation matrix"));
 }
 
@@ -71,43 +70,43 @@ TEST(ScenarioInputTest, NonFiniteValuesSetInCodeAreRejectedByInstantiate) {
   {
     Scenario s = good;
     s.rcm->trocar.y() = kNaN;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": rcm.trocar: is not finite"));
   }
   {
     Scenario s = good;
     s.path.center.z() = kInf;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": path.center: is not finite"));
   }
   {
     Scenario s = good;
     s.path.radius = kNaN;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": path.radius: must be a finite number > 0"));
   }
   {
     Scenario s = good;
     s.path.orientation(1, 2) = kNaN;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": path.orientation: has a non-finite entry"));
   }
   {
     Scenario s = good;
     s.q0[2] = -kInf;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": q0[2] (joint_3): is not finite"));
   }
   {
     Scenario s = good;
     s.solver.max_time_ms = kNaN;
-    EXPECT_THAT(InputErrorOf([&] { InstantiateScenario(s); }),
+    EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(s); }),
                 HasSubstr(file + ": solver.max_time_ms"));
   }
 }
 
 TEST(ScenarioInputTest, UnknownSolverNameListsTheRegisteredNames) {
-  const std::string message = InputErrorOf([] { CreateSolver("hqp_typo"); });
+  const std::string message = InputErrorMessage([] { CreateSolver("hqp_typo"); });
   EXPECT_THAT(message, HasSubstr("hqp_typo"));
   for (const std::string& name : SolverNames()) EXPECT_THAT(message, HasSubstr(name));
 }
@@ -119,7 +118,7 @@ TEST(RcmInputTest, SameShaftLinkTwiceIsAnInputError) {
   const std::string file = dir.Write(
       "same.yaml",
       ScenarioText("kc1_helix_rcm", {{"shaft_to: pitch_link", "shaft_to: interface_link"}}));
-  EXPECT_THAT(InputErrorOf([&] { LoadScenario(file); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadScenario(file); }),
               HasSubstr(file + ": rcm.shaft_to: link 'interface_link' must come after "
                                "rcm.shaft_from 'interface_link'"));
 }
@@ -136,7 +135,7 @@ TEST(RcmInputTest, ShaftLinksThatCoincideAtQ0AreAnInputErrorNamingBothLinks) {
                 "q0: [0, 0, 0, 0, 0, 0, 0, 0]\n"
                 "path: {type: helix, center: [0.0, 0.0, 0.8], radius: 0.01, points: 10,\n"
                 "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
-  EXPECT_THAT(InputErrorOf([&] { LoadScenario(file); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadScenario(file); }),
               AllOf(HasSubstr(file + ": rcm: "), HasSubstr("'shaft_a'"), HasSubstr("'shaft_b'"),
                     HasSubstr("coincide")));
 }
@@ -144,16 +143,16 @@ TEST(RcmInputTest, ShaftLinksThatCoincideAtQ0AreAnInputErrorNamingBothLinks) {
 TEST(RcmInputTest, FromLinksNamesTheLinks) {
   const Model model = Model::FromUrdfFile(DataFile("urdf/kc1.urdf"), "base_link", "link_ee");
   const Vector3 trocar(0.406, -0.024, 0.415);
+  EXPECT_THAT(InputErrorMessage(
+                  [&] { RcmGeometry::FromLinks(model, "pitch_link", "interface_link", trocar); }),
+              AllOf(HasSubstr("'interface_link'"), HasSubstr("'pitch_link'")));
   EXPECT_THAT(
-      InputErrorOf([&] { RcmGeometry::FromLinks(model, "pitch_link", "interface_link", trocar); }),
-      AllOf(HasSubstr("'interface_link'"), HasSubstr("'pitch_link'")));
-  EXPECT_THAT(
-      InputErrorOf([&] { RcmGeometry::FromLinks(model, "pitch_link", "pitch_link", trocar); }),
+      InputErrorMessage([&] { RcmGeometry::FromLinks(model, "pitch_link", "pitch_link", trocar); }),
       HasSubstr("'pitch_link'"));
-  EXPECT_THAT(InputErrorOf(
+  EXPECT_THAT(InputErrorMessage(
                   [&] { RcmGeometry::FromLinks(model, "interface_link", "no_such_link", trocar); }),
               HasSubstr("'no_such_link'"));
-  EXPECT_THAT(InputErrorOf([&] {
+  EXPECT_THAT(InputErrorMessage([&] {
                 RcmGeometry::FromLinks(model, "interface_link", "pitch_link",
                                        Vector3(0.4, kNaN, 0.4));
               }),

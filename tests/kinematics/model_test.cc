@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kinematics/input_error.h"
+#include "tests/support/input_error_message.h"
 
 namespace rcmik {
 namespace {
@@ -28,20 +29,6 @@ constexpr char kSource[] = "unit_test.urdf";
 
 std::string UrdfPath(const std::string& file) {
   return std::string(RCMIK_DATA_DIR) + "/urdf/" + file;
-}
-
-// The message of the InputError thrown by `load`, or a marker that fails
-// every HasSubstr check below (and is printed with it).
-template <typename Load>
-std::string InputErrorMessage(Load&& load) {
-  try {
-    load();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<threw a non-InputError exception: ") + e.what() + ">";
-  }
-  return "<did not throw>";
 }
 
 std::string FromStringError(const std::string& xml, const std::string& base = "base",

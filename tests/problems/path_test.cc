@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kinematics/input_error.h"
+#include "tests/support/input_error_message.h"
 
 namespace rcmik {
 namespace {
@@ -62,18 +63,6 @@ void ExpectRotation(const Pose& X, const Matrix3& expected, double tolerance = k
       << "got\n"
       << X.linear() << "\nexpected\n"
       << expected;
-}
-
-template <typename Call>
-std::string InputErrorMessage(Call&& call) {
-  try {
-    call();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<threw a non-InputError exception: ") + e.what() + ">";
-  }
-  return "<did not throw>";
 }
 
 // A fresh directory per test (tests may run in parallel processes).

@@ -16,6 +16,7 @@
 
 #include "kinematics/data.h"
 #include "kinematics/input_error.h"
+#include "tests/support/input_error_message.h"
 
 namespace rcmik {
 namespace {
@@ -35,18 +36,6 @@ constexpr double kQ0RcmErrorKc2 = 1.5e-3;
 
 std::string DataPath(const std::string& relative) {
   return (fs::path(RCMIK_DATA_DIR) / relative).lexically_normal().string();
-}
-
-template <typename Call>
-std::string InputErrorMessage(Call&& call) {
-  try {
-    call();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<threw a non-InputError exception: ") + e.what() + ">";
-  }
-  return "<did not throw>";
 }
 
 Matrix3 RUp() {
