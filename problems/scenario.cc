@@ -451,23 +451,25 @@ std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model)
              "' on the chain " + chain);
   }
   if (!rcm.trocar.allFinite()) Fail(source, "rcm.trocar", "is not finite");
+  std::optional<RcmGeometry> geometry;
+  try {
+    geometry = RcmGeometry::FromLinks(model, rcm.shaft_from, rcm.shaft_to, rcm.trocar);
+  } catch (const InputError& e) {
+    Fail(source, "rcm", e.what());
+  }
   // Eqs. 15-17 need two distinct points on the shaft: links whose origins
   // coincide at q0 (e.g. joined by a fixed joint without offset) leave the
   // shaft line undefined from the first path point on.
   Data data(model);
   ForwardKinematics(model, data, scenario.q0);
-  const double shaft_length = (data.X_BF[post].translation() - data.X_BF[pre].translation()).norm();
-  if (!(shaft_length >= kMinShaftLength)) {
+  RcmState state(model);
+  if (!ComputeRcm(model, data, *geometry, state)) {
     Fail(source, "rcm",
          "the origins of shaft links '" + rcm.shaft_from + "' and '" + rcm.shaft_to +
-             "' coincide at q0 (" + FormatNumber(shaft_length) +
+             "' coincide at q0 (" + FormatNumber(state.shaft_length) +
              " m apart): the shaft line is undefined");
   }
-  try {
-    return RcmGeometry::FromLinks(model, rcm.shaft_from, rcm.shaft_to, rcm.trocar);
-  } catch (const InputError& e) {
-    Fail(source, "rcm", e.what());
-  }
+  return geometry;
 }
 
 void CheckSolver(const Scenario& scenario) {
