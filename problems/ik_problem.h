@@ -67,6 +67,10 @@ class IkProblem {
   Vector6 pose_b() const { return settings_.gains.K_r2 * e_ee_; }
   Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
   double manipulability_b() const { return settings_.gains.K_r3 * manipulability_; }
+  // Damping of the pose task's level in the paper's layout (eq. 1): K_d2 below
+  // the RCM, K_d1 when the pose is level 1 (no RCM). The manipulability row
+  // shares it, in hqp, hqp3, wqp and nsp alike.
+  double pose_damping() const { return has_rcm() ? settings_.gains.K_d2 : settings_.gains.K_d1; }
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max.
   const VectorX& velocity_lower() const { return qdot_lower_; }

@@ -67,12 +67,10 @@ void HierarchicalQpSolver::DoSetup() {
   // manipulability row's null-space step scales with K_t3 / K_d, so hqp, hqp3
   // and wqp then take the same step (with K_d1 = 1e-5 the wqp row was
   // 1e4 times weaker and gained nothing on the RCM helices).
-  const TaskGains& gains = settings().gains;
-  const double pose_damping = problem().has_rcm() ? gains.K_d2 : gains.K_d1;
-  level_damping_.assign(levels, pose_damping);
+  level_damping_.assign(levels, problem().pose_damping());
   for (int k = 0; k < levels; ++k) {
     const bool rcm_only = active_levels_[k].size() == 1 && active_levels_[k][0] == Task::kRcm;
-    if (rcm_only) level_damping_[k] = gains.K_d1;
+    if (rcm_only) level_damping_[k] = settings().gains.K_d1;
   }
   task_A_.setZero(6, n);
   task_b_.setZero(6);

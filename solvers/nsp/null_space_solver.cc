@@ -65,13 +65,12 @@ void NullSpaceSolver::Cascade() {
     x_[i] = saturated_[i] ? bound_[i] : 0.0;
     P_(i, i) = saturated_[i] ? 0.0 : 1.0;
   }
-  const bool pose_first = !p.has_rcm();
-  if (!pose_first) {
+  if (p.has_rcm()) {
     rcm_A_ = p.rcm_task_A();
     PrioritisedStep(rcm_A_, p.rcm_task_b(), gains.K_d1, rcm_level_);
   }
   pose_A_ = p.pose_A();
-  PrioritisedStep(pose_A_, p.pose_b(), pose_first ? gains.K_d1 : gains.K_d2, pose_level_);
+  PrioritisedStep(pose_A_, p.pose_b(), p.pose_damping(), pose_level_);
 
   if (!settings().manipulability || gains.K_t3 <= 0.0) return;
   // Gradient projection with the least-squares gain of the manipulability row.
@@ -79,8 +78,7 @@ void NullSpaceSolver::Cascade() {
   const VectorX& g = p.manipulability_gradient();
   Pg_.noalias() = P_ * g;
   // Damped like the pose level, as in hqp where the row shares that level.
-  const double pose_damping = pose_first ? gains.K_d1 : gains.K_d2;
-  const double denominator = dt * dt * g.dot(Pg_) + pose_damping / gains.K_t3;
+  const double denominator = dt * dt * g.dot(Pg_) + p.pose_damping() / gains.K_t3;
   const double k = dt * (p.manipulability_b() - p.manipulability_A().dot(x_)) / denominator;
   x_.noalias() += k * Pg_;
 }
