@@ -37,6 +37,7 @@ bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, Rc
     return false;
   }
   const Vector3 s = p_s / state.shaft_length;
+  state.shaft_direction_B = s;
   const Vector3 r = rcm.p_trocar_B - p_pre;
   const double along = s.dot(r);
   state.p_rcm_B = p_pre + along * s;
@@ -52,6 +53,15 @@ bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, Rc
   state.J_rcm.noalias() = (P - M) * state.J_pre.topRows<3>();
   state.J_rcm.noalias() += M * state.J_post.topRows<3>();
   return true;
+}
+
+Eigen::Matrix<double, 3, 2> ShaftNormalBasis(const Vector3& s) {
+  Eigen::Index axis = 0;
+  s.cwiseAbs().minCoeff(&axis);
+  Eigen::Matrix<double, 3, 2> U;
+  U.col(0) = (Vector3::Unit(axis) - s[axis] * s).normalized();
+  U.col(1) = s.cross(U.col(0));
+  return U;
 }
 
 }  // namespace rcmik

@@ -31,12 +31,13 @@ struct RcmGeometry {
 struct RcmState {
   explicit RcmState(const Model& model);
 
-  Vector3 p_rcm_B = Vector3::Zero();     // RCM point on the shaft line
-  Vector3 residual_B = Vector3::Zero();  // p_trocar - p_rcm
-  double error = 0.0;                    // e_rcm = |residual|
-  double shaft_fraction = 0.0;           // 0 at p_pre, 1 at p_post
-  double shaft_length = 0.0;             // |p_post - p_pre|
-  Matrix3X J_rcm;                        // 3 x n, d p_rcm / dq
+  Vector3 p_rcm_B = Vector3::Zero();            // RCM point on the shaft line
+  Vector3 residual_B = Vector3::Zero();         // p_trocar - p_rcm
+  double error = 0.0;                           // e_rcm = |residual|
+  double shaft_fraction = 0.0;                  // 0 at p_pre, 1 at p_post
+  double shaft_length = 0.0;                    // |p_post - p_pre|
+  Vector3 shaft_direction_B = Vector3::Zero();  // s = (p_post - p_pre) / |p_post - p_pre|
+  Matrix3X J_rcm;                               // 3 x n, d p_rcm / dq
 
   Matrix6X J_pre, J_post;  // scratch
 };
@@ -46,5 +47,12 @@ struct RcmState {
 // error is +inf and J_rcm zero. Otherwise fills `state` and returns true.
 inline constexpr double kMinShaftLength = 1e-9;  // m
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state);
+
+// Orthonormal columns u, v spanning the plane perpendicular to the unit shaft
+// direction s, where p_trocar - p_rcm always lies: u is the base axis least
+// aligned with s, made orthogonal to it, and v = s x u. The RCM task on (u, v)
+// has the two rows that constrain the shaft (the third row of J_rcm, p_rcm
+// sliding along the shaft, is no part of the task).
+Eigen::Matrix<double, 3, 2> ShaftNormalBasis(const Vector3& s);
 
 }  // namespace rcmik

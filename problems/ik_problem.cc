@@ -1,7 +1,5 @@
 #include "problems/ik_problem.h"
 
-#include <cmath>
-
 #include "kinematics/se3.h"
 
 namespace rcmik {
@@ -45,17 +43,9 @@ void IkProblem::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, 
   manipulability_A_ = settings_.dt * gradient_.transpose();
   PoseErrorJacobian(X_BE, X_BEd, J_ee_, pose_A_);
   if (rcm_ && rcm_valid_) {
-    // Orthonormal u, v perpendicular to the shaft direction s.
-    const Vector3 s =
-        (data_.X_BF[rcm_->post_frame].translation() - data_.X_BF[rcm_->pre_frame].translation())
-            .normalized();
-    const Vector3 helper = std::abs(s.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY();
-    const Vector3 u = s.cross(helper).normalized();
-    const Vector3 v = s.cross(u);
-    rcm_task_A_.row(0).noalias() = u.transpose() * rcm_state_.J_rcm;
-    rcm_task_A_.row(1).noalias() = v.transpose() * rcm_state_.J_rcm;
-    rcm_task_b_ = settings_.gains.K_r1 *
-                  Eigen::Vector2d(u.dot(rcm_state_.residual_B), v.dot(rcm_state_.residual_B));
+    const Eigen::Matrix<double, 3, 2> U = ShaftNormalBasis(rcm_state_.shaft_direction_B);
+    rcm_task_A_.noalias() = U.transpose() * rcm_state_.J_rcm;
+    rcm_task_b_.noalias() = settings_.gains.K_r1 * U.transpose() * rcm_state_.residual_B;
   }
   const double inv_dt = 1.0 / settings_.dt;
   qdot_lower_ = ((model_.lower_limits() - q) * inv_dt).cwiseMax(-model_.velocity_limits());

@@ -57,7 +57,8 @@ class IkProblem {
   // Task rows (valid after Evaluate with tasks).
   const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
   Vector3 rcm_b() const { return settings_.gains.K_r1 * rcm_state_.residual_B; }
-  // The RCM task on the two directions perpendicular to the shaft (2 x n, 2):
+  // The RCM task on the two directions perpendicular to the shaft
+  // (kinematics/rcm.h ShaftNormalBasis; 2 x n, 2):
   // p_trocar - p_rcm is always perpendicular to the shaft, and the third row
   // of J_rcm (p_rcm sliding along the shaft) is no part of the task; kept as
   // a strict row it would remove a degree of freedom the pose needs.

@@ -35,19 +35,7 @@ bool PointNlp::Reset(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
   if (problem_->has_rcm()) {
     problem_->Evaluate(start_, X_BEd_);
     if (!problem_->rcm_valid()) return false;
-    const RcmGeometry& rcm = *problem_->rcm();
-    const Data& data = problem_->data();
-    const Vector3 s =
-        (data.X_BF[rcm.post_frame].translation() - data.X_BF[rcm.pre_frame].translation())
-            .normalized();
-    if (!s.allFinite()) return false;
-    // u1: the base axis least aligned with s, made orthogonal to it.
-    Eigen::Index axis = 0;
-    s.cwiseAbs().minCoeff(&axis);
-    Vector3 u1 = Vector3::Unit(axis) - s[axis] * s;
-    u1.normalize();
-    U_.col(0) = u1;
-    U_.col(1) = s.cross(u1);
+    U_ = ShaftNormalBasis(problem_->rcm_state().shaft_direction_B);
   }
   return Evaluate(start_.data());
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "kinematics/data.h"
 #include "kinematics/manipulability.h"
@@ -164,6 +165,21 @@ INSTANTIATE_TEST_SUITE_P(
                       ChainCase{"kc1", "kc1.urdf", "link_ee", "interface_link", "pitch_link"},
                       ChainCase{"kc2", "kc2.urdf", "link_ee", "interface_link", "pitch_link_1"}),
     [](const ::testing::TestParamInfo<ChainCase>& p) { return p.param.name; });
+
+// The RCM task basis: orthonormal, perpendicular to the shaft, right-handed
+// (v = s x u), also for shafts along a base axis; and the residual
+// p_trocar - p_rcm lies in its plane.
+TEST(ShaftNormalBasis, OrthonormalAndPerpendicularToTheShaft) {
+  std::vector<Vector3> directions = {Vector3::UnitX(), -Vector3::UnitY(), Vector3::UnitZ(),
+                                     Vector3(1.0, 1.0, 1e-12).normalized()};
+  for (int k = 0; k < 20; ++k) directions.push_back(Vector3::Random().normalized());
+  for (const Vector3& s : directions) {
+    const Eigen::Matrix<double, 3, 2> U = ShaftNormalBasis(s);
+    EXPECT_LT((U.transpose() * U - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((s.transpose() * U).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((U.col(1) - s.cross(U.col(0))).norm(), 1e-14);
+  }
+}
 
 }  // namespace
 }  // namespace rcmik
