@@ -29,11 +29,35 @@ message(STATUS "rcmik: RCMIK_WITH_MPI=${RCMIK_WITH_MPI}")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Ceres REQUIRED)
-find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# Optional solver backends (docs/library.md): each is on when its library is
+# found; the kinematics, the QP family (hqp, hqp3, wqp, nsp) and the command
+# line build with any subset. The README's commands install all three.
+find_package(Ceres QUIET)
+find_package(NLopt QUIET)
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+set(rcmik_ipopt_found OFF)
+if(TARGET PkgConfig::IPOPT)
+  set(rcmik_ipopt_found ON)
+endif()
+option(RCMIK_WITH_CERES "Build the Ceres solvers (on when Ceres is found)" ${Ceres_FOUND})
+option(RCMIK_WITH_NLOPT "Build the NLopt solvers (on when NLopt is found)" ${NLopt_FOUND})
+option(RCMIK_WITH_IPOPT "Build the Ipopt solver (on when Ipopt is found)" ${rcmik_ipopt_found})
+set(rcmik_backend_package_CERES "libceres-dev")
+set(rcmik_backend_package_NLOPT "libnlopt-cxx-dev")
+set(rcmik_backend_package_IPOPT "coinor-libipopt-dev")
+foreach(backend CERES NLOPT IPOPT)
+  if(RCMIK_WITH_${backend})
+    if((backend STREQUAL "CERES" AND NOT Ceres_FOUND) OR (backend STREQUAL "NLOPT" AND NOT NLopt_FOUND)
+       OR (backend STREQUAL "IPOPT" AND NOT rcmik_ipopt_found))
+      message(FATAL_ERROR "RCMIK_WITH_${backend} is on but the library was not found "
+                          "(apt-get install ${rcmik_backend_package_${backend}})")
+    endif()
+  endif()
+  message(STATUS "rcmik: RCMIK_WITH_${backend}=${RCMIK_WITH_${backend}}")
+endforeach()
 
 # Python bindings (python/, README "Python"): on when pybind11 (Debian:
 # pybind11-dev, python3-pybind11) and the Python headers are found, against
@@ -90,7 +114,6 @@ if(RCMIK_NATIVE_ARCH)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-array-bounds)
   endif()
-  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 endif()
 
 if(RCMIK_BUILD_FUZZERS)
@@ -111,16 +134,28 @@ endfunction()
 # ---- The library: every solver links rcmik::rcmik ----
 add_library(rcmik STATIC)
 add_library(rcmik::rcmik ALIAS rcmik)
+include(GNUInstallDirs)
 target_include_directories(rcmik PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                        $<INSTALL_INTERFACE:include/rcmik>)
+                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rcmik PUBLIC Eigen3::Eigen
                             PRIVATE urdfdom::urdfdom_model yaml-cpp)
+# Carried to every consumer (PUBLIC): Eigen's fixed-size members must have one
+# layout in rcmik and in the code that includes its headers, whatever
+# -march either is compiled with (AVX would raise Eigen's default to 32).
+target_compile_definitions(rcmik PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# rcmik/config.h: which optional backends this build has.
+foreach(backend CERES NLOPT IPOPT)
+  if(RCMIK_WITH_${backend})
+    set(RCMIK_HAVE_${backend} 1)
+  else()
+    set(RCMIK_HAVE_${backend} 0)
+  endif()
+endforeach()
+configure_file(rcmik/config.h.in ${PROJECT_BINARY_DIR}/generated/rcmik/config.h @ONLY)
+target_include_directories(rcmik PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 rcmik_set_warnings(rcmik)
 
-add_subdirectory(kinematics)
-add_subdirectory(problems)
-add_subdirectory(tasks)
-add_subdirectory(solvers)
+add_subdirectory(rcmik)
 add_subdirectory(cli)
 add_subdirectory(suite)
 
@@ -138,9 +173,19 @@ if(RCMIK_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# ---- Install and export, so find_package(rcmik) works ----
-include(GNUInstallDirs)
+# ---- Install and export: find_package(rcmik) + rcmik::rcmik (docs/library.md) ----
+include(CMakePackageConfigHelpers)
+set(rcmik_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/rcmik)
 install(TARGETS rcmik EXPORT rcmikTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY kinematics problems solvers DESTINATION include/rcmik
-        FILES_MATCHING PATTERN "*.h")
-install(EXPORT rcmikTargets NAMESPACE rcmik:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rcmik)
+install(DIRECTORY rcmik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/generated/rcmik/config.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rcmik)
+install(EXPORT rcmikTargets NAMESPACE rcmik:: DESTINATION ${rcmik_cmake_dir})
+configure_package_config_file(cmake/rcmikConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/generated/rcmikConfig.cmake
+                              INSTALL_DESTINATION ${rcmik_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/generated/rcmikConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/generated/rcmikConfig.cmake
+              ${PROJECT_BINARY_DIR}/generated/rcmikConfigVersion.cmake
+        DESTINATION ${rcmik_cmake_dir})

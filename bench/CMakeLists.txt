@@ -5,6 +5,7 @@ function(rcmik_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE rcmik::rcmik benchmark::benchmark ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RCMIK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   rcmik_set_warnings(${name})
 endfunction()
@@ -13,7 +14,9 @@ rcmik_add_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc)
 # QP backends (in-house Goldfarb-Idnani vs Ipopt reference); problem
 # generators shared with tests/solvers/qp.
 rcmik_add_benchmark(qp_benchmark SOURCES qp_benchmark.cc
-                    ${PROJECT_SOURCE_DIR}/tests/solvers/qp/qp_test_problems.cc)
+                    ${PROJECT_SOURCE_DIR}/tests/solvers/qp/qp_test_problems.cc
+                    ${PROJECT_SOURCE_DIR}/tests/support/ipopt_qp_solver.cc
+                    LIBS PkgConfig::IPOPT)
 rcmik_add_benchmark(nlp_benchmark SOURCES nlp_benchmark.cc)
 rcmik_add_benchmark(solver_benchmark SOURCES solver_benchmark.cc)
 # Independent targets in TRAC-IK's protocol (docs/global_ik.md): a plain program.

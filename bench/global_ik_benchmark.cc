@@ -29,13 +29,13 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/rcm.h"
-#include "problems/joint_sampler.h"
-#include "problems/scenario.h"
-#include "solvers/global/global_solvers.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/global/global_solvers.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <utility>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/model.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/model.h"
 
 namespace rcmik {
 namespace {

@@ -16,9 +16,9 @@
 #include <memory>
 #include <string>
 
-#include "solvers/nlp/ipopt_solver.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/solvers/nlp/ipopt_solver.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace {
 

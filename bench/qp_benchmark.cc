@@ -17,9 +17,9 @@
 #include <random>
 #include <vector>
 
-#include "solvers/qp/goldfarb_idnani.h"
-#include "solvers/qp/ipopt_qp_solver.h"
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
 #include "tests/solvers/qp/qp_test_problems.h"
+#include "tests/support/ipopt_qp_solver.h"
 
 namespace rcmik {
 namespace {

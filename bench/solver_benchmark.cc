@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "cli/exit_codes.h"
-#include "problems/number.h"
+#include "rcmik/problems/number.h"
 
 namespace rcmik::cli {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/types.h"
+#include "rcmik/kinematics/types.h"
 
 namespace rcmik::cli {
 

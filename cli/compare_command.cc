@@ -17,8 +17,8 @@
 #include "cli/compare_report.h"
 #include "cli/exit_codes.h"
 #include "cli/track_command.h"
-#include "kinematics/input_error.h"
-#include "solvers/registry.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/solvers/registry.h"
 
 namespace rcmik::cli {
 namespace fs = std::filesystem;
@@ -95,7 +95,7 @@ std::string OrientationText(const Matrix3& R, const PublishedTables& published) 
 // scenarios (those of paper_tables.yaml) the target orientation, with the
 // reason the tables file gives (orientation_note); for every scenario the
 // start and any gain the file sets to a value other than rcmik's default
-// (problems/settings.h), with Table I's value for the chain where known. The
+// (rcmik/problems/settings.h), with Table I's value for the chain where known. The
 // defaults' own departures from Table I are stated once by the report.
 std::vector<std::string> Differences(const ScenarioInstance& instance,
                                      const PublishedTables& published) {

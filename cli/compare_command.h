@@ -49,16 +49,14 @@ inline constexpr double kClearanceTolerance = 1e-6;
 // per run on `progress`, and writes into args.out:
 //   <scenario>/<solver>_<off|on>/points.csv and geometry.csv (as rcmik track),
 //   summary.json ({"machine": MachineJson(), "solvers": [the solvers, in
-//   order], "runs": [SummaryJson of each run], "refused": [...]}); a run of a scenario with distance constraints also
-//   has "min_clearance_m" (min over its points, null if no point has one) and
-//   "clearance_violations" (points below -kClearanceTolerance); a run of a
-//   scenario with a moving trocar has "rcm_violations" (points whose RCM
-//   error exceeds rcm_error_max). A solver that refuses the scenario at
-//   Setup (an InputError from SetupForScenario, e.g. nsp and inequalities)
-//   is not run: "refused" gets {"scenario", "solver", "manipulability",
-//   "refused": "<message>"} and results.md lists it as "refused: <message>";
-//   figures/*.png (tools/plot_results.py; a warning on `progress` if it cannot run),
-//   results.md.
+//   order], "runs": [SummaryJson of each run], "refused": [...]}); a run of a scenario with
+//   distance constraints also has "min_clearance_m" (min over its points, null if no point has one)
+//   and "clearance_violations" (points below -kClearanceTolerance); a run of a scenario with a
+//   moving trocar has "rcm_violations" (points whose RCM error exceeds rcm_error_max). A solver
+//   that refuses the scenario at Setup (an InputError from SetupForScenario, e.g. nsp and
+//   inequalities) is not run: "refused" gets {"scenario", "solver", "manipulability", "refused":
+//   "<message>"} and results.md lists it as "refused: <message>"; figures/*.png
+//   (tools/plot_results.py; a warning on `progress` if it cannot run), results.md.
 // Validates every argument before the first run: UsageError for an unknown or
 // repeated solver, a repeated scenario name or --points < 1; InputError for a
 // missing or bad scenario file or published tables file. Returns summary.json.

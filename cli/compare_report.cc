@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <ostream>
 
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 
 namespace rcmik::cli {
 
@@ -665,7 +665,7 @@ void WriteMovingTrocarSection(const ReportInput& input, std::ostream& out) {
   }
 }
 
-// The gains of problems/settings.h that depart from Table I's mapping, per chain.
+// The gains of rcmik/problems/settings.h that depart from Table I's mapping, per chain.
 std::string DefaultGainDepartures(const PublishedTables& published) {
   const TaskGains defaults;
   std::string text;
@@ -694,7 +694,7 @@ void WriteDifferences(const ReportInput& input, std::ostream& out) {
          "data/published/paper_tables.yaml, table_I_gains); rcmik's manipulability row is "
          "written on log m (the row divided by m), which keeps its meaning but not its scale.\n"
       << "- Gains: a scenario file that sets no gains runs on rcmik's defaults "
-         "(problems/settings.h; docs/scenarios.md, \"Defaults\"). They depart from Table I's "
+         "(rcmik/problems/settings.h; docs/scenarios.md, \"Defaults\"). They depart from Table I's "
          "mapping in "
       << DefaultGainDepartures(input.published)
       << ". A gain that a scenario file sets to another value is listed below with the "

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/types.h"
-#include "problems/settings.h"
+#include "rcmik/kinematics/types.h"
+#include "rcmik/problems/settings.h"
 
 namespace rcmik::cli {
 
@@ -88,7 +88,7 @@ inline constexpr const char* kPublishedLabel = "published (paper), not measured 
 // these three), per-run timing and status counts, the conflict section
 // (per conflict scenario, solver and setting: points, statuses, average and
 // max RCM and pose errors, and what they show), what differs from the paper
-// (including the gains of problems/settings.h that depart from Table I), and
+// (including the gains of rcmik/problems/settings.h that depart from Table I), and
 // the figures.
 void WriteResultsMarkdown(const ReportInput& input, std::ostream& out);
 

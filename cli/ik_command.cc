@@ -12,13 +12,13 @@
 
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
-#include "kinematics/input_error.h"
-#include "kinematics/rcm.h"
-#include "problems/joint_sampler.h"
-#include "problems/path.h"
-#include "solvers/global/global_solvers.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/path.h"
+#include "rcmik/solvers/global/global_solvers.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik::cli {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/solver.h"
+#include "rcmik/solvers/solver.h"
 
 namespace rcmik::cli {
 

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kinematics/types.h"
+#include "rcmik/kinematics/types.h"
 
 namespace rcmik::cli {
 

@@ -6,9 +6,9 @@
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
 #include "cli/json_output.h"
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/rcm.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
 
 namespace rcmik::cli {
 

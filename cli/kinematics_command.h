@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "kinematics/model.h"
+#include "rcmik/kinematics/model.h"
 
 namespace rcmik::cli {
 

@@ -8,7 +8,7 @@
 #include "cli/ik_command.h"
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 #include "suite/suite_command.h"
 
 int main(int argc, char** argv) {
@@ -75,16 +75,18 @@ int main(int argc, char** argv) {
 
   rcmik::suite::SuiteArguments suite_args;
   CLI::App* suite = app.add_subcommand(
-      "suite", "generated RCM scenario families on many robots, every solver off and on, on a "
-               "thread pool and over MPI ranks: suite.json, suite.md and every case in --out");
+      "suite",
+      "generated RCM scenario families on many robots, every solver off and on, on a "
+      "thread pool and over MPI ranks: suite.json, suite.md and every case in --out");
   suite->add_option("--suite", suite_args.suite, "suite file (default: data/suites/default.yaml)");
   suite->add_option("--solvers", suite_args.solvers, "solver names (default: the suite file's)");
   suite->add_option("--cases", suite_args.cases, "cases per robot and family (>= 1)");
   suite->add_option("--seed", suite_args.seed, "suite seed (0 .. 2^32-1)");
   suite->add_option("--jobs", suite_args.jobs, "threads per process (default: the cores)");
   suite->add_option("--out", suite_args.out, "output directory (default: suite_results)");
-  suite->add_flag("--no-figures", [&suite_args](std::int64_t) { suite_args.figures = false; },
-                  "do not run tools/plot_suite.py");
+  suite->add_flag(
+      "--no-figures", [&suite_args](std::int64_t) { suite_args.figures = false; },
+      "do not run tools/plot_suite.py");
 
   CLI::App* solvers = app.add_subcommand("solvers", "list the registered solvers");
 

@@ -6,9 +6,9 @@
 #include <ostream>
 
 #include "cli/exit_codes.h"
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "solvers/registry.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/solvers/registry.h"
 
 namespace rcmik::cli {
 

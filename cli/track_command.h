@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "solvers/tracking.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik::cli {
 

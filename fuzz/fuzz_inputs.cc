@@ -6,10 +6,10 @@
 #include <fstream>
 #include <string>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "kinematics/manipulability.h"
-#include "problems/scenario.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/problems/scenario.h"
 
 namespace rcmik::fuzz {
 namespace {

@@ -21,14 +21,14 @@
 #include "cli/exit_codes.h"
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
-#include "kinematics/input_error.h"
-#include "kinematics/model.h"
-#include "kinematics/rcm.h"
-#include "problems/scenario.h"
-#include "problems/settings.h"
-#include "solvers/registry.h"
-#include "solvers/solver.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/problems/settings.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/solver.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace py = pybind11;
 
@@ -230,7 +230,7 @@ SolverSettings SettingsFromDict(const py::dict& d) {
     if (key == "gains") {
       for (const auto& [gain_handle, gain] : py::cast<py::dict>(value)) {
         const std::string name = py::cast<std::string>(gain_handle);
-        // The scenario file's solver.gains names (problems/settings.h).
+        // The scenario file's solver.gains names (rcmik/problems/settings.h).
         const std::pair<const char*, double TaskGains::*> fields[] = {
             {"K_t1", &TaskGains::K_t1}, {"K_t2", &TaskGains::K_t2}, {"K_t3", &TaskGains::K_t3},
             {"K_r1", &TaskGains::K_r1}, {"K_r2", &TaskGains::K_r2}, {"K_r3", &TaskGains::K_r3},

@@ -7,16 +7,16 @@
 #include <random>
 #include <sstream>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/model.h"
-#include "kinematics/rcm.h"
-#include "problems/ik_problem.h"
-#include "problems/joint_sampler.h"
-#include "problems/settings.h"
-#include "solvers/restoration.h"
-#include "solvers/start_search.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/ik_problem.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/settings.h"
+#include "rcmik/solvers/restoration.h"
+#include "rcmik/solvers/start_search.h"
 
 namespace rcmik::suite {
 namespace fs = std::filesystem;

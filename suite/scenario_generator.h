@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/types.h"
+#include "rcmik/kinematics/types.h"
 #include "suite/suite_file.h"
 
 namespace rcmik::suite {

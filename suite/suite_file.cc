@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <set>
 
-#include "kinematics/input_error.h"
-#include "kinematics/model.h"
-#include "kinematics/rcm.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
 
 namespace rcmik::suite {
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/types.h"
+#include "rcmik/kinematics/types.h"
 
 namespace rcmik::suite {
 
@@ -30,7 +30,7 @@ struct RobotSpec {
 };
 
 // Solver settings written into every generated scenario's `solver:` section;
-// a key left out is not written (rcmik's default, problems/settings.h).
+// a key left out is not written (rcmik's default, rcmik/problems/settings.h).
 struct SuiteSolverKeys {
   std::vector<std::pair<std::string, double>> numbers;  // dt, max_error, ... in file order
 };

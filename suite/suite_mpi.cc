@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <thread>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 #ifdef RCMIK_HAVE_MPI
 #include <mpi.h>

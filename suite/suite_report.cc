@@ -6,7 +6,7 @@
 #include <map>
 #include <ostream>
 
-#include "solvers/tracking.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik::suite {
 using Json = nlohmann::ordered_json;

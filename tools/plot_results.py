@@ -13,7 +13,7 @@ with a moving trocar: its figure is the trocar's displacement and the RCM
 error per path point per solver. All three are left out of the paper's
 manipulability figures (Figs. 3-6). Solvers that refused a scenario
 (summary.json "refused") have no run and are left out of its figures. Reads DIR/summary.json and each run's DIR/<scenario>/<solver>_<off|on>/points.csv
-and geometry.csv (solvers/tracking.h and cli/track_command.h document the columns;
+and geometry.csv (rcmik/solvers/tracking.h and cli/track_command.h document the columns;
 they are read by name), writes PNGs into
 DIR/figures/ and DIR/figures/figures.json, the list of [{"file", "caption"}]
 that `rcmik compare` embeds in results.md. Exits 2 if matplotlib is missing.

@@ -28,7 +28,7 @@ path:
   points: 100                     # N
   orientation: [[0, 0, 1], [1, 0, 0], [0, 1, 0]]  # R_down (rows)
 solver:
-  # No gains: rcmik's defaults (problems/settings.h; docs/scenarios.md "Gain
+  # No gains: rcmik's defaults (rcmik/problems/settings.h; docs/scenarios.md "Gain
   # mapping"). The budgets below are the authors' benchmark settings.
   dt: 1.0              # s
   max_error: 1.0e-5    # pose error |log6| to converge

@@ -19,7 +19,7 @@ path:
   type: csv
   file: ../paths/example_path.csv  # relative to this file
 solver:
-  # No gains: rcmik's defaults (problems/settings.h; docs/scenarios.md "Gain
+  # No gains: rcmik's defaults (rcmik/problems/settings.h; docs/scenarios.md "Gain
   # mapping"). The budgets below are the authors' benchmark settings.
   dt: 1.0              # s
   max_error: 1.0e-5    # pose error |log6| to converge

@@ -4,7 +4,7 @@
 # trocar is the point halfway along the shaft (interface_link -> pitch_link)
 # at q0, rounded to 1 um: the shaft passes 0.0005 mm from it at q0.
 # No solver section: every gain and budget is rcmik's default
-# (problems/settings.h). Chain and source: docs/chains.md. Keys: docs/scenarios.md.
+# (rcmik/problems/settings.h). Chain and source: docs/chains.md. Keys: docs/scenarios.md.
 description: "xarm7_wrist3: RCM-constrained helix, A = 1 cm, default solver settings"
 chain:
   urdf: ../urdf/xarm7_wrist3.urdf

@@ -2,7 +2,7 @@
 # No RCM; Lissajous curve (eq. 23) with (A, B, C) = (0.02, 0.02, 0.01) m around the tip
 # position at q0, constant orientation = the tip rotation at q0
 # (orthonormalised, 12 digits). No solver section: every gain and budget is
-# rcmik's default (problems/settings.h). Chain and source: docs/chains.md.
+# rcmik's default (rcmik/problems/settings.h). Chain and source: docs/chains.md.
 # Keys: docs/scenarios.md.
 description: "xarm7_wrist3: unconstrained Lissajous, (0.02, 0.02, 0.01) m, default solver settings"
 chain:

@@ -14,7 +14,7 @@
 #include "cli/compare_command.h"
 #include "cli/compare_report.h"
 #include "cli/exit_codes.h"
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 
 namespace rcmik::cli {
 namespace {
@@ -548,7 +548,7 @@ TEST_F(CompareTest, GainsAreTheDefaultsAndTheirDeparturesFromTableIAreListed) {
   const std::string md = ReadFile(dir_ / "out" / "results.md");
   EXPECT_THAT(md, HasSubstr("docs/scenarios.md, \"Defaults\""));
   EXPECT_THAT(md, Not(HasSubstr("Tuned gains")));
-  // problems/settings.h against paper_tables.yaml, computed.
+  // rcmik/problems/settings.h against paper_tables.yaml, computed.
   EXPECT_THAT(md, HasSubstr("KC-1: K_w1 = 1e+04 (Table I: 1e-05), K_w2 = 1e+04 (Table I: 1e-05)"));
   // The paper files set no gains: no per-scenario gain line.
   EXPECT_THAT(md, Not(HasSubstr("the scenario file sets")));

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <string>
 
-#include "kinematics/data.h"
-#include "kinematics/model.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/model.h"
 
 namespace rcmik {
 namespace {

@@ -18,7 +18,7 @@ path:
   points: 100                     # N
   orientation: [[0, 0, 1], [1, 0, 0], [0, 1, 0]]  # R_down (rows)
 solver:
-  # Table I of the paper, written in rcmik's form (problems/settings.h,
+  # Table I of the paper, written in rcmik's form (rcmik/problems/settings.h,
   # docs/scenarios.md "Gain mapping"): the authors' manipulability row
   # A_3 = 0.01 dt grad(m)^T, b_3 = 0.025 m weighted by Table I's K_t3 = 0.01
   # becomes K_t3 = 0.01 * 0.01^2 = 1.0e-6 and K_r3 = 0.025 / 0.01 = 2.5.

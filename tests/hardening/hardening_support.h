@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 #include "tests/support/input_error_message.h"
 
 namespace rcmik::testing {

@@ -8,11 +8,11 @@
 #include <limits>
 #include <string>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/rcm.h"
-#include "problems/scenario.h"
-#include "solvers/registry.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
 #include "tests/hardening/hardening_support.h"
 
 namespace rcmik {

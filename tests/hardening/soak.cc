@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik {
 namespace {
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     const std::vector<Pose> lap_path = chunk.path;
 
     // The start: kc2_helix_rcm's `start: first_point`, the first point solved
-    // once from q0 (solvers/tracking.h StartConfiguration). The chunks then
+    // once from q0 (rcmik/solvers/tracking.h StartConfiguration). The chunks then
     // start from their q0, which Soak sets to the last converged q.
     const VectorX start = StartConfiguration(chunk);
     chunk.scenario.start = StartMode::kQ0;

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 #include "tests/hardening/hardening_support.h"
 
 namespace rcmik {

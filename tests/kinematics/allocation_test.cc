@@ -2,10 +2,10 @@
 // workspaces exist (operator new and Eigen's malloc are both counted).
 #include <gtest/gtest.h>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/rcm.h"
-#include "kinematics/se3.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
 #include "tests/support/allocation_counter.h"
 
 namespace rcmik {

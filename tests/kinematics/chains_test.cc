@@ -8,10 +8,10 @@
 #include <utility>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/model.h"
-#include "kinematics/rcm.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/rcm.h"
-#include "kinematics/se3.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/model.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/model.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {

@@ -1,7 +1,7 @@
 // Model loading: every URDF error is an InputError naming the file and the
 // offending link or joint; a loaded chain has the joints, limits and frames
 // of the file (data/urdf/kc1.urdf and data/urdf/test_mixed.urdf).
-#include "kinematics/model.h"
+#include "rcmik/kinematics/model.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 #include "tests/support/input_error_message.h"
 
 namespace rcmik {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/manipulability.h"
-#include "kinematics/model.h"
-#include "kinematics/rcm.h"
-#include "problems/scenario.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/scenario.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {

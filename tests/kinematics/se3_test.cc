@@ -1,4 +1,4 @@
-#include "kinematics/se3.h"
+#include "rcmik/kinematics/se3.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-// NominalConfiguration and JointSampler (problems/joint_sampler.h): range
+// NominalConfiguration and JointSampler (rcmik/problems/joint_sampler.h): range
 // midpoints, sampling intervals within the limits (one turn for continuous
 // and very wide revolute joints), the same sequence for a seed on every
 // standard library, another sequence for another seed.
-#include "problems/joint_sampler.h"
+#include "rcmik/problems/joint_sampler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// problems/number.h: the one number parser of scenarios, CSV paths and the CLI.
-#include "problems/number.h"
+// rcmik/problems/number.h: the one number parser of scenarios, CSV paths and the CLI.
+#include "rcmik/problems/number.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Paths: eq. 22 (helix) and eq. 23 (Lissajous) at indices whose values are
 // written out by hand below, and the CSV reader with every error it reports.
-#include "problems/path.h"
+#include "rcmik/problems/path.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 #include "tests/support/input_error_message.h"
 
 namespace rcmik {

@@ -2,7 +2,7 @@
 // the values of docs/chains.md, q0 is optional (start: auto), and every
 // malformed file gives an InputError naming the file and the key. Bad files are written to a fresh
 // temp dir.
-#include "problems/scenario.h"
+#include "rcmik/problems/scenario.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,8 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
 #include "tests/support/input_error_message.h"
 
 namespace rcmik {
@@ -280,7 +280,7 @@ TEST_F(ScenarioFileTest, TheBaseScenarioLoads) {
   const Scenario s = LoadScenario(file);
   EXPECT_EQ(s.name, "case");
   EXPECT_TRUE(s.description.empty());
-  // Keys left out keep their defaults (problems/settings.h).
+  // Keys left out keep their defaults (rcmik/problems/settings.h).
   EXPECT_EQ(s.solver.gains.K_t3, TaskGains().K_t3);
   EXPECT_EQ(s.solver.max_time_ms, SolverSettings().max_time_ms);
   // No solver section at all: all defaults.
@@ -303,7 +303,7 @@ TEST_F(ScenarioFileTest, RcmMayBeLeftOutOrNull) {
   EXPECT_FALSE(LoadScenario(Write("b.yaml", Edit({{rcm_block, "rcm: null\n"}}))).rcm.has_value());
 }
 
-// q0 is optional: without it the start is `auto` (solvers/tracking.h
+// q0 is optional: without it the start is `auto` (rcmik/solvers/tracking.h
 // StartConfiguration finds one); with it the default stays `q0`.
 TEST_F(ScenarioFileTest, Q0MayBeLeftOutAndTheStartIsThenAuto) {
   const std::string q0_line = "q0: [0.0, -0.17, 0.0, 1.31, 0.0, 1.57, 0.0, 0.0, 0.0]\n";

@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <string>
 
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik {
 namespace {

@@ -25,10 +25,10 @@
 #include <string>
 #include <vector>
 
-#include "kinematics/input_error.h"
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik {
 namespace {

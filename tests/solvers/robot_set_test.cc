@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik {
 namespace {

@@ -2,9 +2,9 @@
 // (one control cycle) and Solve (one path point) do not touch the heap.
 #include <gtest/gtest.h>
 
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 #include "tests/support/allocation_counter.h"
 
 namespace rcmik {

@@ -6,14 +6,14 @@
 #include <sstream>
 #include <string>
 
-#include "kinematics/input_error.h"
-#include "kinematics/se3.h"
-#include "problems/scenario.h"
-#include "problems/stack.h"
-#include "solvers/hqp/hierarchical_qp_solver.h"
-#include "solvers/registry.h"
-#include "solvers/restoration.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/problems/stack.h"
+#include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/restoration.h"
+#include "rcmik/solvers/tracking.h"
 
 namespace rcmik {
 namespace {
@@ -34,7 +34,7 @@ bool WithinLimits(const Model& model, const VectorX& q) {
          (q.array() <= model.upper_limits().array()).all();
 }
 
-// A stack of the given task types per level (problems/stack.h), with the
+// A stack of the given task types per level (rcmik/problems/stack.h), with the
 // scenario's gains.
 Stack Levels(const ScenarioInstance& instance, const std::vector<std::vector<std::string>>& types) {
   std::vector<std::vector<TaskSpec>> levels;

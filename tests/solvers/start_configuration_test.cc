@@ -1,4 +1,4 @@
-// `start: auto` (solvers/tracking.h StartConfiguration, solvers/start_search.h
+// `start: auto` (rcmik/solvers/tracking.h StartConfiguration, rcmik/solvers/start_search.h
 // SearchStart): a scenario without q0 starts on its first path point with the
 // shaft through the trocar, checked by forward kinematics; the midpoints
 // alone can fail where a restart succeeds; the choice among converged
@@ -11,14 +11,14 @@
 #include <sstream>
 #include <string>
 
-#include "kinematics/data.h"
-#include "kinematics/rcm.h"
-#include "kinematics/se3.h"
-#include "problems/joint_sampler.h"
-#include "problems/scenario.h"
-#include "solvers/registry.h"
-#include "solvers/start_search.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/start_search.h"
+#include "rcmik/solvers/tracking.h"
 #include "tests/support/input_error_message.h"
 
 namespace rcmik {

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "kinematics/types.h"
+#include "rcmik/kinematics/types.h"
 
 namespace rcmik::testing {
 

@@ -5,7 +5,7 @@
 #include <exception>
 #include <string>
 
-#include "kinematics/input_error.h"
+#include "rcmik/kinematics/input_error.h"
 
 namespace rcmik {
 

@@ -1,4 +1,4 @@
-// Every task of tasks/ against central differences of its own value, on the
+// Every task of rcmik/tasks/ against central differences of its own value, on the
 // robot test set's iiwa chain (12 joints, one prismatic) and KC-2, plus each
 // task's meaning (what c = 0 or c >= 0 says), its error and its registry line.
 #include <gtest/gtest.h>
@@ -8,17 +8,17 @@
 #include <memory>
 #include <string>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "kinematics/rcm.h"
-#include "kinematics/se3.h"
-#include "tasks/distance_task.h"
-#include "tasks/joint_limit_task.h"
-#include "tasks/manipulability_task.h"
-#include "tasks/pose_task.h"
-#include "tasks/posture_task.h"
-#include "tasks/rcm_task.h"
-#include "tasks/task_registry.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
+#include "rcmik/tasks/distance_task.h"
+#include "rcmik/tasks/joint_limit_task.h"
+#include "rcmik/tasks/manipulability_task.h"
+#include "rcmik/tasks/pose_task.h"
+#include "rcmik/tasks/posture_task.h"
+#include "rcmik/tasks/rcm_task.h"
+#include "rcmik/tasks/task_registry.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/input_error_message.h"
 

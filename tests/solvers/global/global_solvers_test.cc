@@ -1,20 +1,20 @@
-// Restarts and racing (solvers/global/global_solvers.h, issue 15 item 4):
+// Restarts and racing (rcmik/solvers/global/global_solvers.h, issue 15 item 4):
 // a restart converges where the single solve from the seed stops in a local
 // minimum; a race returns a converged answer whichever member wins, and stops
 // at its budget; with an iteration budget deciding (max_time_ms large) the
 // answers are reproducible; statuses are honest; a race's Solve does not
 // allocate once set up.
-#include "solvers/global/global_solvers.h"
+#include "rcmik/solvers/global/global_solvers.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 
-#include "kinematics/data.h"
-#include "kinematics/input_error.h"
-#include "problems/joint_sampler.h"
-#include "problems/scenario.h"
-#include "solvers/registry.h"
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
 #include "tests/support/allocation_counter.h"
 
 namespace rcmik {

@@ -7,13 +7,13 @@
 #include <memory>
 #include <string>
 
-#include "kinematics/input_error.h"
-#include "solvers/nlp/ceres_solver.h"
-#include "solvers/nlp/ipopt_solver.h"
-#include "solvers/nlp/nlopt_solver.h"
-#include "solvers/nlp/point_nlp.h"
-#include "solvers/registry.h"
-#include "solvers/tracking.h"
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/solvers/nlp/ceres_solver.h"
+#include "rcmik/solvers/nlp/ipopt_solver.h"
+#include "rcmik/solvers/nlp/nlopt_solver.h"
+#include "rcmik/solvers/nlp/point_nlp.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {
@@ -172,7 +172,7 @@ TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpTimeBudgetTest, ::testing::Values("nlopt", "ceres", "ipopt"));
 
-// The restoration fallback (solvers/restoration.h) is kFallback, never
+// The restoration fallback (rcmik/solvers/restoration.h) is kFallback, never
 // kConverged: with an iteration budget of 1 no backend finishes its own solve
 // of the first Lissajous point from q0 (manipulability on; on the helices,
 // with K_t3 = 1e-9, one Ceres iteration already meets its stopping rule), while the
@@ -473,7 +473,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, NlpDistanceConstraintTest, ::testing::Values(
 
 // ceres (least squares: no inequalities but the joint limits) and nsp refuse
 // the stack at Setup with an InputError; ceres names the task (nsp's message
-// names the kind: solvers/nsp, not this suite's).
+// names the kind: rcmik/solvers/nsp, not this suite's).
 TEST(NlpDistanceConstraintRefusalTest, CeresAndNspRefuseNamingTheTask) {
   const ScenarioInstance instance = TissuePlaneHelix();
   for (const std::string name : {"ceres", "nsp"}) {

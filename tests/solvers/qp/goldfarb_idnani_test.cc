@@ -1,7 +1,7 @@
 // Targeted tests of the in-house Goldfarb-Idnani QP solver and of
 // QpProblem::Validate(): closed-form problems, input errors, statuses and the
 // warm start.
-#include "solvers/qp/goldfarb_idnani.h"
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "solvers/qp/ipopt_qp_solver.h"
 #include "tests/solvers/qp/qp_kkt.h"
 #include "tests/solvers/qp/qp_test_problems.h"
+#include "tests/support/ipopt_qp_solver.h"
 
 namespace rcmik::testing {
 namespace {

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "solvers/qp/goldfarb_idnani.h"
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
 #include "tests/solvers/qp/qp_test_problems.h"
 #include "tests/support/allocation_counter.h"
 

@@ -1,12 +1,12 @@
 // KKT residuals and infeasibility certificates of QP solutions, in the
-// multiplier convention of solvers/qp/qp_problem.h.
+// multiplier convention of rcmik/solvers/qp/qp_problem.h.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "solvers/qp/qp_problem.h"
+#include "rcmik/solvers/qp/qp_problem.h"
 
 namespace rcmik::testing {
 

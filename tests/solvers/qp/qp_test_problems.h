@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "solvers/qp/qp_problem.h"
+#include "rcmik/solvers/qp/qp_problem.h"
 
 namespace rcmik::testing {
 

@@ -1,0 +1,67 @@
+#include "rcmik/kinematics/rcm.h"
+
+#include <limits>
+
+#include "rcmik/kinematics/input_error.h"
+
+namespace rcmik {
+
+RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_link,
+                                   const std::string& post_link, const Vector3& p_trocar_B) {
+  RcmGeometry rcm;
+  rcm.pre_frame = model.FrameIndex(pre_link);
+  rcm.post_frame = model.FrameIndex(post_link);
+  if (rcm.post_frame <= rcm.pre_frame) {
+    throw InputError(model.source() + ": shaft link '" + post_link +
+                     "' must come after shaft link '" + pre_link + "' on the chain");
+  }
+  if (!p_trocar_B.allFinite()) throw InputError("trocar position is not finite");
+  rcm.p_trocar_B = p_trocar_B;
+  return rcm;
+}
+
+RcmState::RcmState(const Model& model)
+    : J_rcm(3, model.num_joints()), J_pre(6, model.num_joints()), J_post(6, model.num_joints()) {
+  J_rcm.setZero();
+  J_pre.setZero();
+  J_post.setZero();
+}
+
+bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state) {
+  const Vector3 p_pre = data.X_BF[rcm.pre_frame].translation();
+  const Vector3 p_s = data.X_BF[rcm.post_frame].translation() - p_pre;
+  state.shaft_length = p_s.norm();
+  if (!(state.shaft_length >= kMinShaftLength)) {
+    state.error = std::numeric_limits<double>::infinity();
+    state.J_rcm.setZero();
+    return false;
+  }
+  const Vector3 s = p_s / state.shaft_length;
+  state.shaft_direction_B = s;
+  const Vector3 r = rcm.p_trocar_B - p_pre;
+  const double along = s.dot(r);
+  state.p_rcm_B = p_pre + along * s;
+  state.residual_B = rcm.p_trocar_B - state.p_rcm_B;
+  state.error = state.residual_B.norm();
+  state.shaft_fraction = along / state.shaft_length;
+
+  // Eqs. 15-16: J_rcm = P J_pre + (s r^T + (s.r) I) P (J_post - J_pre) / |p_s|, P = I - s s^T.
+  FrameJacobian(model, data, rcm.pre_frame, state.J_pre);
+  FrameJacobian(model, data, rcm.post_frame, state.J_post);
+  const Matrix3 P = Matrix3::Identity() - s * s.transpose();
+  const Matrix3 M = (s * r.transpose() + along * Matrix3::Identity()) * P / state.shaft_length;
+  state.J_rcm.noalias() = (P - M) * state.J_pre.topRows<3>();
+  state.J_rcm.noalias() += M * state.J_post.topRows<3>();
+  return true;
+}
+
+Eigen::Matrix<double, 3, 2> ShaftNormalBasis(const Vector3& s) {
+  Eigen::Index axis = 0;
+  s.cwiseAbs().minCoeff(&axis);
+  Eigen::Matrix<double, 3, 2> U;
+  U.col(0) = (Vector3::Unit(axis) - s[axis] * s).normalized();
+  U.col(1) = s.cross(U.col(0));
+  return U;
+}
+
+}  // namespace rcmik

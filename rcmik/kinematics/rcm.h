@@ -1,0 +1,58 @@
+// Remote-centre-of-motion geometry (paper eqs. 15-17).
+//
+// The tool shaft is the line through the origins of two frames on the chain,
+// p_pre (before the RCM) and p_post (after it). With p_s = p_post - p_pre,
+// s = p_s / |p_s| and r = p_trocar - p_pre:
+//   p_rcm   = p_pre + s s^T r                         (closest point to the trocar)
+//   e_rcm   = |p_trocar - p_rcm|                      (eq. 17)
+//   J_rcm   = (I - s s^T) J_pre + (s r^T + (s.r) I) ds/dq      (eq. 15)
+//   ds/dq   = (I - s s^T) (J_post - J_pre) / |p_s|              (eq. 16)
+// with J_pre, J_post the linear (3 x n) parts of the frame Jacobians. (The
+// paper's eq. 16 writes J_pre - J_post with p_s pointing the other way.)
+#pragma once
+
+#include "rcmik/kinematics/data.h"
+
+namespace rcmik {
+
+// Where the RCM is: the two shaft frames and the trocar (metres, base frame).
+struct RcmGeometry {
+  int pre_frame = -1;   // frame index of p_pre (e.g. interface_link)
+  int post_frame = -1;  // frame index of p_post (e.g. pitch_link)
+  Vector3 p_trocar_B = Vector3::Zero();
+
+  // Resolves link names on the model; throws InputError if a link is not on
+  // the chain, if post is not below pre, or if the trocar is not finite.
+  static RcmGeometry FromLinks(const Model& model, const std::string& pre_link,
+                               const std::string& post_link, const Vector3& p_trocar_B);
+};
+
+// Per-call results and scratch space; sized once for the model.
+struct RcmState {
+  explicit RcmState(const Model& model);
+
+  Vector3 p_rcm_B = Vector3::Zero();            // RCM point on the shaft line
+  Vector3 residual_B = Vector3::Zero();         // p_trocar - p_rcm
+  double error = 0.0;                           // e_rcm = |residual|
+  double shaft_fraction = 0.0;                  // 0 at p_pre, 1 at p_post
+  double shaft_length = 0.0;                    // |p_post - p_pre|
+  Vector3 shaft_direction_B = Vector3::Zero();  // s = (p_post - p_pre) / |p_post - p_pre|
+  Matrix3X J_rcm;                               // 3 x n, d p_rcm / dq
+
+  Matrix6X J_pre, J_post;  // scratch
+};
+
+// Requires ForwardKinematics at q. Returns false when the shaft frames
+// coincide (|p_s| below kMinShaftLength): the shaft line is then undefined,
+// error is +inf and J_rcm zero. Otherwise fills `state` and returns true.
+inline constexpr double kMinShaftLength = 1e-9;  // m
+bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state);
+
+// Orthonormal columns u, v spanning the plane perpendicular to the unit shaft
+// direction s, where p_trocar - p_rcm always lies: u is the base axis least
+// aligned with s, made orthogonal to it, and v = s x u. The RCM task on (u, v)
+// has the two rows that constrain the shaft (the third row of J_rcm, p_rcm
+// sliding along the shaft, is no part of the task).
+Eigen::Matrix<double, 3, 2> ShaftNormalBasis(const Vector3& s);
+
+}  // namespace rcmik

@@ -1,0 +1,144 @@
+// The pieces of one IK problem at one configuration, built from the
+// kinematics layer and shared by every solver: the tasks as least-squares rows
+// A x ~ b with their gains, and the joint-limit bounds.
+//
+//   RCM task (eqs. 15-17):  A_1 = J_rcm (3 x n),             b_1 = K_r1 (p_trocar - p_rcm)
+//   pose task (eq. 14):     A_2 = -de/dq (6 x n),            b_2 = K_r2 e,  e = Log6(X_BE^-1 X_BEd)
+//   manipulability (eq. 13): A_3 = dt grad(m)^T / m (1 x n),  b_3 = K_r3
+//   joint limits (eq. 17):  max((q^- - q)/dt, -v_max) <= qdot <= min((q^+ - q)/dt, v_max)
+//
+// The velocity limits v_max of the URDF bound qdot as well: with the authors'
+// dt = 1 they cap the step per iteration, which keeps the differential
+// iteration from overshooting when the target is far (e.g. a first path point
+// 2.8 rad away from q0's orientation).
+// The paper's b_1 is the scalar e_rcm; rcmik uses the residual vector, whose
+// norm is e_rcm, so that the row count matches J_rcm. Weights K_t, damping K_d
+// and slack weights K_w are applied by the solvers (eq. 1).
+// The manipulability row is eq. 13's divided by m: the linearised task on
+// log m, d(log m) = dt grad(m)^T qdot / m = K_r3. It asks the same relative
+// increase as the paper's row (dm = K_r3 m) but is scale-free: m itself is
+// about 0.3-0.8 on KC-1/KC-2 and 3-4 on a 12-joint arm, so one K_t3 weighs it
+// alike on every chain (docs/manipulability.md).
+#pragma once
+
+#include <optional>
+
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/settings.h"
+#include "rcmik/problems/stack.h"
+
+namespace rcmik {
+
+class IkProblem {
+ public:
+  // Keeps a reference to `model`, which must outlive this object. Without a
+  // stack, the paper's (PaperStack, two levels).
+  IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
+            const SolverSettings& settings);
+  IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
+            const SolverSettings& settings, Stack stack);
+
+  // The trocar of the point being solved (a moving trocar: RcmMotion), until
+  // the next call; the RCM geometry's own trocar before the first call.
+  void SetTrocar(const Vector3& p_trocar_B);
+
+  // Evaluates everything at q for the target pose. With `with_tasks` false
+  // only the errors and m are computed (no Jacobians, no gradient): the cheap
+  // check of a returned configuration. Does not allocate.
+  void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true);
+
+  const Model& model() const { return model_; }
+  const SolverSettings& settings() const { return settings_; }
+  bool has_rcm() const { return rcm_.has_value(); }
+  const std::optional<RcmGeometry>& rcm() const { return rcm_; }
+  int num_joints() const { return model_.num_joints(); }
+
+  // Results of the last Evaluate.
+  const Data& data() const { return data_; }
+  const Matrix6X& tip_jacobian() const {
+    return J_ee_;
+  }  // 6 x n, rcmik/kinematics/types.h convention
+  const Vector6& pose_error_vector() const { return e_ee_; }
+  double pose_error() const { return pose_error_; }                        // |e|
+  double rcm_error() const { return has_rcm() ? rcm_state_.error : 0.0; }  // m
+  const RcmState& rcm_state() const { return rcm_state_; }
+  double manipulability() const { return manipulability_; }
+  const VectorX& manipulability_gradient() const { return gradient_; }
+  bool rcm_valid() const { return rcm_valid_; }  // false if the shaft frames coincide
+  // Every task and constraint of the stack under its tolerance (objectives
+  // and posture never block), every task defined at q.
+  bool Converged() const;
+
+  // The stack and its rows at the last Evaluate (values, Jacobians, errors),
+  // in the order of stack().levels[k] and stack().constraints.
+  struct TaskRows {
+    VectorX value;     // c(q), task.rows()
+    MatrixX jacobian;  // dc/dq, task.rows() x n
+    double error = 0.0;
+    bool valid = true;  // false where the task is undefined at q
+    std::unique_ptr<TaskWorkspace> workspace;
+  };
+  const Stack& stack() const { return stack_; }
+  const TaskRows& level_rows(int level, int index) const { return level_rows_[level][index]; }
+  const TaskRows& constraint_rows(int index) const { return constraint_rows_[index]; }
+  // The smallest clearance over the stack's distance tasks and constraints
+  // (distance minus min, m; negative: violated), +inf without any.
+  double min_clearance() const { return min_clearance_; }
+  // The error of the top level relative to its tolerances: max over its
+  // tasks of error / tolerance (0 if it has no blocking task).
+  double top_level_error_ratio() const;
+  // The same over every task and constraint of the stack.
+  double error_ratio() const;
+
+  // Task rows (valid after Evaluate with tasks).
+  const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
+  Vector3 rcm_b() const { return settings_.gains.K_r1 * rcm_state_.residual_B; }
+  // The RCM task on the two directions perpendicular to the shaft
+  // (rcmik/kinematics/rcm.h ShaftNormalBasis; 2 x n, 2):
+  // p_trocar - p_rcm is always perpendicular to the shaft, and the third row
+  // of J_rcm (p_rcm sliding along the shaft) is no part of the task; kept as
+  // a strict row it would remove a degree of freedom the pose needs.
+  const Eigen::Matrix<double, 2, Eigen::Dynamic>& rcm_task_A() const { return rcm_task_A_; }
+  const Eigen::Vector2d& rcm_task_b() const { return rcm_task_b_; }
+  const Matrix6X& pose_A() const { return pose_A_; }
+  Vector6 pose_b() const { return settings_.gains.K_r2 * e_ee_; }
+  Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
+  double manipulability_b() const { return settings_.gains.K_r3; }
+  // Damping of the pose task's level in the paper's layout (eq. 1): K_d2 below
+  // the RCM, K_d1 when the pose is level 1 (no RCM). The manipulability row
+  // shares it, in hqp, hqp3, wqp and nsp alike.
+  double pose_damping() const { return has_rcm() ? settings_.gains.K_d2 : settings_.gains.K_d1; }
+
+  // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max.
+  const VectorX& velocity_lower() const { return qdot_lower_; }
+  const VectorX& velocity_upper() const { return qdot_upper_; }
+
+ private:
+  void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd);
+  TaskRows MakeRows(const StackTask& t) const;
+
+  const Model& model_;
+  std::optional<RcmGeometry> rcm_;
+  Stack stack_;
+  std::vector<std::vector<TaskRows>> level_rows_;
+  std::vector<TaskRows> constraint_rows_;
+  double min_clearance_ = 0.0;
+  SolverSettings settings_;
+  Data data_;
+  ManipulabilityWorkspace manipulability_workspace_;
+  RcmState rcm_state_;
+  Matrix6X J_ee_, pose_A_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> rcm_task_A_;
+  Eigen::Vector2d rcm_task_b_ = Eigen::Vector2d::Zero();
+  Vector6 e_ee_ = Vector6::Zero();
+  double pose_error_ = 0.0;
+  double manipulability_ = 0.0;
+  bool rcm_valid_ = true;
+  VectorX gradient_;
+  Eigen::RowVectorXd manipulability_A_;
+  VectorX qdot_lower_, qdot_upper_;
+};
+
+}  // namespace rcmik

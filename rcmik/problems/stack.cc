@@ -1,0 +1,142 @@
+#include "rcmik/problems/stack.h"
+
+#include <limits>
+
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/tasks/manipulability_task.h"
+#include "rcmik/tasks/pose_task.h"
+#include "rcmik/tasks/rcm_task.h"
+
+namespace rcmik {
+namespace {
+
+constexpr double kNeverBlocks = std::numeric_limits<double>::infinity();
+
+// Gain and tolerance of a task from the settings: the paper's gains for its
+// tasks (K_r1 RCM, K_r2 pose and its variants, K_r3 manipulability), the
+// spec's damper for inequalities, 1 for the rest.
+StackTask Configure(std::shared_ptr<const Task> task, double weight, double damper,
+                    const SolverSettings& s) {
+  StackTask t;
+  t.weight = weight;
+  const std::string_view type = task->type();
+  if (type == "rcm") {
+    t.gain = s.gains.K_r1;
+    t.tolerance = s.rcm_error_max;
+  } else if (type == "pose" || type == "position" || type == "axis") {
+    t.gain = s.gains.K_r2;
+    t.tolerance = s.max_error;
+  } else if (task->kind() == TaskKind::kObjective) {
+    t.gain = s.gains.K_r3;
+    t.tolerance = kNeverBlocks;
+  } else if (task->kind() == TaskKind::kInequality) {
+    t.gain = damper;
+    t.tolerance = s.max_error;
+  } else {  // posture and other soft equalities
+    t.gain = 1.0;
+    t.tolerance = kNeverBlocks;
+  }
+  t.task = std::move(task);
+  return t;
+}
+
+}  // namespace
+
+bool Stack::Has(std::string_view type) const {
+  for (const auto& level : levels) {
+    for (const StackTask& t : level) {
+      if (t.task->type() == type) return true;
+    }
+  }
+  for (const StackTask& t : constraints) {
+    if (t.task->type() == type) return true;
+  }
+  return false;
+}
+
+bool Stack::HasInequalities() const {
+  if (!constraints.empty()) return true;
+  for (const auto& level : levels) {
+    for (const StackTask& t : level) {
+      if (t.task->kind() == TaskKind::kInequality) return true;
+    }
+  }
+  return false;
+}
+
+Stack PaperStack(const Model& model, const std::string& shaft_from, const std::string& shaft_to,
+                 const SolverSettings& settings, StackLayout layout) {
+  const TaskGains& g = settings.gains;
+  std::vector<StackTask> rcm, pose, manipulability;
+  if (!shaft_from.empty() && g.K_t1 > 0.0) {
+    rcm.push_back(
+        Configure(std::make_shared<RcmTask>(model, shaft_from, shaft_to), g.K_t1, 1.0, settings));
+  }
+  if (g.K_t2 > 0.0) {
+    pose.push_back(Configure(std::make_shared<PoseTask>(model), g.K_t2, 1.0, settings));
+  }
+  if (settings.manipulability && g.K_t3 > 0.0) {
+    manipulability.push_back(
+        Configure(std::make_shared<ManipulabilityTask>(model), g.K_t3, 1.0, settings));
+  }
+  std::vector<std::vector<StackTask>> levels;
+  switch (layout) {
+    case StackLayout::kTwoLevel:
+      levels = {rcm, pose};
+      levels.back().insert(levels.back().end(), manipulability.begin(), manipulability.end());
+      break;
+    case StackLayout::kThreeLevel:
+      levels = {rcm, pose, manipulability};
+      break;
+    case StackLayout::kWeighted:
+      levels = {rcm};
+      levels.back().insert(levels.back().end(), pose.begin(), pose.end());
+      levels.back().insert(levels.back().end(), manipulability.begin(), manipulability.end());
+      break;
+  }
+  Stack stack;
+  for (auto& level : levels) {
+    if (!level.empty()) stack.levels.push_back(std::move(level));
+  }
+  return stack;
+}
+
+Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
+                 const std::vector<TaskSpec>& constraints, const TaskBuildContext& context,
+                 const SolverSettings& settings) {
+  Stack stack;
+  bool objective_above = false;  // an objective in a higher level
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const std::string level_where = "tasks[" + std::to_string(k) + "]";
+    if (levels[k].empty()) throw InputError(level_where + ": a level needs at least one task");
+    std::vector<StackTask> level;
+    for (std::size_t i = 0; i < levels[k].size(); ++i) {
+      const std::string where = level_where + "[" + std::to_string(i) + "]";
+      const TaskSpec& spec = levels[k][i];
+      std::shared_ptr<const Task> task = MakeTask(spec, context, where);
+      if (task->kind() != TaskKind::kObjective && objective_above) {
+        // An objective never stops asking: a task below it would get nothing.
+        throw InputError(where + ": '" + spec.type +
+                         "' is below an objective (manipulability); objectives go in the last "
+                         "levels");
+      }
+      level.push_back(Configure(std::move(task), spec.weight, spec.damper, settings));
+    }
+    for (const StackTask& t : level) objective_above |= t.task->kind() == TaskKind::kObjective;
+    stack.levels.push_back(std::move(level));
+  }
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const std::string where = "constraints[" + std::to_string(i) + "]";
+    std::shared_ptr<const Task> task = MakeTask(constraints[i], context, where);
+    if (task->kind() != TaskKind::kInequality) {
+      throw InputError(where + ": '" + constraints[i].type +
+                       "' is not an inequality; constraints are inequalities (put tasks in "
+                       "tasks:)");
+    }
+    stack.constraints.push_back(
+        Configure(std::move(task), constraints[i].weight, constraints[i].damper, settings));
+  }
+  return stack;
+}
+
+}  // namespace rcmik

@@ -1,0 +1,68 @@
+// A stack of tasks is data (issue 12): priority levels, highest first, each a
+// list of tasks with weights, plus constraints (inequalities) held at every
+// level. The solvers consume it (each says at Setup which tasks and kinds it
+// can take: IkSolver::Supports), and the convergence check reads it.
+//
+// The paper's stack is PaperStack: [[rcm], [pose, manipulability]] with
+// Table I's weights and gains in rcmik's form (rcmik/problems/settings.h); hqp3's
+// is [[rcm], [pose], [manipulability]], wqp's one level with all three.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rcmik/problems/settings.h"
+#include "rcmik/tasks/task.h"
+#include "rcmik/tasks/task_registry.h"
+
+namespace rcmik {
+
+struct StackTask {
+  std::shared_ptr<const Task> task;
+  double weight = 1.0;  // K_t within its level
+  // Equality: K_r of J qdot = -K_r c. Objective: the request K_r of
+  // J qdot = K_r (eq. 13). Inequality: the velocity-damper gain of
+  // J qdot >= -gain c.
+  double gain = 1.0;
+  // The task's error (Task::Error) under which it counts as met; +inf for a
+  // task that never blocks convergence (objectives, posture).
+  double tolerance = 0.0;
+};
+
+struct Stack {
+  std::vector<std::vector<StackTask>> levels;  // highest priority first
+  std::vector<StackTask> constraints;          // inequalities, held at every level
+
+  int num_levels() const { return static_cast<int>(levels.size()); }
+  // True if some task or constraint has this registry type.
+  bool Has(std::string_view type) const;
+  // True if any task or constraint is an inequality.
+  bool HasInequalities() const;
+};
+
+// How the paper's three tasks are arranged into levels.
+enum class StackLayout {
+  kTwoLevel,    // [[rcm], [pose, manipulability]]  (hqp, the paper)
+  kThreeLevel,  // [[rcm], [pose], [manipulability]] (hqp3)
+  kWeighted,    // [[rcm, pose, manipulability]]     (wqp)
+};
+
+// The paper's tasks for `model` in `layout`, with the gains of `settings`.
+// The RCM task only with shaft frames (shaft_from non-empty), manipulability
+// only if settings.manipulability and K_t3 > 0; empty levels are dropped.
+Stack PaperStack(const Model& model, const std::string& shaft_from, const std::string& shaft_to,
+                 const SolverSettings& settings, StackLayout layout = StackLayout::kTwoLevel);
+
+// A stack from a scenario's `tasks:` (levels of specs) and `constraints:`
+// (inequality specs); the gains of the paper's tasks come from `settings`
+// as in PaperStack, weights from the specs. Throws InputError naming the
+// entry ("tasks[1][0]", "constraints[0]") for an unknown type, a bad field,
+// an empty level, a constraint that is not an inequality, or an objective
+// above a non-objective task of a lower level.
+Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
+                 const std::vector<TaskSpec>& constraints, const TaskBuildContext& context,
+                 const SolverSettings& settings);
+
+}  // namespace rcmik

@@ -1,0 +1,212 @@
+#include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rcmik {
+namespace {
+
+bool LeastSquares(const StackTask& t) { return t.task->kind() != TaskKind::kInequality; }
+
+}  // namespace
+
+HierarchicalQpSolver::HierarchicalQpSolver(std::string_view name, Priorities priorities,
+                                           StackLayout layout)
+    : name_(name), priorities_(priorities), layout_(layout) {}
+
+std::unique_ptr<IkSolver> HierarchicalQpSolver::TwoLevel() {
+  return std::make_unique<HierarchicalQpSolver>("hqp", Priorities::kStrict, StackLayout::kTwoLevel);
+}
+
+std::unique_ptr<IkSolver> HierarchicalQpSolver::ThreeLevel() {
+  return std::make_unique<HierarchicalQpSolver>("hqp3", Priorities::kStrict,
+                                                StackLayout::kThreeLevel);
+}
+
+std::unique_ptr<IkSolver> HierarchicalQpSolver::Weighted() {
+  return std::make_unique<HierarchicalQpSolver>("wqp", Priorities::kWeighted,
+                                                StackLayout::kWeighted);
+}
+
+Stack HierarchicalQpSolver::Arrange(Stack stack) const {
+  if (priorities_ == Priorities::kStrict || stack.levels.size() <= 1) return stack;
+  std::vector<StackTask> merged;
+  for (auto& level : stack.levels) {
+    for (StackTask& t : level) merged.push_back(std::move(t));
+  }
+  stack.levels.assign(1, std::move(merged));
+  return stack;
+}
+
+void HierarchicalQpSolver::DoSetup() {
+  const IkProblem& p = problem();
+  const Stack& stack = p.stack();
+  const int n = p.num_joints();
+  const int levels = stack.num_levels();
+  qp_.assign(levels, GoldfarbIdnaniSolver());
+  problem_.assign(levels, QpProblem());
+  solution_.assign(levels, QpSolution());
+  level_qdot_.assign(levels, VectorX::Zero(n));
+  level_damping_.assign(levels, p.pose_damping());
+  int equality_rows = 0;    // least-squares rows of the levels above
+  int inequality_rows = 0;  // constraints and inequality tasks down to this level
+  for (const StackTask& t : stack.constraints) inequality_rows += t.task->rows();
+  int max_rows = 1;
+  for (int k = 0; k < levels; ++k) {
+    bool rcm_only = true;
+    for (const StackTask& t : stack.levels[k]) {
+      if (!LeastSquares(t)) inequality_rows += t.task->rows();
+      rcm_only &= t.task->type() == "rcm";
+      max_rows = std::max(max_rows, t.task->rows());
+    }
+    // Damping follows the task, not the level index: a level of RCM tasks
+    // takes K_d1; any other the damping of the pose's level in the paper's
+    // layout (K_d2 below the RCM, K_d1 without one). The manipulability
+    // row's null-space step scales with K_t3 / K_d, so hqp, hqp3 and wqp
+    // then take the same step.
+    if (rcm_only) level_damping_[k] = settings().gains.K_d1;
+    const int rows = equality_rows + inequality_rows;
+    problem_[k].Resize(2 * n, rows);
+    solution_[k].Resize(2 * n, rows);
+    qp_[k].Setup(2 * n, rows);
+    for (const StackTask& t : stack.levels[k]) {
+      if (LeastSquares(t)) equality_rows += t.task->rows();
+    }
+  }
+  task_A_.setZero(max_rows, n);
+  task_b_.setZero(max_rows);
+  M_.setZero(n, n);
+  h_.setZero(n);
+}
+
+void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
+  const StackTask& t = problem().stack().levels[level][index];
+  const IkProblem::TaskRows& rows = problem().level_rows(level, index);
+  const double w = std::sqrt(t.weight);
+  task_rows_ = t.task->rows();
+  if (t.task->kind() == TaskKind::kObjective) {
+    // eq. 13: the row dt grad(log m)^T qdot = K_r3.
+    task_A_.topRows(task_rows_) = (w * settings().dt) * rows.jacobian;
+    task_b_.head(task_rows_).setConstant(w * t.gain);
+  } else {
+    task_A_.topRows(task_rows_) = w * rows.jacobian;
+    task_b_.head(task_rows_) = (-w * t.gain) * rows.value;
+  }
+}
+
+StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
+  const IkProblem& p = problem();
+  const Stack& stack = p.stack();
+  const TaskGains& gains = settings().gains;
+  const int n = p.num_joints();
+  solved_levels_ = 0;
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    bool any_task = false;
+    for (const StackTask& t : stack.levels[k]) any_task |= Active(t);
+    if (!any_task) break;  // objectives only, and not optimising: so are the levels below
+    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+      if (!p.level_rows(k, i).valid) return StepStatus::kNumericalError;
+    }
+    solved_levels_ = k + 1;
+    QpProblem& qp = problem_[k];
+    const double K_d = level_damping_[k];
+    const double K_w = k == 0 ? gains.K_w1 : gains.K_w2;
+
+    // Objective of eq. 1 in x = [u; s], qdot = u + s.
+    M_.setZero();
+    M_.diagonal().setConstant(K_d);
+    h_.setZero();
+    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      if (!Active(t) || !LeastSquares(t)) continue;
+      LoadLeastSquares(k, i);
+      const auto A = task_A_.topRows(task_rows_);
+      M_.noalias() += A.transpose() * A;
+      h_.noalias() -= A.transpose() * task_b_.head(task_rows_);
+    }
+    qp.H.topLeftCorner(n, n) = M_;
+    qp.H.topRightCorner(n, n) = M_;
+    qp.H.bottomLeftCorner(n, n) = M_;
+    qp.H.bottomRightCorner(n, n) = M_;
+    qp.H.bottomRightCorner(n, n).diagonal().array() += K_w;
+    qp.g.head(n) = h_;
+    qp.g.tail(n) = h_;
+
+    // Bounds: u within the joint bounds; s free at level 1, then kept.
+    qp.lb.head(n) = p.velocity_lower();
+    qp.ub.head(n) = p.velocity_upper();
+    if (k == 0) {
+      qp.lb.tail(n).setConstant(-kQpInfinity);
+      qp.ub.tail(n).setConstant(kQpInfinity);
+    } else {
+      const auto s_prev = solution_[k - 1].x.tail(n);
+      qp.lb.tail(n) = s_prev.cwiseMin(0.0);
+      qp.ub.tail(n) = s_prev.cwiseMax(0.0);
+    }
+
+    int r = 0;
+    // Equality rows of every higher task, at the values the last level reached.
+    if (k > 0) {
+      const VectorX& qdot_prev = level_qdot_[k - 1];
+      for (int j = 0; j < k; ++j) {
+        for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
+          if (!LeastSquares(stack.levels[j][i])) continue;
+          LoadLeastSquares(j, i);
+          const auto A = task_A_.topRows(task_rows_);
+          qp.A.block(r, 0, task_rows_, n) = A;
+          qp.A.block(r, n, task_rows_, n) = A;
+          qp.lbA.segment(r, task_rows_).noalias() = A * qdot_prev;
+          qp.ubA.segment(r, task_rows_) = qp.lbA.segment(r, task_rows_);
+          r += task_rows_;
+        }
+      }
+    }
+    // Inequality rows (velocity dampers): constraints, then the inequality
+    // tasks of this level and the levels above.
+    auto inequality = [&](const StackTask& t, const IkProblem::TaskRows& rows) {
+      const int m = t.task->rows();
+      qp.A.block(r, 0, m, n) = rows.jacobian;
+      qp.A.block(r, n, m, n) = rows.jacobian;
+      qp.lbA.segment(r, m) = -t.gain * rows.value;
+      qp.ubA.segment(r, m).setConstant(kQpInfinity);
+      r += m;
+    };
+    for (int j = 0; j < static_cast<int>(stack.constraints.size()); ++j) {
+      if (!p.constraint_rows(j).valid) return StepStatus::kNumericalError;
+      inequality(stack.constraints[j], p.constraint_rows(j));
+    }
+    for (int j = 0; j <= k; ++j) {
+      for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
+        if (!LeastSquares(stack.levels[j][i])) inequality(stack.levels[j][i], p.level_rows(j, i));
+      }
+    }
+
+    const QpStatus status = qp_[k].Solve(qp, solution_[k]);
+    if (status != QpStatus::kOptimal && k > 0) {
+      // The higher level's optimum satisfies this level's equality rows by
+      // construction; a failure here is numerical (near-dependent rows of an
+      // almost rank-deficient J_rcm) or this level's own inequalities cannot
+      // be met with the levels above: keep the higher level's solution.
+      solution_[k].x = solution_[k - 1].x;
+      level_qdot_[k] = level_qdot_[k - 1];
+      continue;
+    }
+    if (status == QpStatus::kInfeasible) return StepStatus::kInfeasible;
+    if (status != QpStatus::kOptimal) return StepStatus::kNumericalError;
+    level_qdot_[k] = solution_[k].x.head(n) + solution_[k].x.tail(n);
+  }
+  if (solved_levels_ == 0) {
+    qdot.setZero();
+    return StepStatus::kOk;
+  }
+  qdot = level_qdot_[solved_levels_ - 1];
+  return StepStatus::kOk;
+}
+
+bool HierarchicalQpSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
+  if (!strict_priorities() || solved_levels_ < 2) return false;
+  qdot_top = level_qdot_[0];
+  return true;
+}
+
+}  // namespace rcmik

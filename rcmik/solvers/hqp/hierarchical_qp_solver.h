@@ -1,0 +1,92 @@
+// `hqp` / `hqp3`: the strict hierarchical QP cascade of the paper (eqs. 1-7)
+// over any task stack (rcmik/problems/stack.h), and `wqp`, every task of the stack
+// in one weighted QP (soft priorities, a single level).
+//
+// Variables per level: x = [u; s] with qdot = u + s, where u is boxed by the
+// joint bounds (eq. 17 and v_max) and s is the joint-limit slack w of eqs.
+// 18-19 (one signed slack per joint: the part of qdot beyond its bounds).
+// Level k solves
+//   min  sum_{t in k} K_t/2 |J_t qdot - b_t|^2 + K_dk/2 |qdot|^2 + K_wk/2 |s|^2
+//   s.t. lb <= u <= ub
+//        J_t qdot = J_t qdot*_{k-1}      every equality/objective task t of levels < k
+//        J_i qdot >= -K_i c_i            every inequality task of levels <= k and
+//                                        every constraint (velocity damper)
+//        min(0, s*_{k-1}) <= s <= max(0, s*_{k-1})   (k > 1)
+// with b_t = -K_r c_t for an equality task (c = 0 wanted) and b_t = K_r for
+// an objective (eq. 13 on log m). So a lower level can never change what a
+// higher level achieved, slacks and inequalities included: each level's
+// optimum is kept as equality rows (eq. 5's null-space constraint, written on
+// the task values) and its slack as a bound. An inequality task is hard from
+// its own level on (no slack of its own: a level whose inequalities cannot be
+// met with the levels above it keeps the level above's step). Level 1 uses
+// K_w1, lower levels K_w2. A level of RCM tasks only is damped with K_d1,
+// every other level with the pose's damping in the paper's layout (K_d2 with
+// an RCM, K_d1 without), so wqp and hqp3 take hqp's steps on the paper's
+// stack. Objective tasks (manipulability) take part only in the steps of the
+// optimisation phase (IkSolver::optimising()); by BuildStack's rule they are
+// in the last levels. The QP backend is the in-house Goldfarb-Idnani solver
+// (rcmik/solvers/qp/), warm-started per level.
+#pragma once
+
+#include <vector>
+
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
+#include "rcmik/solvers/solver.h"
+
+namespace rcmik {
+
+class HierarchicalQpSolver : public IkSolver {
+ public:
+  enum class Priorities { kStrict, kWeighted };
+
+  // `layout`: how the paper's tasks are arranged when the scenario gives no
+  // stack. A weighted solver merges every level of a given stack into one.
+  HierarchicalQpSolver(std::string_view name, Priorities priorities, StackLayout layout);
+  std::string_view name() const override { return name_; }
+  bool strict_priorities() const override { return priorities_ == Priorities::kStrict; }
+  StackLayout default_layout() const override { return layout_; }
+
+  // The paper's two levels: RCM, then pose + manipulability.
+  static std::unique_ptr<IkSolver> TwoLevel();
+  // Three levels: RCM > pose > manipulability.
+  static std::unique_ptr<IkSolver> ThreeLevel();
+  // One weighted QP with every task (soft priorities).
+  static std::unique_ptr<IkSolver> Weighted();
+
+  // After a Step: the number of levels solved, and the qdot of each level
+  // (the strictness test compares task residuals across levels).
+  int num_solved_levels() const { return solved_levels_; }
+  const VectorX& level_solution(int level) const { return level_qdot_[level]; }
+
+ protected:
+  void DoSetup() override;
+  StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
+  bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
+  Stack Arrange(Stack stack) const override;
+
+ private:
+  // In this step: objectives only while optimising.
+  bool Active(const StackTask& t) const {
+    return t.task->kind() != TaskKind::kObjective || optimising();
+  }
+  // Rows of an equality or objective task weighted by sqrt(K_t): A, b.
+  void LoadLeastSquares(int level, int index);
+
+  std::string name_;
+  Priorities priorities_;
+  StackLayout layout_;
+
+  std::vector<GoldfarbIdnaniSolver> qp_;  // one per level
+  std::vector<QpProblem> problem_;
+  std::vector<QpSolution> solution_;
+  std::vector<VectorX> level_qdot_;
+  std::vector<double> level_damping_;  // K_d per level
+  int solved_levels_ = 0;              // levels solved in the last DoStep
+  MatrixX task_A_;                     // rows of the task being loaded, up to max rows x n
+  VectorX task_b_;
+  int task_rows_ = 0;
+  MatrixX M_;  // n x n normal matrix of the level
+  VectorX h_;  // n
+};
+
+}  // namespace rcmik

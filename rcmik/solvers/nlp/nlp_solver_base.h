@@ -1,0 +1,77 @@
+// What the three NLP backends (`ipopt`, `nlopt`, `ceres`) share (issue 12
+// item 8): setup of the restoration and of the linearised Step, the
+// solve-a-point-at-once DoSolve with its restoration-and-retry fallback, the
+// capability check of the stack, and the status of a solve that the backend
+// says has finished.
+//
+// DoSolve (every backend):
+//   1. the seed is the centre of the regularisation (seed());
+//   2. if the backend restores far starts (FarFromFeasible: `ipopt`,
+//      `ceres`) and the seed violates the hard rows by more than
+//      Restoration::kFarStart, the Restoration (rcmik/solvers/restoration.h) runs
+//      first and the backend solves from the restored point (kFallback at
+//      the restored point if that solve does not converge);
+//   3. else the backend solves from the seed (RunBackend); if that fails
+//      with budget left (a local method can stall far from the target, e.g.
+//      on a first path point 2.8 rad from q0), the restoration runs from the
+//      seed and the backend solves again from the restored, feasible point,
+//      still regularised toward the seed. If that second solve fails, the
+//      restored point itself is returned with status kFallback (it meets the
+//      tolerances, but the objective was not optimised and the backend itself
+//      did not converge; `message` says how the backend's solve from it
+//      ended); if the restoration fails, the first attempt's status stands.
+//
+// The stack: every backend builds its problem from IkProblem::stack(); the
+// NLP has no priorities (rcmik/solvers/nlp/point_nlp.h). CheckStack here accepts
+// every task kind (ipopt, nlopt); a backend that cannot take some task
+// overrides it (ceres: no inequalities but the joint limits).
+#pragma once
+
+#include "rcmik/solvers/nlp/point_nlp.h"
+#include "rcmik/solvers/restoration.h"
+#include "rcmik/solvers/solver.h"
+
+namespace rcmik {
+
+class NlpSolverBase : public IkSolver {
+ public:
+  std::string CheckStack(const Stack& stack) const override;
+
+ protected:
+  // Sizes the shared pieces, then SetupBackend.
+  void DoSetup() final;
+  virtual void SetupBackend() = 0;
+  StepStatus DoStep(Eigen::Ref<VectorX> qdot) final;
+  void DoSolve(const Pose& X_BEd, SolveResult& result) final;
+
+  // Called first by DoSolve, with seed() set (e.g. a clock, the seed's m).
+  virtual void BeginPoint(const Pose& /*X_BEd*/) {}
+  // Whether the seed is to be restored before the backend's first solve
+  // (the default: never).
+  virtual bool FarFromFeasible(const Pose& /*X_BEd*/) { return false; }
+  // One solve of the backend from result.q (regularised toward seed()):
+  // sets result.q, iterations, status and message.
+  virtual void RunBackend(const Pose& X_BEd, SolveResult& result) = 0;
+  // Whether a failed first solve is retried from a restored point (false:
+  // e.g. the backend could not be initialised).
+  virtual bool CanRetry() const { return true; }
+
+  // Starts a point NLP from result.q: false (with result set) if the start
+  // cannot be evaluated, or if it is already the minimiser (feasible, no
+  // objective terms, start = seed: kConverged).
+  bool StartNlp(PointNlp& nlp, const Pose& X_BEd, SolveResult& result) const;
+  // The status of a solve the backend reports as finished (an optimum, a
+  // tolerance stop): kConverged if the point meets the stack's tolerances
+  // (`reached`), else kInfeasible with `message`.
+  static void Finished(bool reached, const char* message, SolveResult& result);
+
+  const VectorX& seed() const { return seed_; }
+  Restoration& restoration() { return restoration_; }
+
+ private:
+  VectorX seed_;
+  LinearisedStep step_;
+  Restoration restoration_;
+};
+
+}  // namespace rcmik

@@ -1,0 +1,174 @@
+#include "rcmik/solvers/nsp/null_space_solver.h"
+
+#include <cmath>
+
+namespace rcmik {
+namespace {
+// Velocity bound violations below this (rad/s, m/s) are tolerated.
+constexpr double kBoundTolerance = 1e-12;
+// Regularisation of the null-space projectors: tiny against the squared
+// singular values of the task Jacobians (rad, m), only guarding the inverse.
+constexpr double kProjectorRegularisation = 1e-12;
+}  // namespace
+
+void NullSpaceSolver::Level::Resize(int k, int n) {
+  JP.setZero(k, n);
+  JPpinv.setZero(n, k);
+  gram.setZero(k, k);
+  residual.setZero(k);
+  llt.compute(MatrixX::Identity(k, k));
+}
+
+std::string NullSpaceSolver::CheckStack(const Stack& stack) const {
+  auto refuse = [](const std::string& where, const StackTask& t) {
+    return where + " '" + std::string(t.task->type()) +
+           "' is an inequality: null-space projection takes none (the joint limits only, by "
+           "saturation); use hqp, hqp3 or wqp";
+  };
+  if (!stack.constraints.empty()) return refuse("constraints[0]", stack.constraints[0]);
+  for (std::size_t k = 0; k < stack.levels.size(); ++k) {
+    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
+      if (stack.levels[k][i].task->kind() == TaskKind::kInequality) {
+        return refuse("tasks[" + std::to_string(k) + "][" + std::to_string(i) + "]",
+                      stack.levels[k][i]);
+      }
+    }
+  }
+  return {};
+}
+
+void NullSpaceSolver::DoSetup() {
+  const IkProblem& p = problem();
+  const int n = p.num_joints();
+  const Stack& stack = p.stack();
+  levels_.assign(stack.num_levels(), Level());
+  level_A_.assign(stack.num_levels(), MatrixX());
+  level_b_.assign(stack.num_levels(), VectorX());
+  level_damping_.assign(stack.num_levels(), p.pose_damping());
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    int rows = 0;
+    bool rcm_only = true;
+    for (const StackTask& t : stack.levels[k]) {
+      if (t.task->kind() == TaskKind::kEquality) rows += t.task->rows();
+      rcm_only &= t.task->type() == "rcm";
+    }
+    levels_[k].Resize(rows, n);
+    level_A_[k].setZero(rows, n);
+    level_b_[k].setZero(rows);
+    if (rcm_only) level_damping_[k] = settings().gains.K_d1;
+  }
+  P_.setZero(n, n);
+  x_.setZero(n);
+  x_top_.setZero(n);
+  a_.setZero(n);
+  bound_.setZero(n);
+  Pg_.setZero(n);
+  saturated_.setConstant(n, false);
+}
+
+void NullSpaceSolver::Level::Pinv(double regularisation) {
+  gram.noalias() = JP * JP.transpose();
+  gram.diagonal().array() += regularisation;
+  llt.compute(gram);
+  // JPpinv = (J P)^T gram^-1, via the transposed solve.
+  JPpinv = JP.transpose();
+  llt.matrixL().solveInPlace(JPpinv.transpose());
+  llt.matrixU().solveInPlace(JPpinv.transpose());
+}
+
+void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
+                                      const Eigen::Ref<const VectorX>& b, double damping,
+                                      Level& level) {
+  level.JP.noalias() = J * P_;
+  level.Pinv(damping);
+  level.residual = b;
+  level.residual.noalias() -= J * x_;
+  x_.noalias() += level.JPpinv * level.residual;
+  // The projector from the damped inverse would let lower levels leak a
+  // share K_d / (sigma^2 + K_d) into this task; build it nearly undamped.
+  level.Pinv(kProjectorRegularisation);
+  P_.noalias() -= level.JPpinv * level.JP;
+}
+
+void NullSpaceSolver::Cascade() {
+  const IkProblem& p = problem();
+  const Stack& stack = p.stack();
+  const int n = p.num_joints();
+  P_.setZero();
+  for (int i = 0; i < n; ++i) {
+    x_[i] = saturated_[i] ? bound_[i] : 0.0;
+    P_(i, i) = saturated_[i] ? 0.0 : 1.0;
+  }
+  // Each level's equality tasks, stacked and weighted by sqrt(K_t), in the
+  // null space of the levels above: J = -dc/dq rows, b = -K_r c.
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    if (level_A_[k].rows() == 0) continue;
+    int r = 0;
+    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      if (t.task->kind() != TaskKind::kEquality) continue;
+      const IkProblem::TaskRows& rows = p.level_rows(k, i);
+      const double w = std::sqrt(t.weight);
+      const int m = t.task->rows();
+      level_A_[k].middleRows(r, m) = w * rows.jacobian;
+      level_b_[k].segment(r, m) = (-w * t.gain) * rows.value;
+      r += m;
+    }
+    PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
+    // The top level's own step: that of the first round, before any joint
+    // was saturated for the lower levels.
+    if (k == 0 && saturated_.count() == 0) x_top_ = x_;
+  }
+  if (!optimising()) return;
+  // Gradient projection of every objective with the least-squares gain of
+  // its row (eq. 13 on log m) inside what remains free.
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      if (t.task->kind() != TaskKind::kObjective) continue;
+      a_ = settings().dt * p.level_rows(k, i).jacobian.row(0).transpose();
+      Pg_.noalias() = P_ * a_;
+      // Damped like the pose level, as in hqp where the row shares that level.
+      const double denominator = a_.dot(Pg_) + p.pose_damping() / t.weight;
+      const double step = (t.gain - a_.dot(x_)) / denominator;
+      x_.noalias() += step * Pg_;
+    }
+  }
+}
+
+StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
+  const IkProblem& p = problem();
+  const int n = p.num_joints();
+  const VectorX& lo = p.velocity_lower();
+  const VectorX& hi = p.velocity_upper();
+  saturated_.setConstant(false);
+  for (int round = 0; round <= n; ++round) {
+    Cascade();
+    if (!x_.allFinite()) return StepStatus::kNumericalError;
+    // Saturate the free joint that leaves its bounds the most.
+    int worst = -1;
+    double worst_violation = kBoundTolerance;
+    for (int i = 0; i < n; ++i) {
+      if (saturated_[i]) continue;
+      const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
+      if (violation > worst_violation) {
+        worst_violation = violation;
+        worst = i;
+      }
+    }
+    if (worst < 0) break;
+    saturated_[worst] = true;
+    bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+  }
+  // Bounds can exclude zero only if q started outside the limits; clamp once more.
+  qdot = x_.cwiseMax(lo).cwiseMin(hi);
+  return StepStatus::kOk;
+}
+
+bool NullSpaceSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
+  if (problem().stack().num_levels() < 2) return false;
+  qdot_top = x_top_.cwiseMax(problem().velocity_lower()).cwiseMin(problem().velocity_upper());
+  return true;
+}
+
+}  // namespace rcmik

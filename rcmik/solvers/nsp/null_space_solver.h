@@ -1,0 +1,74 @@
+// `nsp`: classic task-priority null-space projection with damped
+// pseudo-inverses, J^# = J^T (J J^T + K_d I)^-1 (the closed form of the
+// damped least squares used by the QP solvers).
+//
+// Over a task stack (rcmik/problems/stack.h) of equality tasks and objectives:
+//   qdot_1 = J_1^# b_1                                   (level 1, e.g. the RCM)
+//   qdot_k = qdot_{k-1} + (J_k N_{k-1})^# (b_k - J_k qdot_{k-1})   (level k)
+//   qdot   = qdot_K + s N_K a,  a = dt grad(log m)       (gradient projection)
+// with J_k the level's equality rows stacked and weighted by sqrt(K_t),
+// b_k = -K_r c, N_k the projector onto the null space of [J_1; ...; J_k],
+// built from nearly undamped inverses J^+: with the damped J^# a projected
+// gradient leaks into the higher tasks and kept the RCM error above 1e-5 on
+// kc2_helix_rcm (1/100 points converged). The gain s is the least-squares
+// step of the manipulability row (eq. 13, on log m) inside N_K:
+//   s = (K_r3 - a^T qdot_K) / (a^T N_K a + K_d / K_t3),
+// K_d the damping of the pose's level (K_d1 without an RCM, else K_d2), the
+// same step hqp takes with the row beside the pose; the term is left out
+// unless optimising(). A level of RCM tasks is damped with K_d1. On the
+// paper's stack this is the classic RCM > pose > gradient projection.
+//
+// Joint limits (eq. 17) are kept by saturation: a joint whose velocity would
+// leave its bounds is fixed at the bound, its column removed from every task
+// (its contribution moved into the right-hand sides), and the cascade solved
+// again, at most n times (in the spirit of Flacco et al.'s SNS).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <string>
+#include <vector>
+
+#include "rcmik/solvers/solver.h"
+
+namespace rcmik {
+
+class NullSpaceSolver final : public IkSolver {
+ public:
+  std::string_view name() const override { return "nsp"; }
+  bool strict_priorities() const override { return true; }
+  // Levels of equality tasks and objectives; no inequalities.
+  std::string CheckStack(const Stack& stack) const override;
+
+ protected:
+  void DoSetup() override;
+  StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
+  // The RCM level's qdot of the last cascade (saturated joints at their bounds).
+  bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
+
+ private:
+  // Scratch space for one task of k rows.
+  struct Level {
+    void Resize(int k, int n);
+    // JPpinv = JP^T (JP JP^T + regularisation I)^-1.
+    void Pinv(double regularisation);
+    MatrixX JP, JPpinv, gram;  // k x n, n x k, k x k
+    VectorX residual;          // k
+    Eigen::LLT<MatrixX> llt;
+  };
+  // x += (J P)^# (b - J x) with the damped inverse, then P <- P - (J P)^+ (J P)
+  // with a nearly undamped one, so that P is a true null-space projector.
+  void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
+                       double damping, Level& level);
+  // The cascade with the joints in saturated_ fixed at x's values.
+  void Cascade();
+
+  std::vector<Level> levels_;          // one per stack level
+  std::vector<MatrixX> level_A_;       // the level's equality rows, sqrt(K_t) J
+  std::vector<VectorX> level_b_;       // and targets, -sqrt(K_t) K_r c
+  std::vector<double> level_damping_;  // K_d1 for an RCM level, else the pose's
+  MatrixX P_;  // n x n: what remains free; saturated joints have zero rows and columns
+  VectorX x_, x_top_, bound_, a_, Pg_;  // a_: the manipulability row A_3^T
+  Eigen::Array<bool, Eigen::Dynamic, 1> saturated_;
+};
+
+}  // namespace rcmik

@@ -1,0 +1,730 @@
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rcmik {
+namespace {
+
+constexpr double kInf = kQpInfinity;
+
+// State of a constraint (bound or row) during a solve.
+constexpr std::int8_t kFree = 0;
+constexpr std::int8_t kRedundant = 2;  // dependent consistent equality or zero row
+constexpr std::int8_t kDeferred = 3;   // dependent equality, checked after the batch
+
+// Rotation (c, s) with c*a + s*b = h >= 0 and c*b - s*a = 0.
+void MakeGivens(double a, double b, double& c, double& s, double& h) {
+  h = std::sqrt(a * a + b * b);
+  if (h == 0.0) {
+    c = 1.0;
+    s = 0.0;
+  } else {
+    c = a / h;
+    s = b / h;
+  }
+}
+
+// Bottom-up chain on columns first..last of M (col-major, leading dim ld):
+// for j = last..first+1, columns (j-1, j) <- (c_j col_{j-1} + s_j col_j,
+// c_j col_j - s_j col_{j-1}). Each row block stays in registers.
+template <int kRows>
+struct UpwardChainBlock {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    using Block = Eigen::Array<double, kRows, 1>;
+    Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row);
+    for (int j = last; j > first; --j) {
+      const Block left = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j - 1) * ld + row);
+      Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) = c[j] * carry - s[j] * left;
+      carry = c[j] * left + s[j] * carry;
+    }
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row) = carry;
+  }
+};
+
+// Top-down chain on columns first..last: for j = first..last-1, columns
+// (j, j+1) <- (c_j col_j + s_j col_{j+1}, c_j col_{j+1} - s_j col_j).
+template <int kRows>
+struct DownwardChainBlock {
+  static void Run(double* M, int ld, int row, int first, int last, const double* c,
+                  const double* s) {
+    using Block = Eigen::Array<double, kRows, 1>;
+    Block carry = Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(first) * ld + row);
+    for (int j = first; j < last; ++j) {
+      const Block right =
+          Eigen::Map<const Block>(M + static_cast<std::ptrdiff_t>(j + 1) * ld + row);
+      Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(j) * ld + row) =
+          c[j] * carry + s[j] * right;
+      carry = c[j] * right - s[j] * carry;
+    }
+    Eigen::Map<Block>(M + static_cast<std::ptrdiff_t>(last) * ld + row) = carry;
+  }
+};
+
+// Applies a chain to all rows of M in blocks of 8, 4, 2 and 1 rows.
+template <template <int> class Kernel>
+void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  const int rows = static_cast<int>(M.rows());
+  double* data = M.data();
+  int row = 0;
+  for (; row + 8 <= rows; row += 8) {
+    Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
+  }
+  if (row + 4 <= rows) {
+    Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
+    row += 4;
+  }
+  if (row + 2 <= rows) {
+    Kernel<2>::Run(data, rows, row, first, last, c.data(), s.data());
+    row += 2;
+  }
+  if (row < rows) Kernel<1>::Run(data, rows, row, first, last, c.data(), s.data());
+}
+
+void UpwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  ApplyChain<UpwardChainBlock>(M, first, last, c, s);
+}
+
+void DownwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
+  ApplyChain<DownwardChainBlock>(M, first, last, c, s);
+}
+
+}  // namespace
+
+GoldfarbIdnaniSolver::GoldfarbIdnaniSolver(const Options& options) : options_(options) {}
+
+void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
+  const int n = std::max(num_variables, 0);
+  const int m = std::max(num_constraints, 0);
+  n_ = n;
+  m_ = m;
+  L_.setZero(n, n);
+  inv_l_diagonal_.setZero(n);
+  J_.setZero(n, n);
+  R_.setZero(n, n);
+  inv_r_diagonal_.setZero(n);
+  inv_row_norm_.setZero(m);
+  x_.setZero(n);
+  Ax_.setZero(m);
+  u_.setZero(n);
+  active_id_.assign(n, -1);
+  active_side_.assign(n, 0);
+  is_equality_active_.assign(n, 0);
+  state_.assign(n + m, kFree);
+  penalty_.setZero(n + m);
+  zero_row_.assign(m, 0);
+  is_equality_.assign(n + m, 0);
+  d_.setZero(n);
+  z_.setZero(n);
+  r_.setZero(n);
+  Az_.setZero(m);
+  w_.setZero(n);
+  rotation_c_.setZero(n);
+  rotation_s_.setZero(n);
+  x_equality_.setZero(n);
+  u_equality_.setZero(n);
+  previous_id_.assign(n, -1);
+  previous_side_.assign(n, 0);
+  previous_count_ = -1;
+  q_ = 0;
+  num_active_ = 0;
+}
+
+QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solution) {
+  const int n = problem.num_variables();
+  const int m = problem.num_constraints();
+  if (n != n_ || m != m_) Setup(n, m);
+  solution.Resize(n, m);
+  solution.iterations = 0;
+  solution.objective = 0.0;
+  solution.has_certificate = false;
+  solution.x.setZero();
+  solution.bound_multipliers.setZero();
+  solution.constraint_multipliers.setZero();
+  problem_ = &problem;
+  num_active_ = 0;
+  q_ = 0;
+  previous_count_valid_ = previous_count_;
+  previous_count_ = -1;
+
+  auto fail = [&](QpStatus status) {
+    solution.status = status;
+    problem_ = nullptr;
+    return status;
+  };
+  if (!CheckInputs(problem)) return fail(input_status_);
+  // Inverse row norms of A; zero rows are either always satisfied (ignored)
+  // or prove infeasibility.
+  Az_.setZero();
+  for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+  const double tol = options_.feasibility_tolerance;
+  for (int i = 0; i < m; ++i) {
+    const double norm = std::sqrt(Az_(i));
+    if (!std::isfinite(norm)) {
+      message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
+      return fail(QpStatus::kNumericalError);
+    }
+    zero_row_[i] = norm == 0.0;
+    inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
+    if (norm == 0.0 && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
+      solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
+      solution.has_certificate = true;
+      message_ = "infeasible: a zero row of A has bounds excluding 0";
+      return fail(QpStatus::kInfeasible);
+    }
+  }
+  if (!FactorizeHessian(problem)) return fail(QpStatus::kNumericalError);
+
+  const bool warm = options_.warm_start && previous_count_valid_ >= 0;
+  bool warm_failed = false;
+  int iterations = 0;
+  QpStatus status = SolveOnce(solution, warm, warm_failed, iterations);
+  if (warm &&
+      (warm_failed || status == QpStatus::kNumericalError || status == QpStatus::kMaxIterations)) {
+    status = SolveOnce(solution, false, warm_failed, iterations);
+  }
+  solution.status = status;
+  solution.iterations = iterations;
+  if (status != QpStatus::kInfeasible) FillSolution(problem, solution);
+
+  // Remember the active inequality sides for the next warm start.
+  if (status == QpStatus::kOptimal) {
+    previous_count_ = 0;
+    for (int j = 0; j < q_; ++j) {
+      if (is_equality_active_[j]) continue;
+      previous_id_[previous_count_] = active_id_[j];
+      previous_side_[previous_count_] = active_side_[j];
+      ++previous_count_;
+    }
+  }
+  num_active_ = q_;
+  problem_ = nullptr;
+  return status;
+}
+
+bool GoldfarbIdnaniSolver::CheckInputs(const QpProblem& problem) {
+  const int n = n_;
+  const int m = m_;
+  input_status_ = QpStatus::kNumericalError;
+  if (n == 0) {
+    message_ = "bad input: the problem has no variables";
+    return false;
+  }
+  if (problem.H.rows() != n || problem.H.cols() != n || problem.lb.size() != n ||
+      problem.ub.size() != n || (m > 0 && problem.A.cols() != n) || problem.lbA.size() != m ||
+      problem.ubA.size() != m) {
+    message_ = "bad input: field sizes do not match (see QpProblem::Validate)";
+    return false;
+  }
+  if (!problem.g.allFinite()) {
+    message_ = "bad input: g has a non-finite entry";
+    return false;
+  }
+  // !(lo <= up) is true for NaN as well as for crossed bounds.
+  auto check = [&](double lo, double up, const char* crossed) {
+    if (lo <= up && lo != kInf && up != -kInf) return true;
+    if (std::isnan(lo) || std::isnan(up)) {
+      message_ = "bad input: a bound is NaN";
+    } else {
+      input_status_ = QpStatus::kInfeasible;
+      message_ = crossed;
+    }
+    return false;
+  };
+  for (int j = 0; j < n; ++j) {
+    if (!check(problem.lb(j), problem.ub(j),
+               "infeasible: some lb > ub (or an infinite bound on the wrong side)")) {
+      return false;
+    }
+  }
+  for (int i = 0; i < m; ++i) {
+    if (!check(problem.lbA(i), problem.ubA(i),
+               "infeasible: some lbA > ubA (or an infinite bound on the wrong side)")) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
+  const int n = n_;
+  const MatrixX& H = problem.H;
+  double max_diagonal = 0.0;
+  for (int j = 0; j < n; ++j) max_diagonal = std::max(max_diagonal, H(j, j));
+  const double min_pivot = options_.positive_definite_tolerance * max_diagonal;
+  // Lower Cholesky H = L L^T, left-looking: one matrix-vector product per
+  // column (reads the lower triangle). Non-finite entries make a pivot NaN or
+  // -inf and fail the test.
+  bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal);
+  for (int j = 0; j < n && ok; ++j) {
+    L_.col(j).tail(n - j) = H.col(j).tail(n - j);
+    if (j > 0) {
+      w_.head(j) = L_.row(j).head(j).transpose();
+      L_.col(j).tail(n - j).noalias() -= L_.block(j, 0, n - j, j) * w_.head(j);
+    }
+    const double pivot = L_(j, j);
+    ok = pivot > min_pivot;
+    if (!ok) break;
+    const double diagonal = std::sqrt(pivot);
+    inv_l_diagonal_(j) = 1.0 / diagonal;
+    L_(j, j) = diagonal;
+    L_.col(j).tail(n - j - 1) *= inv_l_diagonal_(j);
+  }
+  if (!ok) {
+    bool finite = true;
+    for (int j = 0; j < n; ++j) finite = finite && H.col(j).tail(n - j).allFinite();
+    message_ = finite
+                   ? "H is not positive definite: Cholesky pivot below positive_definite_tolerance"
+                   : "bad input: H has a non-finite entry";
+  }
+  return ok;
+}
+
+void GoldfarbIdnaniSolver::StartUnconstrained() {
+  const QpProblem& problem = *problem_;
+  const int n = n_;
+  const int m = m_;
+  // J = L^-T (upper triangular), column by column from L J^T = I:
+  //   J(0:k, k) = -sum_{i<k} L(k, i) J(0:i, i) / L(k, k),  J(k, k) = 1 / L(k, k).
+  // (The strict lower triangle of J_ is zeroed here; rotations fill it later.)
+  for (int k = 0; k < n; ++k) {
+    double* __restrict__ jk = J_.col(k).data();
+    for (int r = 0; r < n; ++r) jk[r] = 0.0;
+    const double inverse = inv_l_diagonal_(k);
+    for (int i = 0; i < k; ++i) {
+      const double f = -inverse * L_(k, i);
+      const double* __restrict__ ji = J_.col(i).data();
+      for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
+    }
+    jk[k] = inverse;
+  }
+  // x = -H^-1 g = -J (J^T g).
+  w_.noalias() = J_.triangularView<Eigen::Upper>().transpose() * problem.g;
+  x_.noalias() = J_.triangularView<Eigen::Upper>() * w_;
+  x_ = -x_;
+
+  // R_ needs no reset: every entry read is written when its column is added.
+  u_.setZero();
+  q_ = 0;
+  for (int j = 0; j < n; ++j) {
+    SetState(j, kFree);
+    is_equality_[j] = problem.lb(j) == problem.ub(j);
+  }
+  for (int i = 0; i < m; ++i) {
+    SetState(n + i, zero_row_[i] ? kRedundant : kFree);
+    is_equality_[n + i] = problem.lbA(i) == problem.ubA(i);
+  }
+}
+
+double GoldfarbIdnaniSolver::Bound(int id, int side) const {
+  const QpProblem& problem = *problem_;
+  if (id < n_) return side > 0 ? problem.lb(id) : -problem.ub(id);
+  return side > 0 ? problem.lbA(id - n_) : -problem.ubA(id - n_);
+}
+
+double GoldfarbIdnaniSolver::Slack(int id, int side) const {
+  const double value = id < n_ ? x_(id) : Ax_(id - n_);
+  return side * value - Bound(id, side);
+}
+
+void GoldfarbIdnaniSolver::SetState(int id, std::int8_t state) {
+  state_[id] = state;
+  penalty_(id) = state == kFree ? 0.0 : -kInf;
+}
+
+void GoldfarbIdnaniSolver::ComputeJtn(int id, int side) {
+  if (id < n_) {
+    d_.noalias() = J_.row(id).transpose();
+  } else {
+    w_.noalias() = problem_->A.row(id - n_).transpose();
+    d_.noalias() = J_.transpose() * w_;
+  }
+  if (side < 0) d_ = -d_;
+}
+
+bool GoldfarbIdnaniSolver::IsDependent() const {
+  const int free = n_ - q_;
+  const double tol = options_.linear_dependence_tolerance;
+  const double d2 = free > 0 ? d_.tail(free).squaredNorm() : 0.0;
+  return d2 <= tol * tol * d_.squaredNorm();
+}
+
+void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out) const {
+  // out = R^-1 rhs on the leading q entries (column-oriented back substitution).
+  const int q = q_;
+  double* __restrict__ o = out.data();
+  const double* __restrict__ b = rhs.data();
+  const double* __restrict__ inv_diagonal = inv_r_diagonal_.data();
+  for (int k = 0; k < q; ++k) o[k] = b[k];
+  for (int k = q - 1; k >= 0; --k) {
+    const double* __restrict__ rk = R_.col(k).data();
+    const double v = (o[k] *= inv_diagonal[k]);
+    if (k >= 8) {
+      Eigen::Map<VectorX>(o, k) -= v * Eigen::Map<const VectorX>(rk, k);
+    } else {
+      for (int i = 0; i < k; ++i) o[i] -= v * rk[i];
+    }
+  }
+}
+
+void GoldfarbIdnaniSolver::UpdateAx() {
+  if (m_ > 0) Ax_.noalias() = problem_->A * x_;
+}
+
+void GoldfarbIdnaniSolver::AppendToFactorization(int id, int side, bool is_equality,
+                                                 double multiplier) {
+  const int q = q_;
+  // Rotations folding d(q+1..last) into d(q), bottom up; then J <- J G.
+  // Rotation j maps (d(j-1), h_j) to (h_{j-1}, 0) with h_j = ||d(j..last)||
+  // (h_last = d(last), signed); only the sum of squares is carried from one
+  // rotation to the next, so the square roots and divisions pipeline.
+  int last = n_ - 1;
+  while (last > q && d_(last) == 0.0) --last;
+  if (last > q) {
+    double b = d_(last);
+    double sum = b * b;
+    for (int j = last; j > q; --j) {
+      const double a = d_(j - 1);
+      sum += a * a;
+      const double h = std::sqrt(sum);
+      const double inverse = h > 0.0 ? 1.0 / h : 0.0;
+      rotation_c_(j) = h > 0.0 ? a * inverse : 1.0;
+      rotation_s_(j) = b * inverse;
+      d_(j) = 0.0;
+      b = h;
+    }
+    d_(q) = b;
+    UpwardChain(J_, q, last, rotation_c_, rotation_s_);
+  }
+  double* rq = R_.col(q).data();
+  for (int i = 0; i <= q; ++i) rq[i] = d_(i);
+  inv_r_diagonal_(q) = 1.0 / d_(q);
+  active_id_[q] = id;
+  active_side_[q] = side;
+  is_equality_active_[q] = is_equality;
+  u_(q) = multiplier;
+  SetState(id, static_cast<std::int8_t>(side));
+  ++q_;
+}
+
+void GoldfarbIdnaniSolver::DropActive(int k) {
+  const int q = q_;
+  SetState(active_id_[k], kFree);
+  // Remove column k; R becomes upper Hessenberg from column k on.
+  for (int j = k; j < q - 1; ++j) {
+    double* dst = R_.col(j).data();
+    const double* src = R_.col(j + 1).data();
+    for (int i = 0; i <= j + 1; ++i) dst[i] = src[i];
+    active_id_[j] = active_id_[j + 1];
+    active_side_[j] = active_side_[j + 1];
+    is_equality_active_[j] = is_equality_active_[j + 1];
+    u_(j) = u_(j + 1);
+  }
+  R_.col(q - 1).head(q).setZero();
+  u_(q - 1) = 0.0;
+  // Restore the triangle with rotations of rows (j, j+1); apply them to J and d.
+  for (int j = k; j < q - 1; ++j) {
+    double c, s, h;
+    MakeGivens(R_(j, j), R_(j + 1, j), c, s, h);
+    rotation_c_(j) = c;
+    rotation_s_(j) = s;
+    R_(j, j) = h;
+    inv_r_diagonal_(j) = 1.0 / h;
+    R_(j + 1, j) = 0.0;
+    for (int l = j + 1; l < q - 1; ++l) {
+      const double a = R_(j, l);
+      const double b = R_(j + 1, l);
+      R_(j, l) = c * a + s * b;
+      R_(j + 1, l) = c * b - s * a;
+    }
+    const double a = d_(j);
+    const double b = d_(j + 1);
+    d_(j) = c * a + s * b;
+    d_(j + 1) = c * b - s * a;
+  }
+  if (k < q - 1) DownwardChain(J_, k, q - 1, rotation_c_, rotation_s_);
+  --q_;
+}
+
+GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int side,
+                                                                    bool is_equality,
+                                                                    int& iterations) {
+  // Needs Ax_ current on entry; leaves it stale (x moves, the caller updates).
+  const int n = n_;
+  const double norm = id < n ? 1.0 : 1.0 / inv_row_norm_(id - n);
+  double slack = Slack(id, side);  // n_p^T x - b, tracked through the steps
+  double multiplier = 0.0;         // multiplier of the side being added
+  bool have_d = false;             // d_ is still J^T n_p (kept valid through drops)
+  while (true) {
+    if (iterations >= options_.max_iterations) return AddResult::kMaxIterations;
+    ++iterations;
+    if (!have_d) ComputeJtn(id, side);
+    have_d = true;
+    const int q = q_;
+    const int free = n - q;
+    const bool dependent = IsDependent();
+    BackSolveR(d_, r_);
+
+    // Partial step: largest dual step keeping active inequality multipliers >= 0.
+    double t1 = kInf;
+    int drop = -1;
+    for (int j = 0; j < q; ++j) {
+      if (is_equality_active_[j] || !(r_(j) > 0.0)) continue;
+      const double t = u_(j) / r_(j);
+      if (t < t1) {
+        t1 = t;
+        drop = j;
+      }
+    }
+    if (dependent) {
+      if (is_equality && std::abs(slack) <= options_.feasibility_tolerance * norm) {
+        return AddResult::kRedundant;
+      }
+      if (drop < 0) return AddResult::kInfeasible;
+      // Dual-only step, then drop the blocking side.
+      u_.head(q) -= t1 * r_.head(q);
+      multiplier += t1;
+      DropActive(drop);
+      continue;
+    }
+    // Full step: the primal step that makes side p active. n_p^T z = ||d2||^2.
+    const double d2_norm2 = d_.tail(free).squaredNorm();
+    const double t2 = std::max(-slack, 0.0) / d2_norm2;
+    const double t = std::min(t1, t2);
+    if (!std::isfinite(t)) return AddResult::kNumericalError;
+    z_.noalias() = J_.rightCols(free) * d_.tail(free);
+    x_ += t * z_;
+    slack += t * d2_norm2;
+    u_.head(q) -= t * r_.head(q);
+    multiplier += t;
+    if (t2 <= t1) {
+      AppendToFactorization(id, side, is_equality, multiplier);
+      return AddResult::kAdded;
+    }
+    DropActive(drop);
+  }
+}
+
+int GoldfarbIdnaniSolver::SelectViolated(int& side) const {
+  // Largest violation over free sides; penalty_ is -inf for sides that are
+  // not free (and open sides give -inf), so the loops only branch on a new max.
+  const QpProblem& problem = *problem_;
+  double worst = options_.feasibility_tolerance;
+  int worst_id = -1;
+  const double* lb = problem.lb.data();
+  const double* ub = problem.ub.data();
+  const double* x = x_.data();
+  const double* penalty = penalty_.data();
+  for (int j = 0; j < n_; ++j) {
+    const double v = std::max(lb[j] - x[j], x[j] - ub[j]) + penalty[j];
+    if (v > worst) {
+      worst = v;
+      worst_id = j;
+    }
+  }
+  const double* lbA = problem.lbA.data();
+  const double* ubA = problem.ubA.data();
+  const double* Ax = Ax_.data();
+  const double* inv_norm = inv_row_norm_.data();
+  penalty += n_;
+  for (int i = 0; i < m_; ++i) {
+    const double v = std::max(lbA[i] - Ax[i], Ax[i] - ubA[i]) * inv_norm[i] + penalty[i];
+    if (v > worst) {
+      worst = v;
+      worst_id = n_ + i;
+    }
+  }
+  if (worst_id >= 0) side = Slack(worst_id, 1) < 0.0 ? 1 : -1;
+  return worst_id;
+}
+
+bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
+  // With N^T x = b for the active sides and H^-1 N = J1 R, starting from a
+  // base point x_equality_ (stationary for the first num_base sides with
+  // multipliers u_equality_):
+  //   x = x_b + J1 R^-T (b - N^T x_b),  u = u_b + R^-1 R^-T (b - N^T x_b).
+  const int q = q_;
+  for (int j = 0; j < q; ++j) {
+    const int id = active_id_[j];
+    const int side = active_side_[j];
+    const double value = id < n_ ? x_equality_(id) : problem_->A.row(id - n_).dot(x_equality_);
+    r_(j) = Bound(id, side) - side * value;
+  }
+  // w = R^-T r (forward substitution with the columns of R).
+  for (int j = 0; j < q; ++j) {
+    const double* rj = R_.col(j).data();
+    double sum = r_(j);
+    for (int i = 0; i < j; ++i) sum -= rj[i] * w_(i);
+    w_(j) = sum * inv_r_diagonal_(j);
+  }
+  x_ = x_equality_;
+  if (q > 0) x_.noalias() += J_.leftCols(q) * w_.head(q);
+  BackSolveR(w_, r_);
+  u_.head(q) = r_.head(q);
+  u_.head(num_base) += u_equality_.head(num_base);
+  return x_.allFinite() && u_.head(q).allFinite();
+}
+
+QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& warm_failed,
+                                         int& iterations) {
+  warm_failed = false;
+  StartUnconstrained();
+  const int n = n_;
+  const int num_constraints = n_ + m_;
+
+  auto finish = [&](AddResult result, int id, int side) {
+    switch (result) {
+      case AddResult::kInfeasible:
+        FillCertificate(id, side, solution);
+        message_ =
+            "infeasible: a violated constraint depends on active ones that cannot be dropped";
+        return QpStatus::kInfeasible;
+      case AddResult::kMaxIterations:
+        message_ = "iteration limit reached";
+        return QpStatus::kMaxIterations;
+      default:
+        message_ = "numerical breakdown: non-finite step length";
+        return QpStatus::kNumericalError;
+    }
+  };
+
+  // Equalities first, as one batch (they are never dropped): factorise the
+  // independent ones, then move x once to the minimiser on their manifold.
+  // Dependent ones are deferred: redundant if satisfied there, else added
+  // one by one, which proves infeasibility with a certificate.
+  int num_deferred = 0;
+  for (int id = 0; id < num_constraints; ++id) {
+    if (!is_equality_[id] || state_[id] != kFree) continue;
+    if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
+    ++iterations;
+    ComputeJtn(id, 1);
+    if (q_ == n || IsDependent()) {
+      SetState(id, kDeferred);
+      ++num_deferred;
+      continue;
+    }
+    AppendToFactorization(id, 1, true, 0.0);
+  }
+  // A warm start solves for equalities and previous sides together (from the
+  // unconstrained x, which is a valid base), unless deferred ones need x now.
+  const bool equalities_solved = q_ > 0 && (!warm || num_deferred > 0);
+  if (equalities_solved) {
+    x_equality_ = x_;
+    if (!SolveOnActiveSet(0)) return finish(AddResult::kNumericalError, -1, 0);
+  }
+  for (int id = 0; id < num_constraints && num_deferred > 0; ++id) {
+    if (state_[id] != kDeferred) continue;
+    --num_deferred;
+    SetState(id, kFree);
+    UpdateAx();
+    const int side = Slack(id, 1) <= 0.0 ? 1 : -1;
+    const AddResult result = AddConstraint(id, side, true, iterations);
+    if (result == AddResult::kRedundant) {
+      SetState(id, kRedundant);
+    } else if (result != AddResult::kAdded) {
+      return finish(result, id, side);
+    }
+  }
+
+  if (warm) {
+    const int num_equalities = q_;
+    const int num_base = equalities_solved ? num_equalities : 0;
+    x_equality_ = x_;
+    u_equality_.head(num_base) = u_.head(num_base);
+    for (int k = 0; k < previous_count_valid_ && q_ < n; ++k) {
+      const int id = previous_id_[k];
+      const int side = previous_side_[k];
+      if (state_[id] != kFree || is_equality_[id] || !std::isfinite(Bound(id, side))) continue;
+      ComputeJtn(id, side);
+      if (IsDependent()) continue;
+      AppendToFactorization(id, side, false, 0.0);
+    }
+    // Minimise on the active set; drop the most negative inequality
+    // multiplier and re-solve until none is negative.
+    while (q_ > num_base) {
+      if (!SolveOnActiveSet(num_base)) {
+        warm_failed = true;
+        return QpStatus::kNumericalError;
+      }
+      int most_negative = -1;
+      double lowest = 0.0;
+      for (int j = num_equalities; j < q_; ++j) {
+        if (u_(j) < lowest) {
+          lowest = u_(j);
+          most_negative = j;
+        }
+      }
+      if (most_negative < 0) break;
+      if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
+      ++iterations;
+      DropActive(most_negative);
+    }
+    if (q_ == num_base) {
+      x_ = x_equality_;
+      u_.head(num_base) = u_equality_.head(num_base);
+    }
+  }
+
+  // Dual iteration: add the most violated side until none is violated.
+  while (true) {
+    UpdateAx();
+    int side = 0;
+    const int id = SelectViolated(side);
+    if (id < 0) break;
+    const AddResult result = AddConstraint(id, side, false, iterations);
+    if (result != AddResult::kAdded) return finish(result, id, side);
+  }
+  message_ = "optimal";
+  return QpStatus::kOptimal;
+}
+
+void GoldfarbIdnaniSolver::FillCertificate(int id, int side, QpSolution& solution) const {
+  // The new normal is N r with r <= 0 on active inequalities: mu = (1, -r)
+  // satisfies N mu = 0 and b^T mu = -slack > 0 (Farkas). In the public
+  // convention y = -side * mu.
+  const int n = n_;
+  solution.bound_multipliers.setZero();
+  solution.constraint_multipliers.setZero();
+  auto set = [&](int constraint, double value) {
+    if (constraint < n) {
+      solution.bound_multipliers(constraint) = value;
+    } else {
+      solution.constraint_multipliers(constraint - n) = value;
+    }
+  };
+  set(id, -side * 1.0);
+  for (int j = 0; j < q_; ++j) set(active_id_[j], active_side_[j] * r_(j));
+  solution.x = x_;
+  solution.has_certificate = true;
+  solution.objective = 0.0;
+}
+
+void GoldfarbIdnaniSolver::FillSolution(const QpProblem& problem, QpSolution& solution) const {
+  const int n = n_;
+  solution.x = x_;
+  solution.bound_multipliers.setZero();
+  solution.constraint_multipliers.setZero();
+  for (int j = 0; j < q_; ++j) {
+    const int id = active_id_[j];
+    const int side = active_side_[j];
+    const double y = -side * u_(j);
+    if (id < n) {
+      solution.bound_multipliers(id) = y;
+      // An active bound holds exactly (removes rounding of order eps).
+      if (solution.status == QpStatus::kOptimal) solution.x(id) = side * Bound(id, side);
+    } else {
+      solution.constraint_multipliers(id - n) = y;
+    }
+  }
+  // Objective 1/2 ||L^T x||^2 + g^T x.
+  const VectorX& x = solution.x;
+  double quadratic = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double ltx = L_.col(i).tail(n - i).dot(x.tail(n - i));
+    quadratic += ltx * ltx;
+  }
+  solution.objective = 0.5 * quadratic + problem.g.dot(x);
+}
+
+}  // namespace rcmik

@@ -1,0 +1,290 @@
+#include "rcmik/solvers/restoration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rcmik/tasks/rcm_task.h"
+
+namespace rcmik {
+namespace {
+
+// How a stack task enters the restoration's residual (restoration.h).
+enum class RowUse { kNone, kRcm, kEquality, kHinge };
+
+RowUse Use(const StackTask& t, bool with_inequalities) {
+  switch (t.task->kind()) {
+    case TaskKind::kEquality:
+      if (std::isinf(t.tolerance)) return RowUse::kNone;  // soft (posture)
+      return t.task->type() == "rcm" ? RowUse::kRcm : RowUse::kEquality;
+    case TaskKind::kInequality:
+      // The joint limits are held by the bounded step / the velocity bounds.
+      return with_inequalities && t.task->type() != "joint_limits" ? RowUse::kHinge : RowUse::kNone;
+    case TaskKind::kObjective:
+      break;
+  }
+  return RowUse::kNone;
+}
+
+int Rows(const StackTask& t, RowUse use) {
+  switch (use) {
+    case RowUse::kNone:
+      return 0;
+    case RowUse::kRcm:
+      return 3;
+    case RowUse::kEquality:
+    case RowUse::kHinge:
+      break;
+  }
+  return t.task->rows();
+}
+
+// f(task, its rows, use) for every task that has rows: the levels, then the
+// constraints. The Restoration takes the levels from the lowest up (on the
+// paper's stack the pose, then the RCM: the order of its rows before the
+// stack, which keeps its results to the bit; the order is immaterial to a
+// least-squares problem otherwise), LinearisedStep from the highest down (the
+// RCM, then the pose, as before).
+template <typename F>
+void ForEachRow(const IkProblem& p, bool with_inequalities, bool lowest_first, const F& f) {
+  const Stack& stack = p.stack();
+  for (int l = 0; l < stack.num_levels(); ++l) {
+    const int k = lowest_first ? stack.num_levels() - 1 - l : l;
+    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      const RowUse use = Use(t, with_inequalities);
+      if (use != RowUse::kNone) f(t, p.level_rows(k, static_cast<int>(i)), use);
+    }
+  }
+  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
+    const StackTask& t = stack.constraints[j];
+    const RowUse use = Use(t, with_inequalities);
+    if (use != RowUse::kNone) f(t, p.constraint_rows(static_cast<int>(j)), use);
+  }
+}
+
+int CountRows(const IkProblem& p, bool with_inequalities) {
+  int rows = 0;
+  ForEachRow(
+      p, with_inequalities, /*lowest_first=*/with_inequalities,
+      [&](const StackTask& t, const IkProblem::TaskRows&, RowUse use) { rows += Rows(t, use); });
+  return rows;
+}
+
+}  // namespace
+
+const char* Restoration::FallbackMessage(SolveStatus backend) {
+  switch (backend) {
+    case SolveStatus::kMaxIterations:
+      return "restored point: the backend's solve from it ended at its iteration budget";
+    case SolveStatus::kTimeBudget:
+      return "restored point: the backend's solve from it ended at its time budget";
+    case SolveStatus::kInfeasible:
+      return "restored point: the backend's solve from it ended infeasible";
+    case SolveStatus::kNumericalError:
+      return "restored point: the backend's solve from it failed numerically";
+    case SolveStatus::kStalled:
+      return "restored point: the backend's solve from it stalled";
+    case SolveStatus::kConverged:
+    case SolveStatus::kFallback:
+      break;
+  }
+  return "restored point: the backend's solve from it did not converge";
+}
+
+void Restoration::Setup(IkProblem& problem) {
+  problem_ = &problem;
+  const int rows = CountRows(problem, /*with_inequalities=*/true);
+  const int n = problem.num_joints();
+  J_.setZero(rows, n);
+  H_.setZero(n, n);
+  JtJ_.setZero(n, n);
+  r_.setZero(rows);
+  g_.setZero(n);
+  g_held_.setZero(n);
+  held_.setConstant(n, false);
+  dq_.setZero(n);
+  first_q_.setZero(n);
+  restored_q_.setZero(n);
+  q_try_.setZero(n);
+  ldlt_.compute(MatrixX::Identity(n, n));
+}
+
+double Restoration::Violation() const {
+  const IkProblem& p = *problem_;
+  double violation = 0.0;
+  ForEachRow(p, /*with_inequalities=*/true, /*lowest_first=*/true,
+             [&](const StackTask&, const IkProblem::TaskRows& rows, RowUse use) {
+               if (!rows.valid) {
+                 violation = std::numeric_limits<double>::infinity();
+                 return;
+               }
+               switch (use) {
+                 case RowUse::kRcm:
+                   violation = std::max(
+                       violation,
+                       RcmTask::State(*rows.workspace).residual_B.lpNorm<Eigen::Infinity>());
+                   break;
+                 case RowUse::kEquality:
+                   violation = std::max(violation, rows.value.lpNorm<Eigen::Infinity>());
+                   break;
+                 case RowUse::kHinge:
+                   violation = std::max(violation, -rows.value.minCoeff());
+                   break;
+                 case RowUse::kNone:
+                   break;
+               }
+             });
+  return violation;
+}
+
+bool Restoration::Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobian) {
+  IkProblem& p = *problem_;
+  p.Evaluate(q, X_BEd, with_jacobian);
+  if (p.has_rcm() && !p.rcm_valid()) return false;
+  bool valid = true;
+  int row = 0;
+  ForEachRow(p, /*with_inequalities=*/true, /*lowest_first=*/true,
+             [&](const StackTask& t, const IkProblem::TaskRows& rows, RowUse use) {
+               const int k = Rows(t, use);
+               valid &= rows.valid;
+               if (!rows.valid) {
+                 row += k;
+                 return;
+               }
+               switch (use) {
+                 case RowUse::kRcm: {
+                   const RcmState& state = RcmTask::State(*rows.workspace);
+                   r_.segment<3>(row) = state.residual_B;
+                   if (with_jacobian) J_.middleRows<3>(row) = -state.J_rcm;
+                   break;
+                 }
+                 case RowUse::kEquality:
+                   r_.segment(row, k) = rows.value;
+                   if (with_jacobian) J_.middleRows(row, k) = rows.jacobian;
+                   break;
+                 case RowUse::kHinge:
+                   for (int i = 0; i < k; ++i) {
+                     const double c = rows.value[i];
+                     r_[row + i] = std::min(c, 0.0);
+                     if (!with_jacobian) continue;
+                     if (c < 0.0) {
+                       J_.row(row + i) = rows.jacobian.row(i);
+                     } else {
+                       J_.row(row + i).setZero();
+                     }
+                   }
+                   break;
+                 case RowUse::kNone:
+                   break;
+               }
+               row += k;
+             });
+  if (!valid) return false;
+  cost_ = 0.5 * r_.squaredNorm();
+  converged_ = p.Converged();
+  return std::isfinite(cost_) && (!with_jacobian || J_.allFinite());
+}
+
+bool Restoration::Begin(const Pose& X_BEd, const VectorX& q) {
+  lambda_ = 1e-3;
+  return Residual(X_BEd, q, /*with_jacobian=*/true);
+}
+
+void Restoration::BoundedStep(const VectorX& q) {
+  const VectorX& lower = problem_->model().lower_limits();
+  const VectorX& upper = problem_->model().upper_limits();
+  held_.setConstant(false);
+  for (int pass = 0; pass <= held_.size(); ++pass) {
+    H_ = JtJ_;
+    H_.diagonal().array() += lambda_;
+    g_held_ = g_;
+    for (Eigen::Index i = 0; i < held_.size(); ++i) {
+      if (!held_[i]) continue;
+      H_.row(i).setZero();
+      H_.col(i).setZero();
+      H_(i, i) = 1.0;
+      g_held_[i] = 0.0;
+    }
+    ldlt_.compute(H_);
+    dq_ = -ldlt_.solve(g_held_);
+    bool changed = false;
+    for (Eigen::Index i = 0; i < held_.size(); ++i) {
+      if (!held_[i] && ((q[i] <= lower[i] && dq_[i] < 0.0) || (q[i] >= upper[i] && dq_[i] > 0.0))) {
+        held_[i] = true;
+        changed = true;
+      }
+    }
+    if (!changed) return;
+  }
+}
+
+bool Restoration::Iterate(const Pose& X_BEd, VectorX& q) {
+  const IkProblem& p = *problem_;
+  const double cost = cost_;
+  g_.noalias() = J_.transpose() * r_;
+  JtJ_.noalias() = J_.transpose() * J_;
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    BoundedStep(q);
+    q_try_ = (q + dq_).cwiseMax(p.model().lower_limits()).cwiseMin(p.model().upper_limits());
+    if (dq_.allFinite() && Residual(X_BEd, q_try_, /*with_jacobian=*/false) && cost_ < cost) {
+      q = q_try_;
+      lambda_ = std::max(lambda_ / 3.0, 1e-12);
+      return Residual(X_BEd, q, /*with_jacobian=*/true);
+    }
+    lambda_ *= 4.0;
+    if (lambda_ > 1e12) break;
+  }
+  // No decrease: restore the state at q and report the stall.
+  Residual(X_BEd, q, /*with_jacobian=*/true);
+  return false;
+}
+
+void LinearisedStep::Setup(const IkProblem& problem) {
+  const int rows = CountRows(problem, /*with_inequalities=*/false);
+  A_.setZero(rows, problem.num_joints());
+  gram_.setZero(rows, rows);
+  b_.setZero(rows);
+  y_.setZero(rows);
+  llt_.compute(MatrixX::Identity(rows, rows));
+}
+
+StepStatus LinearisedStep::Compute(const IkProblem& problem, Eigen::Ref<VectorX> qdot) {
+  if (problem.has_rcm() && !problem.rcm_valid()) return StepStatus::kNumericalError;
+  bool valid = true;
+  int row = 0;
+  ForEachRow(problem, /*with_inequalities=*/false, /*lowest_first=*/false,
+             [&](const StackTask& t, const IkProblem::TaskRows& rows, RowUse use) {
+               const int k = Rows(t, use);
+               valid &= rows.valid;
+               if (!rows.valid) {
+                 row += k;
+                 return;
+               }
+               if (use == RowUse::kRcm) {
+                 const RcmState& state = RcmTask::State(*rows.workspace);
+                 A_.middleRows<3>(row) = state.J_rcm;
+                 b_.segment<3>(row) = t.gain * state.residual_B;
+               } else {
+                 A_.middleRows(row, k) = rows.jacobian;
+                 b_.segment(row, k) = -t.gain * rows.value;
+               }
+               row += k;
+             });
+  if (!valid) return StepStatus::kNumericalError;
+  if (A_.rows() == 0) {
+    qdot.setZero();
+    return StepStatus::kOk;
+  }
+  gram_.noalias() = A_ * A_.transpose();
+  gram_.diagonal().array() += problem.settings().gains.K_d1;
+  llt_.compute(gram_);
+  if (llt_.info() != Eigen::Success) return StepStatus::kNumericalError;
+  y_ = llt_.solve(b_);
+  qdot.noalias() = A_.transpose() * y_;
+  if (!qdot.allFinite()) return StepStatus::kNumericalError;
+  qdot = qdot.cwiseMax(problem.velocity_lower()).cwiseMin(problem.velocity_upper());
+  return StepStatus::kOk;
+}
+
+}  // namespace rcmik

@@ -1,0 +1,332 @@
+#include "rcmik/solvers/solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rcmik/kinematics/input_error.h"
+
+namespace rcmik {
+namespace {
+// A step that leaves the limits by more than this counts as a limit clamp.
+constexpr double kLimitSlack = 1e-9;
+}  // namespace
+
+std::string_view ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kTimeBudget:
+      return "time_budget";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNumericalError:
+      return "numerical_error";
+    case SolveStatus::kStalled:
+      return "stalled";
+    case SolveStatus::kFallback:
+      return "fallback";
+  }
+  return "unknown";
+}
+
+void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
+                     const SolverSettings& settings, const std::optional<Stack>& stack) {
+  if (const std::string message = settings.Validate(); !message.empty()) {
+    throw InputError(std::string(name()) + ": solver." + message);
+  }
+  Stack tasks;
+  if (stack) {
+    tasks = Arrange(*stack);
+  } else {
+    const std::string shaft_from = rcm ? model.frames()[rcm->pre_frame].link : "";
+    const std::string shaft_to = rcm ? model.frames()[rcm->post_frame].link : "";
+    tasks = PaperStack(model, shaft_from, shaft_to, settings, default_layout());
+  }
+  if (const std::string message = CheckStack(tasks); !message.empty()) {
+    throw InputError(std::string(name()) + ": " + message);
+  }
+  given_stack_ = stack;
+  problem_ = std::make_unique<IkProblem>(model, rcm, settings, std::move(tasks));
+  const int n = model.num_joints();
+  qdot_.setZero(n);
+  step_.setZero(n);
+  top_step_.setZero(n);
+  q_trial_.setZero(n);
+  q_converged_.setZero(n);
+  DoSetup();
+}
+
+bool IkSolver::TimeBudgetExceeded() const {
+  if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) return true;
+  if (outer_ != nullptr && outer_->TimeBudgetExceeded()) return true;
+  const double elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  return elapsed_ms > settings().max_time_ms;
+}
+
+void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
+                     SolveResult& result) {
+  start_ = std::chrono::steady_clock::now();
+  const Model& model = problem_->model();
+  result.q.resize(model.num_joints());
+  result.iterations = 0;
+  result.limit_clamps = 0;
+  result.limit_violation = false;
+  result.message = "";
+  const bool seed_ok = seed.size() == model.num_joints() && seed.allFinite();
+  if (!seed_ok || !X_BEd.matrix().allFinite()) {
+    // Never move: a valid seed comes back as it is (clamped to the limits).
+    if (seed_ok) {
+      result.q = seed;
+    } else {
+      result.q.setZero();
+    }
+    result.status = SolveStatus::kNumericalError;
+    result.message =
+        seed_ok ? "the target is not finite" : "the seed is not finite or has the wrong size";
+  } else {
+    // Start inside the limits: a seed outside them is clamped first.
+    result.q = seed.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+    DoSolve(X_BEd, result);
+    // Checked on the solver's own q, before the final clamp below.
+    result.limit_violation =
+        result.q.allFinite() && (((model.lower_limits() - result.q).maxCoeff() > kLimitSlack) ||
+                                 ((result.q - model.upper_limits()).maxCoeff() > kLimitSlack));
+  }
+
+  // Never return a non-finite q or one outside the limits.
+  if (!result.q.allFinite()) {
+    if (seed.size() == model.num_joints() && seed.allFinite()) {
+      result.q = seed;
+    } else {
+      result.q.setZero();
+    }
+    result.status = SolveStatus::kNumericalError;
+    result.message = "the solver produced a non-finite configuration";
+  }
+  result.q = result.q.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+
+  // Re-verify the returned q by forward kinematics.
+  problem_->Evaluate(result.q, X_BEd, /*with_tasks=*/false);
+  result.pose_error = problem_->pose_error();
+  result.rcm_error = problem_->rcm_error();
+  result.manipulability = problem_->manipulability();
+  result.min_clearance = problem_->min_clearance();
+  // kConverged and kFallback both claim the tolerances.
+  if (result.status == SolveStatus::kConverged && !problem_->Converged()) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = "the solver reported convergence that forward kinematics does not confirm";
+  } else if (result.status == SolveStatus::kFallback && !problem_->Converged()) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = "the fallback point does not meet the tolerances by forward kinematics";
+  }
+  result.solve_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start_).count();
+}
+
+bool IkSolver::BudgetLeft(const SolveResult& result, double fraction) const {
+  if (result.iterations >= fraction * settings().max_iterations) return false;
+  if ((stop_ != nullptr && stop_->load(std::memory_order_relaxed)) ||
+      (outer_ != nullptr && outer_->TimeBudgetExceeded())) {
+    return false;  // ShareBudget: the wrapper's budget is spent
+  }
+  const double elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  return elapsed_ms <= fraction * settings().max_time_ms;
+}
+
+StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
+                                 double& max_alpha) {
+  const StepStatus status = DoStep(qdot_);
+  ++result.iterations;
+  if (status != StepStatus::kOk) return status;
+  if (!qdot_.allFinite()) return StepStatus::kNumericalError;
+  const double dt = settings().dt;
+  const double max_step = settings().max_step;
+  has_top = split && TopLevelStep(top_step_) && top_step_.allFinite();
+  max_alpha = 1.0;
+  if (!has_top) {
+    const double length = dt * qdot_.lpNorm<Eigen::Infinity>();
+    step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot_;
+    return StepStatus::kOk;
+  }
+  // Top level whole (capped by itself), the rest as a share of max_step.
+  step_.noalias() = dt * (qdot_ - top_step_);
+  top_step_ *= dt;
+  const double top_length = top_step_.lpNorm<Eigen::Infinity>();
+  if (top_length > max_step) top_step_ *= max_step / top_length;
+  if (top_length > max_step) {
+    max_alpha = 0.0;
+  } else {
+    // Largest alpha with |top + alpha rest|_inf <= max_step, per component.
+    for (Eigen::Index i = 0; i < step_.size(); ++i) {
+      const double r = step_[i];
+      if (r == 0.0) continue;
+      const double bound = (r > 0.0 ? max_step - top_step_[i] : -max_step - top_step_[i]) / r;
+      max_alpha = std::min(max_alpha, std::max(0.0, bound));
+    }
+  }
+  return StepStatus::kOk;
+}
+
+bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
+  const Model& model = problem_->model();
+  q_trial_ = q;
+  if (with_top) q_trial_ += top_step_;
+  q_trial_.noalias() += alpha * step_;
+  const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
+                       ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
+  q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+  return clamped;
+}
+
+void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
+  const SolverSettings& s = settings();
+  // The top level is guarded when it is a strict solver's and lower levels exist.
+  const bool guard_top = strict_priorities() && problem_->stack().num_levels() > 1;
+  optimising_ = false;
+  double best_merit = std::numeric_limits<double>::infinity();
+  int steps_since_best = 0;
+  for (;;) {
+    problem_->Evaluate(result.q, X_BEd);
+    if (problem_->Converged()) {
+      result.status = SolveStatus::kConverged;
+      return;
+    }
+    if (problem_->has_rcm() && !problem_->rcm_valid()) {
+      result.status = SolveStatus::kNumericalError;
+      result.message = "the shaft frames coincide: the RCM is undefined";
+      return;
+    }
+    if (result.iterations >= s.max_iterations) {
+      result.status = SolveStatus::kMaxIterations;
+      break;
+    }
+    if (TimeBudgetExceeded()) {
+      result.status = SolveStatus::kTimeBudget;
+      break;
+    }
+    const double merit = problem_->error_ratio();
+    if (merit < (1.0 - kStallProgress) * best_merit) {
+      best_merit = merit;
+      steps_since_best = 0;
+    } else if (++steps_since_best >= kStallWindow) {
+      result.status = SolveStatus::kStalled;
+      result.message = "the pose and RCM errors stopped falling";
+      break;
+    }
+    const double top_limit = std::max(problem_->top_level_error_ratio(), kPriorityBand);
+    bool has_top = false;
+    double alpha = 1.0;
+    const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha);
+    if (step_status != StepStatus::kOk) {
+      result.status = step_status == StepStatus::kInfeasible ? SolveStatus::kInfeasible
+                                                             : SolveStatus::kNumericalError;
+      result.message = step_status == StepStatus::kInfeasible ? "the step problem is infeasible"
+                                                              : "the step failed numerically";
+      return;
+    }
+    bool clamped = TrialPoint(result.q, alpha, has_top);
+    if (has_top) {
+      // Scale the lower levels' share back until the top level's error stays
+      // under top_limit; at worst only the top level's step is taken.
+      for (;;) {
+        problem_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+        if (alpha == 0.0 ||
+            (problem_->rcm_valid() && problem_->top_level_error_ratio() <= top_limit))
+          break;
+        alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
+        clamped = TrialPoint(result.q, alpha, true);
+      }
+    }
+    result.q = q_trial_;
+    result.limit_clamps += clamped ? 1 : 0;
+  }
+  if (guard_top) HoldTopLevel(X_BEd, result);
+}
+
+void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
+  for (int k = 0; k < kHoldSteps; ++k) {
+    problem_->Evaluate(result.q, X_BEd);
+    if ((problem_->has_rcm() && !problem_->rcm_valid()) ||
+        problem_->top_level_error_ratio() < 0.5) {
+      return;
+    }
+    bool has_top = false;
+    double max_alpha = 0.0;
+    if (ComputeStep(result, /*split=*/true, has_top, max_alpha) != StepStatus::kOk || !has_top) {
+      return;
+    }
+    result.limit_clamps += TrialPoint(result.q, 0.0, /*with_top=*/true) ? 1 : 0;
+    result.q = q_trial_;
+  }
+}
+
+void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
+  const SolverSettings& s = settings();
+  optimising_ = true;
+  double alpha = 1.0;
+  for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
+    problem_->Evaluate(result.q, X_BEd);
+    const double m_before = problem_->manipulability();
+    const double limit = std::max(problem_->error_ratio(), kOptimisationBand);
+    bool has_top = false;
+    double max_alpha = 1.0;
+    if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
+    // Trust region: start from twice the last accepted fraction, then halve.
+    alpha = std::min(1.0, 2.0 * alpha);
+    bool accepted = false;
+    bool clamped = false;
+    for (; alpha >= kMinStepFraction; alpha *= 0.5) {
+      clamped = TrialPoint(result.q, alpha);
+      problem_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+      if ((!problem_->has_rcm() || problem_->rcm_valid()) && problem_->error_ratio() <= limit &&
+          problem_->manipulability() > m_before) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+    result.q = q_trial_;
+    result.limit_clamps += clamped ? 1 : 0;
+    if (std::log(problem_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
+  }
+  optimising_ = false;
+}
+
+void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
+  Correct(X_BEd, result);
+  const SolverSettings& s = settings();
+  if (result.status != SolveStatus::kConverged || !s.manipulability ||
+      s.manipulability_steps == 0 || s.gains.K_t3 <= 0.0) {
+    return;
+  }
+  q_converged_ = result.q;
+  Optimise(X_BEd, result);
+  Correct(X_BEd, result);
+  if (result.status != SolveStatus::kConverged) {
+    // The optimisation may never cost the point its convergence.
+    result.q = q_converged_;
+    result.status = SolveStatus::kConverged;
+    result.message =
+        "the optimised configuration did not converge again; returned the "
+        "converged one from before the optimisation";
+  }
+}
+
+void IkSolver::SetTrocar(const Vector3& p_trocar_B) {
+  problem_->SetTrocar(p_trocar_B);
+  OnTrocar(p_trocar_B);
+}
+
+StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
+                          Eigen::Ref<VectorX> qdot) {
+  optimising_ = settings().manipulability;
+  problem_->Evaluate(q, X_BEd);
+  return DoStep(qdot);
+}
+
+}  // namespace rcmik

@@ -1,0 +1,205 @@
+// The one plugin interface of every IK solver family.
+//
+// A solver is created by name from the registry (rcmik/solvers/registry.h), set up
+// once for a chain (all allocation happens there), then asked to Solve one
+// path point at a time from a seed. Solve is the same for every solver (the
+// non-virtual interface): it validates, times, iterates q <- q + qdot dt with
+// the solver's Step until the pose and RCM errors are under tolerance or the
+// iteration / time budget runs out, keeps q inside the joint limits, and
+// re-verifies the returned q by forward kinematics. Solvers that solve a
+// whole point at once (the NLP backends) override DoSolve instead of DoStep.
+//
+// The differential iteration (DoSolve's default, docs/manipulability.md) runs
+// in three phases so that the manipulability optimisation never keeps a point
+// from converging:
+//   1. correct: steps with the optimisation off until the pose and RCM
+//      errors are under tolerance (the "without optimization" solver);
+//   2. optimise: at most manipulability_steps steps with it on, each scaled
+//      back (halving) until m rises and no task error leaves a band of
+//      kOptimisationBand tolerances; it ends when no such step exists or m
+//      stalls;
+//   3. correct again; if that fails, the converged q of phase 1 is returned.
+// For a solver with strict priorities (strict_priorities()), phases 1 and 3
+// keep the top (RCM) level's step whole and scale the rest of the step back
+// (halving, down to none of it) until the RCM error stays under
+// max(its current value, kPriorityBand tolerances): a lower-priority task that
+// cannot be met (a pose the RCM does not allow) can then not drag the RCM
+// with it, and the point ends `stalled` once the errors stop falling. A point
+// that ends unconverged then takes up to kHoldSteps steps of the top level
+// alone, so that its RCM error is back under tolerance where the RCM can be
+// met (such a Solve may overrun max_time_ms by those steps).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "rcmik/problems/ik_problem.h"
+
+namespace rcmik {
+
+enum class SolveStatus {
+  kConverged,       // pose error < max_error and RCM error < rcm_error_max
+  kMaxIterations,   // iteration budget spent
+  kTimeBudget,      // max_time_ms spent
+  kInfeasible,      // a QP or NLP was infeasible
+  kNumericalError,  // non-finite values, singular shaft, solver breakdown
+  kStalled,         // no progress for a while: a local minimum of a lower-priority
+                    // task (e.g. a pose the RCM does not allow); not converged
+  kFallback,        // tolerances met by the restoration fallback
+                    // (rcmik/solvers/restoration.h) after the backend's own solve
+                    // stopped; the objective was not optimised; not `converged`
+};
+std::string_view ToString(SolveStatus status);
+// Every status, in declaration order (for reports that list all of them).
+inline constexpr SolveStatus kAllSolveStatuses[] = {
+    SolveStatus::kConverged,  SolveStatus::kMaxIterations,  SolveStatus::kTimeBudget,
+    SolveStatus::kInfeasible, SolveStatus::kNumericalError, SolveStatus::kStalled,
+    SolveStatus::kFallback};
+
+// Outcome of one control cycle.
+enum class StepStatus { kOk, kInfeasible, kNumericalError };
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kNumericalError;
+  VectorX q;                    // final configuration (always finite, within limits)
+  int iterations = 0;           // Steps taken (or NLP iterations)
+  double solve_time_us = 0.0;   // wall clock of Solve
+  double pose_error = 0.0;      // |Log6(X_BE^-1 X_BEd)| at q, recomputed by FK
+  double rcm_error = 0.0;       // m at q, recomputed by FK (0 without RCM)
+  double manipulability = 0.0;  // m(q), 6 x n
+  int limit_clamps = 0;         // steps that left the joint limits (> 1e-9) and were clamped
+  // Smallest clearance over the stack's distance tasks and constraints at q
+  // (distance minus min, m; negative: violated), +inf without any.
+  double min_clearance = 0.0;
+  // The solver's own final q (before Solve's final clamp) was outside the
+  // joint limits by more than 1e-9; q itself has been clamped back.
+  bool limit_violation = false;
+  const char* message = "";  // static text explaining a failure
+};
+
+class IkSolver {
+ public:
+  virtual ~IkSolver() = default;
+  virtual std::string_view name() const = 0;
+
+  // Prepares the solver for a chain and a task stack (rcmik/problems/stack.h);
+  // without one, the paper's tasks in the solver's default_layout(). Throws
+  // InputError if the settings are invalid or the solver cannot take the
+  // stack (CheckStack). `model` must outlive the solver.
+  void Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
+             const SolverSettings& settings, const std::optional<Stack>& stack = std::nullopt);
+
+  // Capability: empty if this solver can run `stack`, else why not (named
+  // task, kind or level). Setup refuses such a stack with that message.
+  virtual std::string CheckStack(const Stack& /*stack*/) const { return {}; }
+  // The layout of the paper's tasks when the scenario gives no stack.
+  virtual StackLayout default_layout() const { return StackLayout::kTwoLevel; }
+
+  // Solves one path point to tolerance from `seed` (n joint values). Never
+  // throws on numerical failure: the status says what happened. Does not
+  // allocate once `result.q` has the right size.
+  void Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result);
+
+  // The trocar of the following solves (a moving trocar, RcmSpec::TrocarAt);
+  // no effect without an RCM.
+  void SetTrocar(const Vector3& p_trocar_B);
+
+  // One control cycle at q: writes qdot. Evaluates the problem at q first.
+  StepStatus Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q, Eigen::Ref<VectorX> qdot);
+
+  const IkProblem& problem() const { return *problem_; }
+  const SolverSettings& settings() const { return problem_->settings(); }
+
+  // For solvers that run other solvers (restarts, racing: rcmik/solvers/global/):
+  // this solver's time budget (TimeBudgetExceeded, and so every backend's
+  // clock check) also runs out once `outer`'s does or once *stop is true, so
+  // that an inner solve ends with its wrapper's budget and a race can stop its
+  // other members. Either may be null (the default: neither). outer's check
+  // is called from this solver's thread; both must outlive its solves.
+  void ShareBudget(const IkSolver* outer, const std::atomic<bool>* stop) {
+    outer_ = outer;
+    stop_ = stop;
+  }
+
+  // Capability: a higher-priority task is never traded for a lower one (hqp,
+  // hqp3, nsp). A weighted solver (wqp) and the NLP backends say false.
+  virtual bool strict_priorities() const { return false; }
+
+  // Phase 2 of the iteration: a step must keep every task error under
+  // max(its value before the step, kOptimisationBand x its tolerance).
+  static constexpr double kOptimisationBand = 10.0;
+  // Phases 1 and 3, strict solvers: the RCM error may grow within a step to
+  // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
+  // normal tracking step), never further.
+  static constexpr double kPriorityBand = 10.0;
+  static constexpr int kHoldSteps = 10;
+  // A step is halved at most until this fraction of its length remains.
+  static constexpr double kMinStepFraction = 1.0 / 1024.0;
+  // Phases 1 and 3 end `stalled` after kStallWindow steps whose best error
+  // (max of pose and RCM errors over their tolerances) fell by less than
+  // the fraction kStallProgress.
+  static constexpr int kStallWindow = 50;
+  static constexpr double kStallProgress = 1e-2;
+  // Phase 2 ends once a step raises log m by less than this.
+  static constexpr double kMinLogManipulabilityGain = 1e-6;
+
+ protected:
+  // Called at the end of Setup, with problem() ready: size the workspaces.
+  virtual void DoSetup() = 0;
+  // Called by SetTrocar after the problem's trocar moved (solvers that run
+  // other solvers forward it).
+  virtual void OnTrocar(const Vector3& /*p_trocar_B*/) {}
+  // The stack given to Setup (nullopt: the solver's default arrangement).
+  const std::optional<Stack>& given_stack() const { return given_stack_; }
+  // qdot for the problem as evaluated at the current q (problem() is fresh).
+  virtual StepStatus DoStep(Eigen::Ref<VectorX> qdot) = 0;
+  // The default iterates DoStep; override to solve a point at once. Must set
+  // result.q, iterations and status (kConverged is re-checked afterwards).
+  virtual void DoSolve(const Pose& X_BEd, SolveResult& result);
+
+  IkProblem& mutable_problem() { return *problem_; }
+  bool TimeBudgetExceeded() const;
+  // Whether DoStep is to include the manipulability task in this step: the
+  // optimisation phase of Solve, or Step with manipulability on.
+  bool optimising() const { return optimising_; }
+  // After DoStep, a strict solver writes the qdot of its top priority level
+  // alone (the RCM level; the rest of DoStep's qdot lies in its null space)
+  // and returns true; false if it has none (one level, no RCM).
+  virtual bool TopLevelStep(Eigen::Ref<VectorX> /*qdot_top*/) const { return false; }
+
+ private:
+  // Phases 1 and 3: steps with the optimisation off until converged or a
+  // budget, error or stall; sets result.status.
+  void Correct(const Pose& X_BEd, SolveResult& result);
+  // Steps of the top level alone until the RCM error is under half its
+  // tolerance (at most kHoldSteps).
+  void HoldTopLevel(const Pose& X_BEd, SolveResult& result);
+  // The stack the solver runs: a given one as the solver arranges it.
+  virtual Stack Arrange(Stack stack) const { return stack; }
+  // Phase 2: the optimisation steps; leaves result.q at the last accepted one.
+  void Optimise(const Pose& X_BEd, SolveResult& result);
+  // Runs DoStep at the problem's current evaluation and writes the step
+  // qdot dt (capped by max_step) into step_; counts the iteration. With
+  // `split`, also the top level's part into top_step_ (step_ then holds the
+  // rest) and returns in max_alpha the largest share of the rest that keeps
+  // the whole step within max_step; false if the solver has no top level.
+  StepStatus ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha);
+  // q (+ top_step_ if with_top) + alpha step_, clamped to the limits, into
+  // q_trial_; true if clamped.
+  bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
+  bool BudgetLeft(const SolveResult& result, double fraction) const;
+
+  std::unique_ptr<IkProblem> problem_;
+  std::optional<Stack> given_stack_;
+  VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
+  bool optimising_ = false;
+  std::chrono::steady_clock::time_point start_;
+  const IkSolver* outer_ = nullptr;          // ShareBudget
+  const std::atomic<bool>* stop_ = nullptr;  // ShareBudget
+};
+
+}  // namespace rcmik

@@ -1,0 +1,58 @@
+#include "rcmik/solvers/start_search.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "rcmik/problems/ik_problem.h"
+#include "rcmik/solvers/restoration.h"
+
+namespace rcmik {
+
+StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
+                              const SolverSettings& settings, const Pose& X_BEd,
+                              const StartSearchOptions& options) {
+  IkProblem problem(model, rcm, settings);
+  Restoration restoration;
+  restoration.Setup(problem);
+  JointSampler sampler(model, options.seed);
+  const int compare = std::max(options.compare, 1);
+  const int attempts = 1 + std::max(options.max_restarts, 0);
+
+  StartSearchResult result;
+  int converged = 0;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < attempts && converged < compare; ++a) {
+    StartAttempt attempt;
+    attempt.from = a == 0 ? NominalConfiguration(model) : sampler.Next();
+    attempt.q = attempt.from;
+    const bool ok = restoration.Run(X_BEd, attempt.q, attempt.iterations, [] { return false; });
+    problem.Evaluate(attempt.q, X_BEd, /*with_tasks=*/false);
+    const bool within = attempt.q.allFinite() &&
+                        (attempt.q.array() >= model.lower_limits().array()).all() &&
+                        (attempt.q.array() <= model.upper_limits().array()).all();
+    attempt.converged = ok && within && problem.Converged();
+    attempt.pose_error = problem.pose_error();
+    attempt.rcm_error = problem.rcm_error();
+    attempt.manipulability = problem.manipulability();
+    if (attempt.converged) {
+      ++converged;
+      if (result.chosen < 0 ||
+          attempt.manipulability > result.attempts[result.chosen].manipulability) {
+        result.chosen = a;
+      }
+    } else if (result.chosen < 0) {
+      double distance = std::max(attempt.pose_error / settings.max_error,
+                                 rcm ? attempt.rcm_error / settings.rcm_error_max : 0.0);
+      if (!(distance >= 0.0)) distance = std::numeric_limits<double>::infinity();  // NaN
+      if (result.best < 0 || distance < best_distance) {
+        result.best = a;
+        best_distance = distance;
+      }
+    }
+    result.attempts.push_back(std::move(attempt));
+  }
+  if (result.chosen >= 0) result.best = result.chosen;
+  return result;
+}
+
+}  // namespace rcmik

@@ -1,0 +1,57 @@
+// A start configuration for a target pose without a given seed (`start:
+// auto`, docs/scenarios.md): Levenberg-Marquardt IK (Restoration,
+// rcmik/solvers/restoration.h: the stack's hard rows, joint limits held) from the
+// joint-range midpoints, then from seeded pseudo-random restarts
+// (rcmik/problems/joint_sampler.h), with a deterministic choice among the converged
+// attempts. Everything is deterministic: same model, target, settings and
+// options, same attempts and the same choice.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/settings.h"
+
+namespace rcmik {
+
+struct StartSearchOptions {
+  std::uint32_t seed = JointSampler::kDefaultSeed;  // of the restarts
+  int max_restarts = 15;                            // sampled attempts after the nominal one (>= 0)
+  int compare = 4;  // K: choose among the first K converged attempts (>= 1)
+};
+
+struct StartAttempt {
+  VectorX from;  // where the solve started: the nominal configuration, then the samples
+  VectorX q;     // where it ended
+  bool converged = false;
+  int iterations = 0;
+  double pose_error = 0.0, rcm_error = 0.0, manipulability = 0.0;  // at q
+};
+
+struct StartSearchResult {
+  // Index into attempts of the chosen one, -1 if none converged. Attempt 0
+  // starts from NominalConfiguration, attempt i >= 1 from the i-th sample.
+  int chosen = -1;
+  // Without a converged attempt: the one closest to the tolerances (smallest
+  // max(pose_error / max_error, rcm_error / rcm_error_max)); else == chosen.
+  int best = -1;
+  std::vector<StartAttempt> attempts;
+
+  bool found() const { return chosen >= 0; }
+};
+
+// Solves X_BEd from the nominal configuration, then from up to
+// options.max_restarts samples of JointSampler(model, options.seed), stopping
+// once options.compare attempts have converged (pose error below
+// settings.max_error and, with an RCM, RCM error below settings.rcm_error_max,
+// all joints within their limits). Selection rule: among those first K
+// converged attempts, the one with the highest manipulability m(q) (the
+// earliest on a tie); with K = 1 simply the first that converges.
+StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
+                              const SolverSettings& settings, const Pose& X_BEd,
+                              const StartSearchOptions& options = {});
+
+}  // namespace rcmik

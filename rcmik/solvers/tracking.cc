@@ -1,0 +1,170 @@
+#include "rcmik/solvers/tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "rcmik/kinematics/input_error.h"
+#include "rcmik/solvers/restoration.h"
+#include "rcmik/solvers/start_search.h"
+
+namespace rcmik {
+
+TimingSummary SummariseTimes(std::vector<double> t) {
+  TimingSummary s;
+  if (t.empty()) return s;
+  std::sort(t.begin(), t.end());
+  auto quantile = [&](double p) {  // linear interpolation between order statistics
+    const double pos = p * static_cast<double>(t.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, t.size() - 1);
+    return t[lo] + (pos - static_cast<double>(lo)) * (t[hi] - t[lo]);
+  };
+  double sum = 0.0;
+  for (double v : t) sum += v;
+  s.mean = sum / static_cast<double>(t.size());
+  s.median = quantile(0.5);
+  s.p95 = quantile(0.95);
+  s.max = t.back();
+  return s;
+}
+
+VectorX StartConfiguration(const ScenarioInstance& instance) {
+  const Scenario& scenario = instance.scenario;
+  if (scenario.start == StartMode::kAuto) {
+    if (instance.path.empty()) return NominalConfiguration(instance.model);
+    const StartSearchOptions options;
+    const StartSearchResult search =
+        SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
+    if (search.found()) return search.attempts[search.chosen].q;
+    const StartAttempt& best = search.attempts[search.best];
+    std::ostringstream message;
+    message << scenario.file << ": start: auto: no start configuration found: the first path point"
+            << (instance.rcm ? " with the shaft through the trocar" : "")
+            << " was not reached from the joint-range midpoints nor from " << options.max_restarts
+            << " seeded restarts (seed " << options.seed << "); closest attempt ("
+            << (search.best == 0 ? std::string("the midpoints")
+                                 : "restart " + std::to_string(search.best))
+            << "): pose error " << best.pose_error << " (max_error " << scenario.solver.max_error
+            << ")";
+    if (instance.rcm) {
+      message << ", RCM error " << best.rcm_error << " m (rcm_error_max "
+              << scenario.solver.rcm_error_max << " m)";
+    }
+    throw InputError(message.str());
+  }
+  if (scenario.q0.size() != instance.model.num_joints()) {  // InstantiateScenario checks this
+    throw InputError(scenario.file + ": q0: missing required key (start: " +
+                     (scenario.start == StartMode::kQ0 ? "q0" : "first_point") + ")");
+  }
+  VectorX q = scenario.q0;
+  if (scenario.start == StartMode::kQ0 || instance.path.empty()) return q;
+  IkProblem problem(instance.model, instance.rcm, scenario.solver);
+  Restoration restoration;
+  restoration.Setup(problem);
+  int iterations = 0;
+  if (!restoration.Run(instance.path.front(), q, iterations, [] { return false; })) {
+    problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
+    throw InputError(scenario.file + ": start: first_point: the solve of the first path point " +
+                     "from q0 did not converge in " + std::to_string(iterations) +
+                     " iterations (pose error " + std::to_string(problem.pose_error()) +
+                     ", RCM error " + std::to_string(problem.rcm_error()) + " m)");
+  }
+  return q;
+}
+
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
+  const Model& model = instance.model;
+  TrackResult result;
+  TrackSummary& s = result.summary;
+  s.scenario = instance.scenario.name;
+  s.solver = std::string(solver.name());
+  s.manipulability = solver.settings().manipulability;
+  s.points = static_cast<int>(instance.path.size());
+  s.min_manipulability = std::numeric_limits<double>::infinity();
+
+  VectorX seed = StartConfiguration(instance);
+  const bool common_seed = instance.scenario.seeding == SeedingMode::kCommon;
+  SolveResult solve;
+  solve.q.resize(model.num_joints());
+  std::vector<double> times;
+  times.reserve(instance.path.size());
+  long total_iterations = 0;
+  const std::optional<RcmSpec>& rcm = instance.scenario.rcm;
+  const bool moving_trocar = rcm && rcm->motion;
+  result.moving_trocar = moving_trocar;
+  for (std::size_t i = 0; i < instance.path.size(); ++i) {
+    if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
+    solver.Solve(instance.path[i], seed, solve);
+    PointRecord p;
+    p.index = static_cast<int>(i);
+    p.status = solve.status;
+    p.iterations = solve.iterations;
+    p.solve_us = solve.solve_time_us;
+    p.manipulability = solve.manipulability;
+    p.rcm_error_m = solve.rcm_error;
+    p.pose_error = solve.pose_error;
+    p.limit_violation = solve.limit_violation;
+    p.limit_clamps = solve.limit_clamps;
+    p.min_clearance_m = solve.min_clearance;
+    p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
+    p.q = solve.q;
+    if (solve.status == SolveStatus::kConverged || solve.status == SolveStatus::kFallback) {
+      if (!common_seed) seed = solve.q;  // both meet the tolerances (re-checked by Solve)
+      ++(solve.status == SolveStatus::kConverged ? s.converged : s.fallback);
+    }
+    s.joint_limit_violations += p.limit_violation ? 1 : 0;
+    s.limit_clamps += p.limit_clamps;
+    s.avg_manipulability += p.manipulability;
+    s.max_manipulability = std::max(s.max_manipulability, p.manipulability);
+    s.min_manipulability = std::min(s.min_manipulability, p.manipulability);
+    s.avg_rcm_error_m += p.rcm_error_m;
+    s.max_rcm_error_m = std::max(s.max_rcm_error_m, p.rcm_error_m);
+    s.avg_pose_error += p.pose_error;
+    s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
+    total_iterations += p.iterations;
+    times.push_back(p.solve_us);
+    result.points.push_back(std::move(p));
+  }
+  if (s.points > 0) {
+    const double count = static_cast<double>(s.points);
+    s.avg_manipulability /= count;
+    s.avg_rcm_error_m /= count;
+    s.avg_pose_error /= count;
+    s.avg_iterations = static_cast<double>(total_iterations) / count;
+  } else {
+    s.min_manipulability = 0.0;
+  }
+  s.solve_us = SummariseTimes(std::move(times));
+  return result;
+}
+
+void SetupForScenario(IkSolver& solver, const ScenarioInstance& instance,
+                      const SolverSettings& settings) {
+  solver.Setup(instance.model, instance.rcm, settings,
+               ScenarioStack(instance, solver.default_layout()));
+}
+
+void WritePointsCsv(const TrackResult& result, std::ostream& out) {
+  const bool moving_trocar = result.moving_trocar;
+  const int n = result.points.empty() ? 0 : static_cast<int>(result.points.front().q.size());
+  out << "index,status,iterations,solve_us,manipulability,rcm_error_m,pose_error,limit_violation,"
+         "min_clearance_m";
+  if (moving_trocar) out << ",trocar_x,trocar_y,trocar_z";
+  for (int j = 1; j <= n; ++j) out << ",q_" << j;
+  out << "\n" << std::setprecision(17);
+  for (const PointRecord& p : result.points) {
+    out << p.index << ',' << ToString(p.status) << ',' << p.iterations << ',' << p.solve_us << ','
+        << p.manipulability << ',' << p.rcm_error_m << ',' << p.pose_error << ','
+        << (p.limit_violation ? 1 : 0) << ',';
+    if (std::isfinite(p.min_clearance_m)) out << p.min_clearance_m;  // empty without constraints
+    if (moving_trocar) out << ',' << p.trocar.x() << ',' << p.trocar.y() << ',' << p.trocar.z();
+    for (int j = 0; j < n; ++j) out << ',' << p.q[j];
+    out << "\n";
+  }
+}
+
+}  // namespace rcmik

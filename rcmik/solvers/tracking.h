@@ -1,0 +1,95 @@
+// Following a scenario's path point by point with one solver, and the
+// metrics every comparison reports (`rcmik track`, `rcmik compare`).
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/solver.h"
+
+namespace rcmik {
+
+struct PointRecord {
+  int index = 0;
+  SolveStatus status = SolveStatus::kNumericalError;
+  int iterations = 0;
+  double solve_us = 0.0;
+  double manipulability = 0.0;
+  double rcm_error_m = 0.0;
+  double pose_error = 0.0;
+  bool limit_violation = false;  // SolveResult::limit_violation (the solver's own q)
+  int limit_clamps = 0;
+  double min_clearance_m = 0.0;      // SolveResult::min_clearance (+inf without constraints)
+  Vector3 trocar = Vector3::Zero();  // the point's trocar (m, base frame; zero without RCM)
+  VectorX q;
+};
+
+struct TimingSummary {
+  double mean = 0.0, median = 0.0, p95 = 0.0, max = 0.0;  // microseconds
+};
+
+struct TrackSummary {
+  std::string scenario, solver;
+  bool manipulability = false;
+  int points = 0;
+  int converged = 0;  // kConverged: the solver itself converged
+  int fallback = 0;   // kFallback: the tolerances met by the restoration fallback
+  double avg_manipulability = 0.0, max_manipulability = 0.0, min_manipulability = 0.0;
+  double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
+  double avg_pose_error = 0.0, max_pose_error = 0.0;
+  // Points whose solver's own q left the limits (> 1e-9) before Solve
+  // clamped it (SolveResult::limit_violation); the returned q never does.
+  int joint_limit_violations = 0;
+  int limit_clamps = 0;  // solver steps that had to be clamped to the limits
+  double avg_iterations = 0.0;
+  TimingSummary solve_us;
+};
+
+struct TrackResult {
+  std::vector<PointRecord> points;
+  TrackSummary summary;
+  bool moving_trocar = false;  // the scenario's trocar moves (rcm.motion)
+};
+
+// The configuration every solver starts the path from, the one place that
+// decides (docs/scenarios.md, key `start`): q0; with `start: first_point` the
+// first path point solved once from q0 by the Levenberg-Marquardt restoration
+// of rcmik/solvers/restoration.h (the stack's hard rows, no objective); with
+// `start: auto` (the default without q0) the first path point solved from the
+// joint-range midpoints and seeded restarts, the converged attempt of highest
+// manipulability among the first 4 chosen (SearchStart, rcmik/solvers/start_search.h,
+// default options). Deterministic, so the same for every solver. Throws
+// InputError "<file>: start: first_point: ..." / "<file>: start: auto: ..."
+// (with the pose and RCM errors of the closest attempt) if no solve converges.
+VectorX StartConfiguration(const ScenarioInstance& instance);
+
+// Solves every path point in order: each is seeded with the last converged
+// or fallback solution (both meet the tolerances; the first with
+// StartConfiguration), so a failed point does not poison the next; with
+// `seeding: common` (SeedingMode::kCommon) every point is seeded with
+// StartConfiguration (independent targets). `solver` must be set up for
+// instance.model.
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
+
+// Sets `solver` up for the scenario: its chain, RCM, `settings` and the
+// scenario's task stack (ScenarioStack for the solver's default layout).
+// Throws InputError if the solver cannot take the stack.
+void SetupForScenario(IkSolver& solver, const ScenarioInstance& instance,
+                      const SolverSettings& settings);
+
+// points.csv: header, then index,status,iterations,solve_us,manipulability,
+// rcm_error_m,pose_error,limit_violation,min_clearance_m[,trocar_x,trocar_y,
+// trocar_z],q_1..q_n (status: ToString; limit_violation: 1 if the solver's
+// own q left the joint limits before the final clamp, else 0;
+// min_clearance_m: the smallest distance minus min over the distance tasks
+// and constraints, m, negative when violated, empty without any; the trocar
+// columns only when the trocar moves; q in chain order, as returned, within
+// the limits).
+void WritePointsCsv(const TrackResult& result, std::ostream& out);
+
+// Mean, median, 95th percentile (linear interpolation) and max of solve times.
+TimingSummary SummariseTimes(std::vector<double> times_us);
+
+}  // namespace rcmik

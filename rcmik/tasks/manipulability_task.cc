@@ -1,0 +1,48 @@
+#include "rcmik/tasks/manipulability_task.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rcmik {
+namespace {
+
+struct ManipulabilityTaskWorkspace final : TaskWorkspace {
+  explicit ManipulabilityTaskWorkspace(int n) : J(6, n), gradient(n), scratch(n) {
+    J.setZero();
+    gradient.setZero();
+  }
+  Matrix6X J;
+  VectorX gradient;
+  ManipulabilityWorkspace scratch;
+  double m = 0.0;
+};
+
+}  // namespace
+
+ManipulabilityTask::ManipulabilityTask(const Model& model, ManipulabilityKind kind)
+    : kind_(kind), tip_frame_(model.tip_frame()) {}
+
+std::string_view ManipulabilityTask::type() const {
+  return kind_ == ManipulabilityKind::kFull ? "manipulability" : "translational_manipulability";
+}
+
+std::unique_ptr<TaskWorkspace> ManipulabilityTask::MakeWorkspace(const Model& model) const {
+  return std::make_unique<ManipulabilityTaskWorkspace>(model.num_joints());
+}
+
+double ManipulabilityTask::Manipulability(const TaskWorkspace& workspace) {
+  return static_cast<const ManipulabilityTaskWorkspace&>(workspace).m;
+}
+
+bool ManipulabilityTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
+                                  Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
+  auto& ws = static_cast<ManipulabilityTaskWorkspace&>(workspace);
+  FrameJacobian(ctx.model, ctx.data, tip_frame_, ws.J);
+  ws.m = ManipulabilityAndGradient(ws.J, kind_, ws.scratch, ws.gradient);
+  const double m = std::max(ws.m, kMinManipulability);
+  value[0] = std::log(m);
+  jacobian.row(0) = ws.gradient.transpose() / m;
+  return std::isfinite(value[0]) && ws.gradient.allFinite();
+}
+
+}  // namespace rcmik

@@ -1,0 +1,48 @@
+// The RCM task (eqs. 15-17): the tool shaft, the line through the origins of
+// two chain frames, passes through the trocar.
+//
+//   c = U^T (p_trocar - p_rcm)   (2 rows),   dc/dq = -U^T J_rcm,
+//
+// U = ShaftNormalBasis(s): the two directions perpendicular to the shaft,
+// where p_trocar - p_rcm always lies (p_rcm is the closest point of the line),
+// so |c| = e_rcm. U is taken at q (the differential solvers; its own
+// derivative multiplies the residual and vanishes at c = 0), or frozen at a
+// given shaft direction with FreezeBasis (the NLP backends, whose constraint
+// Jacobian must be exact: docs/nlp_solvers.md).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/tasks/task.h"
+
+namespace rcmik {
+
+class RcmTask final : public Task {
+ public:
+  // The shaft from the origin of `shaft_from` to that of `shaft_to`; throws
+  // InputError if a link is not on the chain or shaft_to is not below it.
+  RcmTask(const Model& model, const std::string& shaft_from, const std::string& shaft_to);
+
+  std::string_view type() const override { return "rcm"; }
+  TaskKind kind() const override { return TaskKind::kEquality; }
+  int rows() const override { return 2; }
+  std::unique_ptr<TaskWorkspace> MakeWorkspace(const Model& model) const override;
+  bool Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::Ref<VectorX> value,
+                Eigen::Ref<MatrixX> jacobian) const override;
+
+  // Evaluate then uses the basis of this shaft direction instead of the
+  // current one (nullopt: back to the current one).
+  static void FreezeBasis(TaskWorkspace& workspace, const std::optional<Vector3>& shaft_direction);
+  // The full RCM state (p_rcm, e_rcm, shaft) of the last Evaluate.
+  static const RcmState& State(const TaskWorkspace& workspace);
+
+  int pre_frame() const { return pre_frame_; }
+  int post_frame() const { return post_frame_; }
+
+ private:
+  int pre_frame_ = -1, post_frame_ = -1;
+};
+
+}  // namespace rcmik
