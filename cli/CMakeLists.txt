@@ -15,6 +15,13 @@ string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${rcmik_build_type_upper}} -s
 # urdfdom's CMake config has no version; its pkg-config file does.
 pkg_check_modules(RCMIK_URDFDOM_PC QUIET urdfdom)
 set(urdfdom_VERSION "${RCMIK_URDFDOM_PC_VERSION}")
+# A backend left out of this build reports "off", whatever is installed.
+foreach(backend Ceres NLopt IPOPT)
+  string(TOUPPER ${backend} backend_option)
+  if(NOT RCMIK_WITH_${backend_option})
+    set(${backend}_VERSION "off")
+  endif()
+endforeach()
 configure_file(build_info_config.h.in ${PROJECT_BINARY_DIR}/generated/cli/build_info_config.h @ONLY)
 
 # Subcommands are a library so tests can call them without a process.

@@ -1,6 +1,7 @@
 // `rcmik ik`: independent target poses, each solved from its own seed (or the
 // nominal configuration) within a time budget, by default with ceres_restart
-// (the most reliable within 5 ms as measured, docs/global_ik.md).
+// (the most reliable within 5 ms as measured, docs/global_ik.md; hqp_restart
+// in a build without Ceres).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,12 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "rcmik/config.h"
 #include "rcmik/solvers/solver.h"
 
 namespace rcmik::cli {
 
 // The default --solver, chosen by measurement (docs/global_ik.md).
+#if RCMIK_HAVE_CERES
 inline constexpr const char* kDefaultIkSolver = "ceres_restart";
+#else
+inline constexpr const char* kDefaultIkSolver = "hqp_restart";
+#endif
 
 struct IkArguments {
   std::string urdf, base, tip;

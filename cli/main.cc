@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   ik->add_option("--tip", ik_args.tip, "tip link of the chain")->required();
   ik->add_option("--targets", ik_args.targets, "CSV of target poses x,y,z,qw,qx,qy,qz")->required();
   ik->add_option("--seeds", ik_args.seeds, "CSV of one seed (n joint values) per target");
-  ik->add_option("--solver", ik_args.solver, "solver name (default: ceres_restart)");
+  ik->add_option("--solver", ik_args.solver,
+                 std::string("solver name (default: ") + kDefaultIkSolver + ")");
   ik->add_option("--max-time-ms", ik_args.max_time_ms, "time budget per target, ms (default 5)");
   ik->add_option("--tolerance", ik_args.tolerance, "pose and RCM tolerance (default 1e-5)");
   ik->add_option("--trocar", ik_args.trocar, "trocar x,y,z in the base frame (m): RCM constraint");

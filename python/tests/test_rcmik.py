@@ -228,6 +228,8 @@ def test_bad_input_raises_value_error():
 
 @pytest.mark.parametrize("name", ["hqp", "nsp", "ceres"])
 def test_solver_object(name, kc2_helix):
+    if name not in dict(rcmik.solvers()):
+        pytest.skip(f"solver {name!r} is not in this build (its backend is off)")
     chain = rcmik.load_chain(KC2, "base_link", "link_ee")
     rcm = {"trocar": TROCAR, "shaft_from": "interface_link", "shaft_to": "pitch_link_1"}
     # A reachable target: the tip at a configuration solved onto the RCM.

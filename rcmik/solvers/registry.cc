@@ -112,6 +112,13 @@ std::vector<std::string> BackendSolverNames() {
   return names;
 }
 
+bool SolverAvailable(std::string_view name) {
+  for (const Entry& e : kSolvers) {
+    if (name == e.name) return true;
+  }
+  return false;
+}
+
 std::string SolverDescription(std::string_view name) {
   for (const Entry& e : kSolvers) {
     if (name == e.name) return e.description;

@@ -19,10 +19,15 @@ std::vector<std::string> SolverNames();
 // which run them): what `rcmik compare` runs when no --solvers is given.
 std::vector<std::string> BackendSolverNames();
 
+// Whether `name` is a registered solver of this build (the optional backends,
+// rcmik/config.h, may be absent).
+bool SolverAvailable(std::string_view name);
+
 // One-line description of a solver ("" if unknown).
 std::string SolverDescription(std::string_view name);
 
-// A new solver; throws InputError listing the registered names if unknown.
+// A new solver; throws InputError listing the registered names if unknown, or
+// naming the CMake option if the solver's backend is not in this build.
 std::unique_ptr<IkSolver> CreateSolver(std::string_view name);
 
 }  // namespace rcmik

@@ -15,6 +15,7 @@
 #include "cli/compare_report.h"
 #include "cli/exit_codes.h"
 #include "rcmik/kinematics/input_error.h"
+#include "tests/support/require_solver.h"
 
 namespace rcmik::cli {
 namespace {
@@ -587,6 +588,7 @@ TEST_F(CompareTest, OrientationDepartureAndItsReasonComeFromTheData) {
 // tools/robustness_report.py on the summary.json of a short compare run: its
 // tables carry summary.json's numbers; the test fails if the script fails.
 TEST_F(CompareTest, RobustnessReportScript) {
+  RCMIK_REQUIRE_SOLVER("ipopt");
   CompareArguments args;
   args.scenarios = {Scenario("ur5e_wrist_lissajous"), Scenario("kc1_conflict_rcm")};
   args.solvers = {"hqp", "ipopt"};

@@ -104,7 +104,7 @@ TEST_F(IkCommand, SolvesEveryTargetAndWritesResults) {
       Rcmik(Ik("--max-time-ms 2000 --seeds " + seeds + " --out " + (dir_ / "out").string()));
   ASSERT_EQ(run.exit_code, kOk) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
-  EXPECT_EQ(j["solver"], "ceres_restart");  // the default
+  EXPECT_EQ(j["solver"], cli::kDefaultIkSolver);
   EXPECT_EQ(j["targets"], 2);
   EXPECT_EQ(j["solved"], 2);
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 1.0);

@@ -12,8 +12,11 @@ endforeach()
 rcmik_add_test(start_configuration_test SOURCES start_configuration_test.cc LIBS GTest::gmock)
 target_compile_definitions(start_configuration_test
                            PRIVATE RCMIK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-# Distance constraints and the moving trocar, checked with orocos-kdl FK.
+# Distance constraints and the moving trocar, checked with orocos-kdl FK; the
+# test names ipopt, nlopt and ceres, so it needs the three backends.
 find_package(orocos_kdl REQUIRED)
-rcmik_add_test(distance_constraint_test SOURCES distance_constraint_test.cc
-               LIBS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
-target_include_directories(distance_constraint_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+if(RCMIK_WITH_IPOPT AND RCMIK_WITH_NLOPT AND RCMIK_WITH_CERES)
+  rcmik_add_test(distance_constraint_test SOURCES distance_constraint_test.cc
+                 LIBS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+  target_include_directories(distance_constraint_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()

@@ -72,6 +72,7 @@ double IpoptAverageManipulability(const std::string& scenario_name) {
 }
 
 bool ComparedWithIpopt(const std::string& solver) {
+  if (!SolverAvailable("ipopt")) return false;  // an optional backend
   return solver == "hqp" || solver == "hqp3" || solver == "nsp";
 }
 

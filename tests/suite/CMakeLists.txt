@@ -1,5 +1,11 @@
 # suite/: the suite file, the generator, `rcmik suite` with --jobs, and the
 # MPI check (mpirun -np 2 against --jobs 1, tools/check_suite_mpi.sh).
+# tests/suite/ci_suite.yaml runs ipopt (the thread-unsafe backend the runner
+# must serialise), so these tests need it.
+if(NOT RCMIK_WITH_IPOPT)
+  message(STATUS "rcmik: suite tests off (they run ipopt; RCMIK_WITH_IPOPT=OFF)")
+  return()
+endif()
 rcmik_add_test(suite_test SOURCES suite_test.cc LIBS rcmik_suite rcmik_cli)
 target_compile_definitions(suite_test PRIVATE RCMIK_CLI="$<TARGET_FILE:rcmik_app>"
                                               RCMIK_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")

@@ -5,10 +5,12 @@ rcmik_set_warnings(rcmik_test_support)
 
 # The Ipopt QP reference the in-house QP backend is checked against (tests and
 # qp_benchmark; not part of the installed library).
-add_library(rcmik_ipopt_qp STATIC ipopt_qp_solver.cc)
-target_link_libraries(rcmik_ipopt_qp PUBLIC rcmik::rcmik PRIVATE PkgConfig::IPOPT)
-target_include_directories(rcmik_ipopt_qp PUBLIC ${PROJECT_SOURCE_DIR})
-rcmik_set_warnings(rcmik_ipopt_qp)
+if(RCMIK_WITH_IPOPT)
+  add_library(rcmik_ipopt_qp STATIC ipopt_qp_solver.cc)
+  target_link_libraries(rcmik_ipopt_qp PUBLIC rcmik::rcmik PRIVATE PkgConfig::IPOPT)
+  target_include_directories(rcmik_ipopt_qp PUBLIC ${PROJECT_SOURCE_DIR})
+  rcmik_set_warnings(rcmik_ipopt_qp)
+endif()
 
 # Replaces the global allocation functions: link only into allocation tests.
 add_library(rcmik_allocation_counter OBJECT allocation_counter.cc)

@@ -16,6 +16,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/require_solver.h"
 
 namespace rcmik {
 namespace {
@@ -102,6 +103,7 @@ TEST(Restart, UnreachableTargetEndsWithTheBudget) {
 }
 
 TEST(Restart, ReproducibleWithAnIterationBudget) {
+  RCMIK_REQUIRE_SOLVER("race_distance");
   const ScenarioInstance instance = Load("kc2_lissajous");
   const std::vector<Pose> targets = RandomTargets(instance.model, 6, 7);
   const VectorX seed = NominalConfiguration(instance.model);
@@ -129,6 +131,7 @@ TEST(Restart, ReproducibleWithAnIterationBudget) {
 }
 
 TEST(Race, ReturnsAConvergedAnswer) {
+  RCMIK_REQUIRE_SOLVER("race");
   const ScenarioInstance instance = Load("panda_wrist_lissajous");
   const std::vector<Pose> targets = RandomTargets(instance.model, 8, 11);
   const VectorX seed = NominalConfiguration(instance.model);
@@ -151,6 +154,7 @@ TEST(Race, ReturnsAConvergedAnswer) {
 // other may: whichever finishes first with an answer wins, and that answer
 // is converged.
 TEST(Race, WinnerIsWhicheverMemberConverges) {
+  RCMIK_REQUIRE_SOLVER("nlopt");
   const ScenarioInstance instance = Load("kc2_helix_rcm");
   auto race = CreateSolver("race:hqp+nlopt");
   race->Setup(instance.model, instance.rcm, IkSettings(kNoClock, 20000));
@@ -162,6 +166,7 @@ TEST(Race, WinnerIsWhicheverMemberConverges) {
 }
 
 TEST(Race, StopsAtItsBudgetOnAnUnreachableTarget) {
+  RCMIK_REQUIRE_SOLVER("race");
   const ScenarioInstance instance = Load("kc1_lissajous");
   Pose far = instance.path[0];
   far.translation() += Vector3(10.0, 0.0, 0.0);
@@ -177,6 +182,8 @@ TEST(Race, StopsAtItsBudgetOnAnUnreachableTarget) {
 }
 
 TEST(Race, ModesAndNames) {
+  RCMIK_REQUIRE_SOLVER("race");
+  RCMIK_REQUIRE_SOLVER("ipopt");
   EXPECT_EQ(CreateSolver("race")->name(), "race");
   EXPECT_EQ(CreateSolver("race_distance")->name(), "race_distance");
   EXPECT_EQ(CreateSolver("race:hqp+nsp")->name(), "race:hqp+nsp");
@@ -190,6 +197,7 @@ TEST(Race, ModesAndNames) {
 // distance mode: the answer is at least as close to the seed as the speed
 // mode's first answer (it is among the candidates of the first member).
 TEST(Race, DistanceModeIsNoFartherThanTheFirstAnswer) {
+  RCMIK_REQUIRE_SOLVER("race_distance");
   const ScenarioInstance instance = Load("xarm7_wrist3_lissajous");
   const std::vector<Pose> targets = RandomTargets(instance.model, 4, 3);
   const VectorX seed = NominalConfiguration(instance.model);
