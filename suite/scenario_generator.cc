@@ -249,7 +249,8 @@ class Generator {
   // Whether rcmik's LM IK (Restoration) reaches `target` with the RCM from q0.
   bool ReachedFromQ0(const RcmGeometry& rcm, const SolverSettings& settings, const Pose& target,
                      const VectorX& q0) {
-    IkProblem problem(kin_.model(), rcm, settings);
+    const IkProblem definition(kin_.model(), rcm, settings);
+    IkEvaluation problem(definition);
     Restoration restoration;
     restoration.Setup(problem);
     VectorX q = q0;

@@ -27,48 +27,49 @@ IkProblem::IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
 
 IkProblem::IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
                      const SolverSettings& settings, Stack stack)
-    : model_(model),
-      rcm_(rcm),
-      stack_(std::move(stack)),
-      settings_(settings),
-      data_(model),
-      manipulability_workspace_(model.num_joints()),
-      rcm_state_(model),
-      J_ee_(6, model.num_joints()),
-      pose_A_(6, model.num_joints()),
-      rcm_task_A_(2, model.num_joints()),
-      gradient_(model.num_joints()),
-      manipulability_A_(model.num_joints()),
-      qdot_lower_(model.num_joints()),
-      qdot_upper_(model.num_joints()) {
+    : model_(model), rcm_(rcm), stack_(std::move(stack)), settings_(settings) {}
+
+IkEvaluation::IkEvaluation(const IkProblem& problem)
+    : problem_(problem),
+      rcm_(problem.rcm()),
+      data_(problem.model()),
+      manipulability_workspace_(problem.num_joints()),
+      rcm_state_(problem.model()),
+      J_ee_(6, problem.num_joints()),
+      pose_A_(6, problem.num_joints()),
+      rcm_task_A_(2, problem.num_joints()),
+      gradient_(problem.num_joints()),
+      manipulability_A_(problem.num_joints()),
+      qdot_lower_(problem.num_joints()),
+      qdot_upper_(problem.num_joints()) {
   J_ee_.setZero();
   pose_A_.setZero();
   rcm_task_A_.setZero();
   gradient_.setZero();
   manipulability_A_.setZero();
-  for (const auto& level : stack_.levels) {
+  for (const auto& level : stack().levels) {
     std::vector<TaskRows> rows;
     for (const StackTask& t : level) rows.push_back(MakeRows(t));
     level_rows_.push_back(std::move(rows));
   }
-  for (const StackTask& t : stack_.constraints) constraint_rows_.push_back(MakeRows(t));
+  for (const StackTask& t : stack().constraints) constraint_rows_.push_back(MakeRows(t));
 }
 
-IkProblem::TaskRows IkProblem::MakeRows(const StackTask& t) const {
+IkEvaluation::TaskRows IkEvaluation::MakeRows(const StackTask& t) const {
   TaskRows rows;
   rows.value.setZero(t.task->rows());
-  rows.jacobian.setZero(t.task->rows(), model_.num_joints());
-  rows.workspace = t.task->MakeWorkspace(model_);
+  rows.jacobian.setZero(t.task->rows(), num_joints());
+  rows.workspace = t.task->MakeWorkspace(model());
   return rows;
 }
 
-void IkProblem::SetTrocar(const Vector3& p_trocar_B) {
+void IkEvaluation::SetTrocar(const Vector3& p_trocar_B) {
   if (rcm_) rcm_->p_trocar_B = p_trocar_B;
 }
 
-void IkProblem::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd) {
+void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd) {
   const Vector3 trocar = rcm_ ? rcm_->p_trocar_B : Vector3::Zero();
-  const TaskContext context{model_, data_, q, X_BEd, trocar};
+  const TaskContext context{model(), data_, q, X_BEd, trocar};
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
     rows.valid = t.task->Evaluate(context, *rows.workspace, rows.value, rows.jacobian);
@@ -80,33 +81,35 @@ void IkProblem::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
-      evaluate(stack_.levels[k][i], level_rows_[k][i]);
+      evaluate(stack().levels[k][i], level_rows_[k][i]);
     }
   }
   for (std::size_t j = 0; j < constraint_rows_.size(); ++j) {
-    evaluate(stack_.constraints[j], constraint_rows_[j]);
+    evaluate(stack().constraints[j], constraint_rows_[j]);
   }
 }
 
-double IkProblem::top_level_error_ratio() const {
+double IkEvaluation::top_level_error_ratio() const {
   double ratio = 0.0;
   if (level_rows_.empty()) return ratio;
   for (std::size_t i = 0; i < level_rows_[0].size(); ++i) {
-    const double tolerance = stack_.levels[0][i].tolerance;
+    const double tolerance = stack().levels[0][i].tolerance;
     if (std::isinf(tolerance)) continue;
     ratio = std::max(ratio, level_rows_[0][i].error / tolerance);
   }
   return ratio;
 }
 
-void IkProblem::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks) {
-  const int tip = model_.tip_frame();
-  ForwardKinematics(model_, data_, q);
-  FrameJacobian(model_, data_, tip, J_ee_);
+void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
+                            bool with_tasks) {
+  const Model& model = problem_.model();
+  const int tip = model.tip_frame();
+  ForwardKinematics(model, data_, q);
+  FrameJacobian(model, data_, tip, J_ee_);
   const Pose& X_BE = data_.X_BF[tip];
   e_ee_ = PoseError(X_BE, X_BEd);
   pose_error_ = e_ee_.norm();
-  if (rcm_) rcm_valid_ = ComputeRcm(model_, data_, *rcm_, rcm_state_);
+  if (rcm_) rcm_valid_ = ComputeRcm(model, data_, *rcm_, rcm_state_);
   EvaluateStack(q, X_BEd);
   if (!with_tasks) {
     manipulability_ = Manipulability(J_ee_);
@@ -116,45 +119,45 @@ void IkProblem::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, 
                                               manipulability_workspace_, gradient_);
   // grad(log m); the floor only guards a singular configuration (m = 0).
   manipulability_A_ =
-      (settings_.dt / std::max(manipulability_, kMinManipulability)) * gradient_.transpose();
+      (settings().dt / std::max(manipulability_, kMinManipulability)) * gradient_.transpose();
   PoseErrorJacobian(X_BE, X_BEd, J_ee_, pose_A_);
   if (rcm_ && rcm_valid_) {
     const Eigen::Matrix<double, 3, 2> U = ShaftNormalBasis(rcm_state_.shaft_direction_B);
     rcm_task_A_.noalias() = U.transpose() * rcm_state_.J_rcm;
-    rcm_task_b_.noalias() = settings_.gains.K_r1 * U.transpose() * rcm_state_.residual_B;
+    rcm_task_b_.noalias() = settings().gains.K_r1 * U.transpose() * rcm_state_.residual_B;
   }
-  const double inv_dt = 1.0 / settings_.dt;
-  qdot_lower_ = ((model_.lower_limits() - q) * inv_dt).cwiseMax(-model_.velocity_limits());
-  qdot_upper_ = ((model_.upper_limits() - q) * inv_dt).cwiseMin(model_.velocity_limits());
+  const double inv_dt = 1.0 / settings().dt;
+  qdot_lower_ = ((model.lower_limits() - q) * inv_dt).cwiseMax(-model.velocity_limits());
+  qdot_upper_ = ((model.upper_limits() - q) * inv_dt).cwiseMin(model.velocity_limits());
 }
 
-double IkProblem::error_ratio() const {
+double IkEvaluation::error_ratio() const {
   double ratio = 0.0;
   auto add = [&](const StackTask& t, const TaskRows& rows) {
     if (!std::isinf(t.tolerance)) ratio = std::max(ratio, rows.error / t.tolerance);
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i)
-      add(stack_.levels[k][i], level_rows_[k][i]);
+      add(stack().levels[k][i], level_rows_[k][i]);
   }
   for (std::size_t j = 0; j < constraint_rows_.size(); ++j) {
-    add(stack_.constraints[j], constraint_rows_[j]);
+    add(stack().constraints[j], constraint_rows_[j]);
   }
   return ratio;
 }
 
-bool IkProblem::Converged() const {
+bool IkEvaluation::Converged() const {
   if (has_rcm() && !rcm_valid_) return false;
   auto met = [](const StackTask& t, const TaskRows& rows) {
     return rows.valid && (std::isinf(t.tolerance) || rows.error < t.tolerance);
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
-      if (!met(stack_.levels[k][i], level_rows_[k][i])) return false;
+      if (!met(stack().levels[k][i], level_rows_[k][i])) return false;
     }
   }
   for (std::size_t j = 0; j < constraint_rows_.size(); ++j) {
-    if (!met(stack_.constraints[j], constraint_rows_[j])) return false;
+    if (!met(stack().constraints[j], constraint_rows_[j])) return false;
   }
   return true;
 }

@@ -1,7 +1,14 @@
-// The pieces of one IK problem at one configuration, built from the
-// kinematics layer and shared by every solver: the tasks as least-squares rows
-// A x ~ b with their gains, and the joint-limit bounds.
+// One IK problem, split as the kinematics layer splits Model and Data:
 //
+//   IkProblem     the definition, immutable once built: the chain, the RCM
+//                 geometry, the settings and the task stack; shared by the
+//                 solvers that run it.
+//   IkEvaluation  one evaluation workspace of a problem: the kinematics, the
+//                 stack's rows and the errors at the last evaluated q, and
+//                 the trocar of the point being solved. Each solver (and
+//                 each thread) owns its own.
+//
+// The paper's tasks as rows of the stack (rcmik/tasks/):
 //   RCM task (eqs. 15-17):  A_1 = J_rcm (3 x n),             b_1 = K_r1 (p_trocar - p_rcm)
 //   pose task (eq. 14):     A_2 = -de/dq (6 x n),            b_2 = K_r2 e,  e = Log6(X_BE^-1 X_BEd)
 //   manipulability (eq. 13): A_3 = dt grad(m)^T / m (1 x n),  b_3 = K_r3
@@ -40,20 +47,51 @@ class IkProblem {
   IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
             const SolverSettings& settings, Stack stack);
 
+  const Model& model() const { return model_; }
+  const SolverSettings& settings() const { return settings_; }
+  bool has_rcm() const { return rcm_.has_value(); }
+  // The RCM geometry as given (its trocar is the one before any
+  // IkEvaluation::SetTrocar).
+  const std::optional<RcmGeometry>& rcm() const { return rcm_; }
+  int num_joints() const { return model_.num_joints(); }
+  const Stack& stack() const { return stack_; }
+  // Damping of the pose task's level in the paper's layout (eq. 1): K_d2 below
+  // the RCM, K_d1 when the pose is level 1 (no RCM). The manipulability row
+  // shares it, in hqp, hqp3, wqp and nsp alike.
+  double pose_damping() const { return has_rcm() ? settings_.gains.K_d2 : settings_.gains.K_d1; }
+
+ private:
+  const Model& model_;
+  std::optional<RcmGeometry> rcm_;
+  Stack stack_;
+  SolverSettings settings_;
+};
+
+class IkEvaluation {
+ public:
+  // Sized for `problem`, which must outlive this object. Allocates; nothing
+  // after it does.
+  explicit IkEvaluation(const IkProblem& problem);
+  IkEvaluation(const IkEvaluation&) = delete;
+  IkEvaluation& operator=(const IkEvaluation&) = delete;
+
+  const IkProblem& problem() const { return problem_; }
+  // The definition's, for brevity at the call sites.
+  const Model& model() const { return problem_.model(); }
+  const SolverSettings& settings() const { return problem_.settings(); }
+  bool has_rcm() const { return problem_.has_rcm(); }
+  int num_joints() const { return problem_.num_joints(); }
+  const Stack& stack() const { return problem_.stack(); }
+  double pose_damping() const { return problem_.pose_damping(); }
+
   // The trocar of the point being solved (a moving trocar: RcmMotion), until
-  // the next call; the RCM geometry's own trocar before the first call.
+  // the next call; the problem's own trocar before the first call.
   void SetTrocar(const Vector3& p_trocar_B);
 
   // Evaluates everything at q for the target pose. With `with_tasks` false
   // only the errors and m are computed (no Jacobians, no gradient): the cheap
   // check of a returned configuration. Does not allocate.
   void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true);
-
-  const Model& model() const { return model_; }
-  const SolverSettings& settings() const { return settings_; }
-  bool has_rcm() const { return rcm_.has_value(); }
-  const std::optional<RcmGeometry>& rcm() const { return rcm_; }
-  int num_joints() const { return model_.num_joints(); }
 
   // Results of the last Evaluate.
   const Data& data() const { return data_; }
@@ -71,8 +109,8 @@ class IkProblem {
   // and posture never block), every task defined at q.
   bool Converged() const;
 
-  // The stack and its rows at the last Evaluate (values, Jacobians, errors),
-  // in the order of stack().levels[k] and stack().constraints.
+  // The stack's rows at the last Evaluate (values, Jacobians, errors), in
+  // the order of stack().levels[k] and stack().constraints.
   struct TaskRows {
     VectorX value;     // c(q), task.rows()
     MatrixX jacobian;  // dc/dq, task.rows() x n
@@ -80,7 +118,6 @@ class IkProblem {
     bool valid = true;  // false where the task is undefined at q
     std::unique_ptr<TaskWorkspace> workspace;
   };
-  const Stack& stack() const { return stack_; }
   const TaskRows& level_rows(int level, int index) const { return level_rows_[level][index]; }
   const TaskRows& constraint_rows(int index) const { return constraint_rows_[index]; }
   // The smallest clearance over the stack's distance tasks and constraints
@@ -94,7 +131,7 @@ class IkProblem {
 
   // Task rows (valid after Evaluate with tasks).
   const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
-  Vector3 rcm_b() const { return settings_.gains.K_r1 * rcm_state_.residual_B; }
+  Vector3 rcm_b() const { return settings().gains.K_r1 * rcm_state_.residual_B; }
   // The RCM task on the two directions perpendicular to the shaft
   // (rcmik/kinematics/rcm.h ShaftNormalBasis; 2 x n, 2):
   // p_trocar - p_rcm is always perpendicular to the shaft, and the third row
@@ -103,13 +140,9 @@ class IkProblem {
   const Eigen::Matrix<double, 2, Eigen::Dynamic>& rcm_task_A() const { return rcm_task_A_; }
   const Eigen::Vector2d& rcm_task_b() const { return rcm_task_b_; }
   const Matrix6X& pose_A() const { return pose_A_; }
-  Vector6 pose_b() const { return settings_.gains.K_r2 * e_ee_; }
+  Vector6 pose_b() const { return settings().gains.K_r2 * e_ee_; }
   Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
-  double manipulability_b() const { return settings_.gains.K_r3; }
-  // Damping of the pose task's level in the paper's layout (eq. 1): K_d2 below
-  // the RCM, K_d1 when the pose is level 1 (no RCM). The manipulability row
-  // shares it, in hqp, hqp3, wqp and nsp alike.
-  double pose_damping() const { return has_rcm() ? settings_.gains.K_d2 : settings_.gains.K_d1; }
+  double manipulability_b() const { return settings().gains.K_r3; }
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max.
   const VectorX& velocity_lower() const { return qdot_lower_; }
@@ -119,13 +152,11 @@ class IkProblem {
   void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd);
   TaskRows MakeRows(const StackTask& t) const;
 
-  const Model& model_;
-  std::optional<RcmGeometry> rcm_;
-  Stack stack_;
+  const IkProblem& problem_;
+  std::optional<RcmGeometry> rcm_;  // the problem's, with the current trocar
   std::vector<std::vector<TaskRows>> level_rows_;
   std::vector<TaskRows> constraint_rows_;
   double min_clearance_ = 0.0;
-  SolverSettings settings_;
   Data data_;
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState rcm_state_;

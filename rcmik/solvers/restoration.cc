@@ -46,7 +46,7 @@ int Rows(const StackTask& t, RowUse use) {
 // least-squares problem otherwise), LinearisedStep from the highest down (the
 // RCM, then the pose, as before).
 template <typename F>
-void ForEachRow(const IkProblem& p, bool with_inequalities, bool lowest_first, const F& f) {
+void ForEachRow(const IkEvaluation& p, bool with_inequalities, bool lowest_first, const F& f) {
   const Stack& stack = p.stack();
   for (int l = 0; l < stack.num_levels(); ++l) {
     const int k = lowest_first ? stack.num_levels() - 1 - l : l;
@@ -63,11 +63,11 @@ void ForEachRow(const IkProblem& p, bool with_inequalities, bool lowest_first, c
   }
 }
 
-int CountRows(const IkProblem& p, bool with_inequalities) {
+int CountRows(const IkEvaluation& p, bool with_inequalities) {
   int rows = 0;
   ForEachRow(
       p, with_inequalities, /*lowest_first=*/with_inequalities,
-      [&](const StackTask& t, const IkProblem::TaskRows&, RowUse use) { rows += Rows(t, use); });
+      [&](const StackTask& t, const IkEvaluation::TaskRows&, RowUse use) { rows += Rows(t, use); });
   return rows;
 }
 
@@ -92,7 +92,7 @@ const char* Restoration::FallbackMessage(SolveStatus backend) {
   return "restored point: the backend's solve from it did not converge";
 }
 
-void Restoration::Setup(IkProblem& problem) {
+void Restoration::Setup(IkEvaluation& problem) {
   problem_ = &problem;
   const int rows = CountRows(problem, /*with_inequalities=*/true);
   const int n = problem.num_joints();
@@ -111,10 +111,10 @@ void Restoration::Setup(IkProblem& problem) {
 }
 
 double Restoration::Violation() const {
-  const IkProblem& p = *problem_;
+  const IkEvaluation& p = *problem_;
   double violation = 0.0;
   ForEachRow(p, /*with_inequalities=*/true, /*lowest_first=*/true,
-             [&](const StackTask&, const IkProblem::TaskRows& rows, RowUse use) {
+             [&](const StackTask&, const IkEvaluation::TaskRows& rows, RowUse use) {
                if (!rows.valid) {
                  violation = std::numeric_limits<double>::infinity();
                  return;
@@ -139,13 +139,13 @@ double Restoration::Violation() const {
 }
 
 bool Restoration::Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobian) {
-  IkProblem& p = *problem_;
+  IkEvaluation& p = *problem_;
   p.Evaluate(q, X_BEd, with_jacobian);
   if (p.has_rcm() && !p.rcm_valid()) return false;
   bool valid = true;
   int row = 0;
   ForEachRow(p, /*with_inequalities=*/true, /*lowest_first=*/true,
-             [&](const StackTask& t, const IkProblem::TaskRows& rows, RowUse use) {
+             [&](const StackTask& t, const IkEvaluation::TaskRows& rows, RowUse use) {
                const int k = Rows(t, use);
                valid &= rows.valid;
                if (!rows.valid) {
@@ -220,7 +220,7 @@ void Restoration::BoundedStep(const VectorX& q) {
 }
 
 bool Restoration::Iterate(const Pose& X_BEd, VectorX& q) {
-  const IkProblem& p = *problem_;
+  const IkEvaluation& p = *problem_;
   const double cost = cost_;
   g_.noalias() = J_.transpose() * r_;
   JtJ_.noalias() = J_.transpose() * J_;
@@ -240,7 +240,7 @@ bool Restoration::Iterate(const Pose& X_BEd, VectorX& q) {
   return false;
 }
 
-void LinearisedStep::Setup(const IkProblem& problem) {
+void LinearisedStep::Setup(const IkEvaluation& problem) {
   const int rows = CountRows(problem, /*with_inequalities=*/false);
   A_.setZero(rows, problem.num_joints());
   gram_.setZero(rows, rows);
@@ -249,12 +249,12 @@ void LinearisedStep::Setup(const IkProblem& problem) {
   llt_.compute(MatrixX::Identity(rows, rows));
 }
 
-StepStatus LinearisedStep::Compute(const IkProblem& problem, Eigen::Ref<VectorX> qdot) {
+StepStatus LinearisedStep::Compute(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot) {
   if (problem.has_rcm() && !problem.rcm_valid()) return StepStatus::kNumericalError;
   bool valid = true;
   int row = 0;
   ForEachRow(problem, /*with_inequalities=*/false, /*lowest_first=*/false,
-             [&](const StackTask& t, const IkProblem::TaskRows& rows, RowUse use) {
+             [&](const StackTask& t, const IkEvaluation::TaskRows& rows, RowUse use) {
                const int k = Rows(t, use);
                valid &= rows.valid;
                if (!rows.valid) {

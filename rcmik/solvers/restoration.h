@@ -41,9 +41,9 @@ namespace rcmik {
 class Restoration {
  public:
   // Sizes everything for `problem` and its stack (must outlive this object).
-  void Setup(IkProblem& problem);
+  void Setup(IkEvaluation& problem);
   // Minimises (1/2)|r(q)|^2 over the rows above from q (updated in place)
-  // until IkProblem::Converged, kMaxIterations LM iterations, a stall, or
+  // until IkEvaluation::Converged, kMaxIterations LM iterations, a stall, or
   // out_of_time() returns true. Returns true if converged; `iterations`
   // counts the LM iterations.
   template <typename OutOfTime>
@@ -119,7 +119,7 @@ class Restoration {
   void BoundedStep(const VectorX& q);
   bool Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobian);
 
-  IkProblem* problem_ = nullptr;
+  IkEvaluation* problem_ = nullptr;
   MatrixX J_, H_, JtJ_;
   VectorX r_, g_, g_held_, dq_, q_try_;
   Eigen::Array<bool, Eigen::Dynamic, 1> held_;
@@ -139,8 +139,8 @@ class Restoration {
 // b = K_r1 (p_trocar - p_rcm)), clamped to the velocity bounds.
 class LinearisedStep {
  public:
-  void Setup(const IkProblem& problem);
-  StepStatus Compute(const IkProblem& problem, Eigen::Ref<VectorX> qdot);
+  void Setup(const IkEvaluation& problem);
+  StepStatus Compute(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot);
 
  private:
   MatrixX A_, gram_;

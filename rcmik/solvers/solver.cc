@@ -49,7 +49,9 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
     throw InputError(std::string(name()) + ": " + message);
   }
   given_stack_ = stack;
-  problem_ = std::make_unique<IkProblem>(model, rcm, settings, std::move(tasks));
+  evaluation_.reset();
+  problem_ = std::make_unique<const IkProblem>(model, rcm, settings, std::move(tasks));
+  evaluation_ = std::make_unique<IkEvaluation>(*problem_);
   const int n = model.num_joints();
   qdot_.setZero(n);
   step_.setZero(n);
@@ -110,16 +112,16 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
   result.q = result.q.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
 
   // Re-verify the returned q by forward kinematics.
-  problem_->Evaluate(result.q, X_BEd, /*with_tasks=*/false);
-  result.pose_error = problem_->pose_error();
-  result.rcm_error = problem_->rcm_error();
-  result.manipulability = problem_->manipulability();
-  result.min_clearance = problem_->min_clearance();
+  evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/false);
+  result.pose_error = evaluation_->pose_error();
+  result.rcm_error = evaluation_->rcm_error();
+  result.manipulability = evaluation_->manipulability();
+  result.min_clearance = evaluation_->min_clearance();
   // kConverged and kFallback both claim the tolerances.
-  if (result.status == SolveStatus::kConverged && !problem_->Converged()) {
+  if (result.status == SolveStatus::kConverged && !evaluation_->Converged()) {
     result.status = SolveStatus::kNumericalError;
     result.message = "the solver reported convergence that forward kinematics does not confirm";
-  } else if (result.status == SolveStatus::kFallback && !problem_->Converged()) {
+  } else if (result.status == SolveStatus::kFallback && !evaluation_->Converged()) {
     result.status = SolveStatus::kNumericalError;
     result.message = "the fallback point does not meet the tolerances by forward kinematics";
   }
@@ -191,12 +193,12 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
   double best_merit = std::numeric_limits<double>::infinity();
   int steps_since_best = 0;
   for (;;) {
-    problem_->Evaluate(result.q, X_BEd);
-    if (problem_->Converged()) {
+    evaluation_->Evaluate(result.q, X_BEd);
+    if (evaluation_->Converged()) {
       result.status = SolveStatus::kConverged;
       return;
     }
-    if (problem_->has_rcm() && !problem_->rcm_valid()) {
+    if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) {
       result.status = SolveStatus::kNumericalError;
       result.message = "the shaft frames coincide: the RCM is undefined";
       return;
@@ -209,7 +211,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
       result.status = SolveStatus::kTimeBudget;
       break;
     }
-    const double merit = problem_->error_ratio();
+    const double merit = evaluation_->error_ratio();
     if (merit < (1.0 - kStallProgress) * best_merit) {
       best_merit = merit;
       steps_since_best = 0;
@@ -218,7 +220,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
       result.message = "the pose and RCM errors stopped falling";
       break;
     }
-    const double top_limit = std::max(problem_->top_level_error_ratio(), kPriorityBand);
+    const double top_limit = std::max(evaluation_->top_level_error_ratio(), kPriorityBand);
     bool has_top = false;
     double alpha = 1.0;
     const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha);
@@ -234,9 +236,9 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
       // Scale the lower levels' share back until the top level's error stays
       // under top_limit; at worst only the top level's step is taken.
       for (;;) {
-        problem_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+        evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
         if (alpha == 0.0 ||
-            (problem_->rcm_valid() && problem_->top_level_error_ratio() <= top_limit))
+            (evaluation_->rcm_valid() && evaluation_->top_level_error_ratio() <= top_limit))
           break;
         alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
         clamped = TrialPoint(result.q, alpha, true);
@@ -250,9 +252,9 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
 
 void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
   for (int k = 0; k < kHoldSteps; ++k) {
-    problem_->Evaluate(result.q, X_BEd);
-    if ((problem_->has_rcm() && !problem_->rcm_valid()) ||
-        problem_->top_level_error_ratio() < 0.5) {
+    evaluation_->Evaluate(result.q, X_BEd);
+    if ((evaluation_->has_rcm() && !evaluation_->rcm_valid()) ||
+        evaluation_->top_level_error_ratio() < 0.5) {
       return;
     }
     bool has_top = false;
@@ -270,9 +272,9 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   optimising_ = true;
   double alpha = 1.0;
   for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
-    problem_->Evaluate(result.q, X_BEd);
-    const double m_before = problem_->manipulability();
-    const double limit = std::max(problem_->error_ratio(), kOptimisationBand);
+    evaluation_->Evaluate(result.q, X_BEd);
+    const double m_before = evaluation_->manipulability();
+    const double limit = std::max(evaluation_->error_ratio(), kOptimisationBand);
     bool has_top = false;
     double max_alpha = 1.0;
     if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
@@ -282,9 +284,9 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     bool clamped = false;
     for (; alpha >= kMinStepFraction; alpha *= 0.5) {
       clamped = TrialPoint(result.q, alpha);
-      problem_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
-      if ((!problem_->has_rcm() || problem_->rcm_valid()) && problem_->error_ratio() <= limit &&
-          problem_->manipulability() > m_before) {
+      evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+      if ((!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
+          evaluation_->error_ratio() <= limit && evaluation_->manipulability() > m_before) {
         accepted = true;
         break;
       }
@@ -292,7 +294,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     if (!accepted) break;
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
-    if (std::log(problem_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
+    if (std::log(evaluation_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
   }
   optimising_ = false;
 }
@@ -318,14 +320,14 @@ void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
 }
 
 void IkSolver::SetTrocar(const Vector3& p_trocar_B) {
-  problem_->SetTrocar(p_trocar_B);
+  evaluation_->SetTrocar(p_trocar_B);
   OnTrocar(p_trocar_B);
 }
 
 StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
                           Eigen::Ref<VectorX> qdot) {
   optimising_ = settings().manipulability;
-  problem_->Evaluate(q, X_BEd);
+  evaluation_->Evaluate(q, X_BEd);
   return DoStep(qdot);
 }
 

@@ -111,7 +111,10 @@ class IkSolver {
   // One control cycle at q: writes qdot. Evaluates the problem at q first.
   StepStatus Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q, Eigen::Ref<VectorX> qdot);
 
+  // The problem definition (immutable after Setup) and this solver's own
+  // evaluation of it at the last q it evaluated.
   const IkProblem& problem() const { return *problem_; }
+  const IkEvaluation& evaluation() const { return *evaluation_; }
   const SolverSettings& settings() const { return problem_->settings(); }
 
   // For solvers that run other solvers (restarts, racing: rcmik/solvers/global/):
@@ -148,20 +151,22 @@ class IkSolver {
   static constexpr double kMinLogManipulabilityGain = 1e-6;
 
  protected:
-  // Called at the end of Setup, with problem() ready: size the workspaces.
+  // Called at the end of Setup, with problem() and evaluation() ready: size
+  // the workspaces.
   virtual void DoSetup() = 0;
-  // Called by SetTrocar after the problem's trocar moved (solvers that run
+  // Called by SetTrocar after the evaluation's trocar moved (solvers that run
   // other solvers forward it).
   virtual void OnTrocar(const Vector3& /*p_trocar_B*/) {}
   // The stack given to Setup (nullopt: the solver's default arrangement).
   const std::optional<Stack>& given_stack() const { return given_stack_; }
-  // qdot for the problem as evaluated at the current q (problem() is fresh).
+  // qdot for the problem as evaluated at the current q (evaluation() is fresh).
   virtual StepStatus DoStep(Eigen::Ref<VectorX> qdot) = 0;
   // The default iterates DoStep; override to solve a point at once. Must set
   // result.q, iterations and status (kConverged is re-checked afterwards).
   virtual void DoSolve(const Pose& X_BEd, SolveResult& result);
 
-  IkProblem& mutable_problem() { return *problem_; }
+  // The solver's evaluation workspace, for a DoSolve that evaluates itself.
+  IkEvaluation& mutable_evaluation() { return *evaluation_; }
   bool TimeBudgetExceeded() const;
   // Whether DoStep is to include the manipulability task in this step: the
   // optimisation phase of Solve, or Step with manipulability on.
@@ -193,7 +198,8 @@ class IkSolver {
   bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
   bool BudgetLeft(const SolveResult& result, double fraction) const;
 
-  std::unique_ptr<IkProblem> problem_;
+  std::unique_ptr<const IkProblem> problem_;
+  std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_
   std::optional<Stack> given_stack_;
   VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
   bool optimising_ = false;

@@ -11,7 +11,8 @@ namespace rcmik {
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
                               const StartSearchOptions& options) {
-  IkProblem problem(model, rcm, settings);
+  const IkProblem definition(model, rcm, settings);
+  IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);
   JointSampler sampler(model, options.seed);

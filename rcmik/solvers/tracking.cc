@@ -62,7 +62,8 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   }
   VectorX q = scenario.q0;
   if (scenario.start == StartMode::kQ0 || instance.path.empty()) return q;
-  IkProblem problem(instance.model, instance.rcm, scenario.solver);
+  const IkProblem definition(instance.model, instance.rcm, scenario.solver);
+  IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);
   int iterations = 0;

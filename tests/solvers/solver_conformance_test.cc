@@ -226,7 +226,8 @@ TEST(StartConfiguration, SolvesTheFirstPointOnceFromQ0) {
   const ScenarioInstance instance = InstantiateScenario(scenario, 5);
   const VectorX q = StartConfiguration(instance);
   ASSERT_TRUE(WithinLimits(instance.model, q));
-  IkProblem problem(instance.model, instance.rcm, scenario.solver);
+  const IkProblem definition(instance.model, instance.rcm, scenario.solver);
+  IkEvaluation problem(definition);
   problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
   EXPECT_LT(problem.pose_error(), scenario.solver.max_error);
   EXPECT_LT(problem.rcm_error(), scenario.solver.rcm_error_max);
@@ -262,7 +263,7 @@ TEST(HierarchicalQp, LowerLevelsDoNotChangeTheRcmLevel) {
     ASSERT_EQ(rcm_only->Step(instance.path[i], q, qdot_1), StepStatus::kOk);
     ASSERT_EQ(cascade.Step(instance.path[i], q, qdot_2), StepStatus::kOk);
     ASSERT_EQ(cascade.num_solved_levels(), 2);
-    const IkProblem& p = cascade.problem();
+    const IkEvaluation& p = cascade.evaluation();
     const double residual_1 = (p.rcm_task_A() * qdot_1 - p.rcm_task_b()).norm();
     const double residual_2 = (p.rcm_task_A() * qdot_2 - p.rcm_task_b()).norm();
     EXPECT_NEAR(residual_2, residual_1, 1e-9) << "point " << i;
@@ -417,7 +418,7 @@ TEST(HierarchicalQp, WeightedQpTradesTheRcmOnAConflictingTarget) {
     ASSERT_EQ(rcm_only.Step(instance.path[i], q, qdot_rcm), StepStatus::kOk);
     ASSERT_EQ(hqp->Step(instance.path[i], q, qdot_hqp), StepStatus::kOk);
     ASSERT_EQ(wqp->Step(instance.path[i], q, qdot_wqp), StepStatus::kOk);
-    const IkProblem& p = rcm_only.problem();
+    const IkEvaluation& p = rcm_only.evaluation();
     const auto rcm_residual = [&](const VectorX& qdot) {
       return (p.rcm_task_A() * qdot - p.rcm_task_b()).norm();
     };
@@ -452,7 +453,8 @@ TEST(HierarchicalQp, ManipulabilityLevelDoesNotChangeThePoseLevel) {
     VectorX qdot_2(n), qdot_3(n);
     // At the solution of the previous path point (the restoration, from q0):
     // a tracking step, small enough that no velocity bound is active.
-    IkProblem problem(instance.model, instance.rcm, instance.scenario.solver);
+    const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver);
+    IkEvaluation problem(definition);
     Restoration restoration;
     restoration.Setup(problem);
     VectorX q = scenario.q0;
@@ -461,7 +463,7 @@ TEST(HierarchicalQp, ManipulabilityLevelDoesNotChangeThePoseLevel) {
       ASSERT_TRUE(restoration.Run(instance.path[i - 1], q, iterations, [] { return false; }));
       ASSERT_EQ(two.Step(instance.path[i], q, qdot_2), StepStatus::kOk);
       ASSERT_EQ(hqp3->Step(instance.path[i], q, qdot_3), StepStatus::kOk);
-      const IkProblem& p = two.problem();
+      const IkEvaluation& p = two.evaluation();
       const double pose_2 = (p.pose_A() * qdot_2 - p.pose_b()).norm();
       const double pose_3 = (p.pose_A() * qdot_3 - p.pose_b()).norm();
       EXPECT_NEAR(pose_3, pose_2, 1e-9) << name << " point " << i;

@@ -77,11 +77,11 @@ void RestartSolver::DoSetup() {
   best_q_.setZero(n);
   dq_.setZero(n);
   attempt_.q.setZero(n);
-  step_.Setup(p);
+  step_.Setup(evaluation());
 }
 
 StepStatus RestartSolver::DoStep(Eigen::Ref<VectorX> qdot) {
-  return step_.Compute(problem(), qdot);
+  return step_.Compute(evaluation(), qdot);
 }
 
 void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
@@ -154,7 +154,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
 }
 
 void RestartSolver::ProjectOntoRcm(const Pose& X_BEd) {
-  IkProblem& p = mutable_problem();
+  IkEvaluation& p = mutable_evaluation();
   const Model& model = p.model();
   const double goal = 0.1 * settings().rcm_error_max;
   for (int k = 0; k < kProjectionSteps; ++k) {
@@ -215,7 +215,7 @@ void RaceSolver::DoSetup() {
     m.result.q.setZero(n);
   }
   start_.setZero(n);
-  step_.Setup(p);
+  step_.Setup(evaluation());
   // The generation at creation: a Solve that starts before the thread runs
   // is still seen as new.
   const std::uint64_t generation = generation_;
@@ -236,7 +236,9 @@ void RaceSolver::OnTrocar(const Vector3& p_trocar_B) {
   for (Member& m : members_) m.solver->SetTrocar(p_trocar_B);
 }
 
-StepStatus RaceSolver::DoStep(Eigen::Ref<VectorX> qdot) { return step_.Compute(problem(), qdot); }
+StepStatus RaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
+  return step_.Compute(evaluation(), qdot);
+}
 
 void RaceSolver::RunMember(std::size_t i) {
   Member& m = members_[i];

@@ -81,7 +81,7 @@ void HierarchicalQpSolver::DoSetup() {
 
 void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
   const StackTask& t = problem().stack().levels[level][index];
-  const IkProblem::TaskRows& rows = problem().level_rows(level, index);
+  const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
   const double w = std::sqrt(t.weight);
   task_rows_ = t.task->rows();
   if (t.task->kind() == TaskKind::kObjective) {
@@ -95,7 +95,7 @@ void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
 }
 
 StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
-  const IkProblem& p = problem();
+  const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
   const TaskGains& gains = settings().gains;
   const int n = p.num_joints();
@@ -163,7 +163,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     }
     // Inequality rows (velocity dampers): constraints, then the inequality
     // tasks of this level and the levels above.
-    auto inequality = [&](const StackTask& t, const IkProblem::TaskRows& rows) {
+    auto inequality = [&](const StackTask& t, const IkEvaluation::TaskRows& rows) {
       const int m = t.task->rows();
       qp.A.block(r, 0, m, n) = rows.jacobian;
       qp.A.block(r, n, m, n) = rows.jacobian;

@@ -33,7 +33,7 @@ constexpr double kManipulabilityStall = 1e-5;
 template <typename PushesOut>
 class StopWhenReached final : public ceres::IterationCallback {
  public:
-  StopWhenReached(IkProblem& problem, const Pose& X_BEd, const VectorX& q, bool manipulability,
+  StopWhenReached(IkEvaluation& problem, const Pose& X_BEd, const VectorX& q, bool manipulability,
                   const PushesOut& pushes_out)
       : problem_(problem),
         X_BEd_(X_BEd),
@@ -59,7 +59,7 @@ class StopWhenReached final : public ceres::IterationCallback {
   bool limit_hit = false;
 
  private:
-  IkProblem& problem_;
+  IkEvaluation& problem_;
   const Pose& X_BEd_;
   const VectorX& q_;  // the parameter block, current with update_state_every_iteration
   bool manipulability_;
@@ -73,7 +73,7 @@ class StopWhenReached final : public ceres::IterationCallback {
 // the parameter bounds), then the damping rows.
 class CeresSolver::Residual final : public ceres::CostFunction {
  public:
-  explicit Residual(IkProblem& problem) : problem_(problem) {
+  explicit Residual(IkEvaluation& problem) : problem_(problem) {
     n_ = problem.num_joints();
     const Stack& stack = problem.stack();
     int rows = 0;
@@ -136,7 +136,7 @@ class CeresSolver::Residual final : public ceres::CostFunction {
   void SetTargetsFromSeed() {
     for (Term& t : terms_) {
       if (t.use != Use::kObjective) continue;
-      const IkProblem::TaskRows& rows = problem_.level_rows(t.level, t.index);
+      const IkEvaluation::TaskRows& rows = problem_.level_rows(t.level, t.index);
       // The paper's m(seed) as before the stack (the problem's, kFull).
       const double m = t.manipulability ? problem_.manipulability() : std::exp(rows.value[0]);
       t.log_ref = std::log(std::max(t.gain * m, kMinManipulabilityTarget));
@@ -157,7 +157,7 @@ class CeresSolver::Residual final : public ceres::CostFunction {
     Eigen::Map<RowMajorMatrix> J(with_jacobian ? jacobians[0] : nullptr, with_jacobian ? rows : 0,
                                  n_);
     for (const Term& t : terms_) {
-      const IkProblem::TaskRows& task = problem_.level_rows(t.level, t.index);
+      const IkEvaluation::TaskRows& task = problem_.level_rows(t.level, t.index);
       if (!task.valid) return false;
       switch (t.use) {
         case Use::kRcm: {
@@ -208,7 +208,7 @@ class CeresSolver::Residual final : public ceres::CostFunction {
     double log_ref = 0.0;         // objectives: c_ref
   };
 
-  IkProblem& problem_;
+  IkEvaluation& problem_;
   std::vector<Term> terms_;
   int n_ = 0;
   double sqrt_d_ = 0.0;
@@ -247,7 +247,7 @@ CeresSolver::~CeresSolver() = default;
 void CeresSolver::SetupBackend() {
   const int n = problem().num_joints();
   q_.setZero(n);
-  residual_ = std::make_unique<Residual>(mutable_problem());
+  residual_ = std::make_unique<Residual>(mutable_evaluation());
   ceres::Problem::Options options;
   options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // held_manifold_
@@ -269,7 +269,7 @@ void CeresSolver::SetupBackend() {
 
 void CeresSolver::BeginPoint(const Pose& X_BEd) {
   solve_start_ = std::chrono::steady_clock::now();
-  mutable_problem().Evaluate(seed(), X_BEd, /*with_tasks=*/false);
+  mutable_evaluation().Evaluate(seed(), X_BEd, /*with_tasks=*/false);
   residual_->SetTargetsFromSeed();
 }
 
@@ -279,7 +279,7 @@ bool CeresSolver::FarFromFeasible(const Pose&) {
 }
 
 CeresSolver::Outcome CeresSolver::Minimise(const Pose& X_BEd, bool optimise, SolveResult& result) {
-  IkProblem& p = mutable_problem();
+  IkEvaluation& p = mutable_evaluation();
   q_ = result.q;
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
@@ -376,7 +376,7 @@ CeresSolver::Outcome CeresSolver::MinimiseWithinLimits(const Pose& X_BEd, bool o
   for (;;) {
     const Outcome outcome = Minimise(X_BEd, optimise, result);
     if (outcome == Outcome::kSettled) {
-      IkProblem& p = mutable_problem();
+      IkEvaluation& p = mutable_evaluation();
       p.Evaluate(result.q, X_BEd, /*with_tasks=*/false);
       if (p.Converged()) return outcome;
       // Settled short of the tolerances: stalled at a limit (a joint that
@@ -392,7 +392,7 @@ CeresSolver::Outcome CeresSolver::MinimiseWithinLimits(const Pose& X_BEd, bool o
 }
 
 void CeresSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
-  IkProblem& p = mutable_problem();
+  IkEvaluation& p = mutable_evaluation();
   result.message = "";
   result.iterations = 0;
   p.Evaluate(result.q, X_BEd, /*with_tasks=*/false);

@@ -197,7 +197,7 @@ IpoptSolver::~IpoptSolver() = default;
 
 void IpoptSolver::SetupBackend() {
   KeepFreedMemory();
-  nlp_.Setup(mutable_problem());
+  nlp_.Setup(mutable_evaluation());
   impl_->tnlp = new Tnlp(*this);
   impl_->app = IpoptApplicationFactory();
   impl_->optimised_once = false;

@@ -17,7 +17,7 @@ NloptSolver::NloptSolver() = default;
 NloptSolver::~NloptSolver() = default;
 
 void NloptSolver::SetupBackend() {
-  nlp_.Setup(mutable_problem());
+  nlp_.Setup(mutable_evaluation());
   const int n = nlp_.num_variables();
   if (nlp_.num_equalities() > n) {
     // SLSQP refuses more equality constraints than variables.

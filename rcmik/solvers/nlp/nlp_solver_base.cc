@@ -17,13 +17,13 @@ std::string NlpSolverBase::CheckStack(const Stack& stack) const {
 
 void NlpSolverBase::DoSetup() {
   seed_.setZero(problem().num_joints());
-  step_.Setup(problem());
-  restoration_.Setup(mutable_problem());
+  step_.Setup(evaluation());
+  restoration_.Setup(mutable_evaluation());
   SetupBackend();
 }
 
 StepStatus NlpSolverBase::DoStep(Eigen::Ref<VectorX> qdot) {
-  return step_.Compute(problem(), qdot);
+  return step_.Compute(evaluation(), qdot);
 }
 
 void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {

@@ -8,7 +8,7 @@
 
 namespace rcmik {
 
-void PointNlp::Setup(IkProblem& problem, const NlpWeights& weights) {
+void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights) {
   problem_ = &problem;
   weights_ = weights;
   n_ = problem.num_joints();
@@ -80,7 +80,7 @@ void PointNlp::Setup(IkProblem& problem, const NlpWeights& weights) {
   valid_ = false;
 }
 
-const IkProblem::TaskRows& PointNlp::RowsOf(const Term& t) const {
+const IkEvaluation::TaskRows& PointNlp::RowsOf(const Term& t) const {
   return t.level < 0 ? problem_->constraint_rows(t.index) : problem_->level_rows(t.level, t.index);
 }
 
@@ -97,7 +97,7 @@ bool PointNlp::Reset(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
       problem_->Evaluate(start_, X_BEd_);
       evaluated = true;
     }
-    const IkProblem::TaskRows& rows = RowsOf(t);
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
     if (!rows.valid) return false;
     // U at the start's shaft direction, fixed for the point.
     t.U = ShaftNormalBasis(RcmTask::State(*rows.workspace).shaft_direction_B);
@@ -112,12 +112,12 @@ bool PointNlp::Evaluate(const double* q) {
   cached_ = true;
   valid_ = false;
   if (!qv.allFinite()) return false;
-  IkProblem& p = *problem_;
+  IkEvaluation& p = *problem_;
   p.Evaluate(qv, X_BEd_);
   if (p.has_rcm() && !p.rcm_valid()) return false;
 
   for (Term& t : equalities_) {
-    const IkProblem::TaskRows& rows = RowsOf(t);
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
     if (!rows.valid) return false;
     if (t.rcm) {  // the RCM's rows in the frozen basis
       const RcmState& state = RcmTask::State(*rows.workspace);
@@ -129,7 +129,7 @@ bool PointNlp::Evaluate(const double* q) {
     Jc_.middleRows(t.row, t.rows) = rows.jacobian;
   }
   for (const Term& t : inequalities_) {
-    const IkProblem::TaskRows& rows = RowsOf(t);
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
     if (!rows.valid) return false;
     c_.segment(t.row, t.rows) = rows.value;
     Jc_.middleRows(t.row, t.rows) = rows.jacobian;
@@ -149,7 +149,7 @@ bool PointNlp::Evaluate(const double* q) {
     f_ = 0.5 * weights_.w_reg * (qv - seed_).squaredNorm();
     grad_ = weights_.w_reg * (qv - seed_);
     for (const Term& t : objectives_) {
-      const IkProblem::TaskRows& rows = RowsOf(t);
+      const IkEvaluation::TaskRows& rows = RowsOf(t);
       if (!rows.valid) return false;
       f_ -= t.weight * rows.value[0];
       grad_.noalias() -= t.weight * rows.jacobian.row(0).transpose();
@@ -159,7 +159,7 @@ bool PointNlp::Evaluate(const double* q) {
     grad_ = qv - seed_;
   }
   for (const Term& t : soft_) {
-    const IkProblem::TaskRows& rows = RowsOf(t);
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
     if (!rows.valid) return false;
     f_ += 0.5 * t.weight * rows.value.squaredNorm();
     grad_.noalias() += t.weight * rows.jacobian.transpose() * rows.value;

@@ -53,7 +53,7 @@
 // rcmik/solvers/restoration.h, then the NLP again from the restored point).
 //
 // Evaluations are cached: f, grad f, c and its Jacobian at the same q cost
-// one IkProblem::Evaluate.
+// one IkEvaluation::Evaluate.
 #pragma once
 
 #include <vector>
@@ -72,7 +72,7 @@ class PointNlp {
  public:
   // Sizes everything for `problem` and its stack (which must outlive this
   // object).
-  void Setup(IkProblem& problem, const NlpWeights& weights = {});
+  void Setup(IkEvaluation& problem, const NlpWeights& weights = {});
 
   // Starts a new point: target, seed (the centre of the regularisation) and
   // start (where the iteration starts; both n values inside the limits).
@@ -110,7 +110,7 @@ class PointNlp {
   double manipulability() const { return problem_->manipulability(); }
 
   // Every task and constraint of the stack under its tolerance at the last
-  // Evaluate (IkProblem::Converged).
+  // Evaluate (IkEvaluation::Converged).
   bool Converged() const { return valid_ && problem_->Converged(); }
 
   // Gradient of the Lagrangian sigma f + lambda^T c at q (analytic first
@@ -143,9 +143,9 @@ class PointNlp {
     Eigen::Matrix<double, 3, 2> U = Eigen::Matrix<double, 3, 2>::Zero();
     bool paper_manipulability = false;  // the "manipulability" task (6 x n m)
   };
-  const IkProblem::TaskRows& RowsOf(const Term& t) const;
+  const IkEvaluation::TaskRows& RowsOf(const Term& t) const;
 
-  IkProblem* problem_ = nullptr;
+  IkEvaluation* problem_ = nullptr;
   NlpWeights weights_;
   bool optimising_ = false;
   int n_ = 0, m_eq_ = 0, m_in_ = 0;

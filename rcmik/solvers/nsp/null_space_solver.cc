@@ -91,7 +91,7 @@ void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
 }
 
 void NullSpaceSolver::Cascade() {
-  const IkProblem& p = problem();
+  const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
   const int n = p.num_joints();
   P_.setZero();
@@ -107,7 +107,7 @@ void NullSpaceSolver::Cascade() {
     for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
       const StackTask& t = stack.levels[k][i];
       if (t.task->kind() != TaskKind::kEquality) continue;
-      const IkProblem::TaskRows& rows = p.level_rows(k, i);
+      const IkEvaluation::TaskRows& rows = p.level_rows(k, i);
       const double w = std::sqrt(t.weight);
       const int m = t.task->rows();
       level_A_[k].middleRows(r, m) = w * rows.jacobian;
@@ -137,7 +137,7 @@ void NullSpaceSolver::Cascade() {
 }
 
 StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
-  const IkProblem& p = problem();
+  const IkEvaluation& p = evaluation();
   const int n = p.num_joints();
   const VectorX& lo = p.velocity_lower();
   const VectorX& hi = p.velocity_upper();
@@ -167,7 +167,7 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
 
 bool NullSpaceSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
   if (problem().stack().num_levels() < 2) return false;
-  qdot_top = x_top_.cwiseMax(problem().velocity_lower()).cwiseMin(problem().velocity_upper());
+  qdot_top = x_top_.cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
   return true;
 }
 

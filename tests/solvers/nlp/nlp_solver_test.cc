@@ -203,7 +203,8 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
     EXPECT_FALSE(result.limit_violation);
 
     // The same restoration from the same seed gives the same q.
-    IkProblem problem(instance.model, instance.rcm, instance.scenario.solver);
+    const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver);
+    IkEvaluation problem(definition);
     Restoration restoration;
     restoration.Setup(problem);
     VectorX restored = scenario.q0;
@@ -289,7 +290,8 @@ TEST(NloptBudgetTest, EvaluationBudgetStopIsNotConverged) {
   UseTestBudgets(scenario);
   scenario.solver.manipulability = true;
   const ScenarioInstance instance = InstantiateScenario(scenario, 2);
-  IkProblem problem(instance.model, instance.rcm, instance.scenario.solver);
+  const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver);
+  IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);
   VectorX seed = scenario.q0;
@@ -383,7 +385,8 @@ TEST(PointNlpTest, LagrangianHessianMatchesCentralDifferences) {
       Scenario scenario = LoadScenario(ScenarioFile(name));
       scenario.solver.manipulability = m;
       const ScenarioInstance instance = InstantiateScenario(scenario, 2);
-      IkProblem problem(instance.model, instance.rcm, instance.scenario.solver);
+      const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver);
+      IkEvaluation problem(definition);
       PointNlp nlp;
       nlp.Setup(problem);
       const int n = nlp.num_variables();
