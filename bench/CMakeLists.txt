@@ -9,7 +9,24 @@ function(rcmik_add_benchmark name)
   target_compile_definitions(${name} PRIVATE RCMIK_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   rcmik_set_warnings(${name})
 endfunction()
-rcmik_add_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc)
+# Kinematics on KC-1, KC-2 and the synthetic 9-40 joint chains
+# (tests/support/synthetic_chain.h), side by side with orocos-kdl when found.
+rcmik_add_benchmark(kinematics_benchmark SOURCES kinematics_benchmark.cc
+                    ${PROJECT_SOURCE_DIR}/tests/support/synthetic_chain.cc)
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  target_sources(kinematics_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/kdl_chain.cc)
+  target_link_libraries(kinematics_benchmark PRIVATE urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+  target_include_directories(kinematics_benchmark SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_compile_definitions(kinematics_benchmark PRIVATE RCMIK_BENCH_WITH_KDL)
+else()
+  message(STATUS "rcmik: kinematics_benchmark without the orocos-kdl comparison "
+                 "(orocos_kdl not found: apt-get install liborocos-kdl-dev)")
+endif()
+# Cost against chain length (docs/scaling.md): solver Step and path point on
+# the synthetic chains; bench/run_scaling_benchmarks.sh runs it with the above.
+rcmik_add_benchmark(scaling_benchmark SOURCES scaling_benchmark.cc
+                    ${PROJECT_SOURCE_DIR}/tests/support/synthetic_chain.cc)
 rcmik_add_benchmark(solver_benchmark SOURCES solver_benchmark.cc)
 
 if(RCMIK_WITH_IPOPT)

@@ -3,7 +3,7 @@
 find_package(orocos_kdl REQUIRED)
 
 rcmik_add_test(kdl_agreement_test SOURCES kdl_agreement_test.cc
-               LIBS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+               LIBS rcmik_kdl_chain urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 target_include_directories(kdl_agreement_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 rcmik_add_test(model_test SOURCES model_test.cc LIBS GTest::gmock)
 rcmik_add_test(chains_test SOURCES chains_test.cc)

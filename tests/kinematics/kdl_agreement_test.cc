@@ -1,17 +1,12 @@
 // rcmik's forward kinematics and frame Jacobians against orocos-kdl.
 //
-// The KDL chain is built here, independently of rcmik's loader, from the same
-// URDF file: urdfdom parses it, and every URDF joint on the base -> tip path
-// becomes one KDL segment whose tip is the joint's child link frame. With
-// F = the joint origin in the parent link (URDF <origin>) and a the unit axis
-// in the joint frame, the segment is
-//   Segment(child, Joint(F.p, F.M * a, RotAxis | TransAxis), F)
-// which KDL evaluates as F * motion(a, q), the URDF convention (checked by
-// KdlSegmentMatchesUrdfJointConvention below).
-//
-// KDL's ChainJntToJacSolver gives the Jacobian of the chain tip with reference
-// point at the tip origin, expressed in the base, rows [linear; angular]:
-// rcmik's convention. Intermediate frames are compared through KDL sub-chains.
+// The KDL chain is built independently of rcmik's loader, from the same URDF:
+// urdfdom parses it and tests/support/kdl_chain.h turns every joint on the
+// base -> tip path into one KDL segment (the URDF convention, checked by
+// KdlSegmentMatchesUrdfJointConvention below). KDL's ChainJntToJacSolver
+// gives the tip Jacobian in rcmik's convention; intermediate frames are
+// compared through KDL sub-chains. The chains: the URDF files of data/urdf
+// and the synthetic 9-40 joint chains of tests/support/synthetic_chain.h.
 #include <gtest/gtest.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
@@ -33,6 +28,8 @@
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
 #include "tests/support/finite_difference.h"
+#include "tests/support/kdl_chain.h"
+#include "tests/support/synthetic_chain.h"
 
 namespace rcmik {
 namespace {
@@ -80,60 +77,10 @@ class ReportLargest : public ::testing::Environment {
 ::testing::Environment* const kReportLargest =
     ::testing::AddGlobalTestEnvironment(new ReportLargest);
 
-// ---- Independent KDL chain from urdfdom ----
+// ---- The independent KDL chain (tests/support/kdl_chain.h) ----
 
-struct KdlChain {
-  KDL::Chain chain;
-  std::vector<std::string> links;  // links[0] = base, links[k] = tip of segment k-1
-  std::vector<int> joints_before;  // movable joints in segments 0..k-1, per link
-};
-
-KDL::Frame ToKdl(const urdf::Pose& pose) {
-  const urdf::Rotation& r = pose.rotation;
-  return KDL::Frame(KDL::Rotation::Quaternion(r.x, r.y, r.z, r.w),
-                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
-}
-
-KDL::Segment ToKdlSegment(const urdf::Joint& joint) {
-  const KDL::Frame F = ToKdl(joint.parent_to_joint_origin_transform);
-  KDL::Vector axis(joint.axis.x, joint.axis.y, joint.axis.z);
-  switch (joint.type) {
-    case urdf::Joint::FIXED:
-      return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::Fixed), F);
-    case urdf::Joint::REVOLUTE:
-    case urdf::Joint::CONTINUOUS:
-      axis.Normalize();
-      return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, F.p, F.M * axis, KDL::Joint::RotAxis), F);
-    case urdf::Joint::PRISMATIC:
-      axis.Normalize();
-      return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, F.p, F.M * axis, KDL::Joint::TransAxis), F);
-    default:
-      throw std::runtime_error("test URDF has an unsupported joint type: " + joint.name);
-  }
-}
-
-KdlChain BuildKdlChain(const std::string& path, const std::string& base, const std::string& tip) {
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(path);
-  if (!urdf) throw std::runtime_error("urdfdom could not parse " + path);
-  std::vector<urdf::JointConstSharedPtr> path_joints;  // tip -> base
-  for (urdf::LinkConstSharedPtr link = urdf->getLink(tip); link && link->name != base;
-       link = link->getParent()) {
-    if (!link->parent_joint) throw std::runtime_error(tip + " is not below " + base);
-    path_joints.push_back(link->parent_joint);
-  }
-  std::reverse(path_joints.begin(), path_joints.end());
-  KdlChain out;
-  out.links.push_back(base);
-  out.joints_before.push_back(0);
-  for (const auto& joint : path_joints) {
-    out.chain.addSegment(ToKdlSegment(*joint));
-    out.links.push_back(joint->child_link_name);
-    out.joints_before.push_back(static_cast<int>(out.chain.getNrOfJoints()));
-  }
-  return out;
-}
+using testing::KdlChain;
+using testing::ToKdlSegment;
 
 KDL::Chain SubChain(const KDL::Chain& chain, int num_segments) {
   KDL::Chain sub;
@@ -165,10 +112,25 @@ std::string Describe(const std::string& chain, const std::string& link, const Ve
 
 struct ChainCase {
   std::string name;  // for messages
-  std::string file;
+  std::string file;  // in data/urdf; empty: the synthetic chain of num_joints joints
   std::string base, tip;
   int num_joints;  // expected
 };
+
+// rcmik's model and the KDL chain of one case, from the same URDF text.
+struct Chains {
+  Model model;
+  KdlChain kdl;
+};
+Chains Load(const ChainCase& c) {
+  if (c.file.empty()) {
+    testing::SyntheticChain s = testing::MakeSyntheticChain(UrdfPath("kc1.urdf"), c.num_joints);
+    KdlChain kdl = testing::KdlChainFromUrdfString(s.urdf, c.base, c.tip);
+    return {std::move(s.model), std::move(kdl)};
+  }
+  return {Model::FromUrdfFile(UrdfPath(c.file), c.base, c.tip),
+          testing::KdlChainFromUrdfFile(UrdfPath(c.file), c.base, c.tip)};
+}
 
 void PrintTo(const ChainCase& c, std::ostream* os) { *os << c.name; }
 
@@ -176,8 +138,9 @@ class KdlAgreementTest : public ::testing::TestWithParam<ChainCase> {};
 
 TEST_P(KdlAgreementTest, FramesAndJacobiansAgreeAtRandomConfigurations) {
   const ChainCase& c = GetParam();
-  const Model model = Model::FromUrdfFile(UrdfPath(c.file), c.base, c.tip);
-  const KdlChain kdl = BuildKdlChain(UrdfPath(c.file), c.base, c.tip);
+  const Chains chains = Load(c);
+  const Model& model = chains.model;
+  const KdlChain& kdl = chains.kdl;
   const int n = model.num_joints();
   ASSERT_EQ(n, c.num_joints);
   ASSERT_EQ(static_cast<int>(kdl.chain.getNrOfJoints()), n);
@@ -280,7 +243,12 @@ INSTANTIATE_TEST_SUITE_P(
                       // Base below the URDF root and below a movable joint.
                       ChainCase{"MixedFromL1", "test_mixed.urdf", "l1", "l5", 4},
                       // From the URDF root, ending at a fixed-joint link.
-                      ChainCase{"MixedFromWorld", "test_mixed.urdf", "world", "l3_offset", 3}),
+                      ChainCase{"MixedFromWorld", "test_mixed.urdf", "world", "l3_offset", 3},
+                      // The synthetic chains of the scaling benchmarks (KC-1's
+                      // arm and a generated tool; sizes from kSyntheticSizes).
+                      ChainCase{"Synthetic9", "", "base_link", "tool_tip", 9},
+                      ChainCase{"Synthetic23", "", "base_link", "tool_tip", 23},
+                      ChainCase{"Synthetic40", "", "base_link", "tool_tip", 40}),
     [](const ::testing::TestParamInfo<ChainCase>& param_info) { return param_info.param.name; });
 
 // The KDL construction above reproduces the URDF convention
@@ -318,6 +286,46 @@ TEST(KdlReferenceTest, KdlSegmentMatchesUrdfJointConvention) {
         << actual.matrix() << "\nexpected:\n"
         << expected.matrix();
   }
+}
+
+// The generated chains the scaling benchmarks rely on, checked with KDL's
+// FK: every size builds (MakeSyntheticChain's own checks pass), the trocar
+// lies on KDL's shaft line at q_ref, path[0] is KDL's tip pose at q_ref and
+// the path is the helix of its radius; too short a tool is refused.
+TEST(SyntheticChainTest, EverySizeIsValidAndItsTargetsComeFromFk) {
+  for (const int n : testing::kSyntheticSizes) {
+    const testing::SyntheticChain s = testing::MakeSyntheticChain(UrdfPath("kc1.urdf"), n);
+    ASSERT_EQ(s.model.num_joints(), n);
+    const KdlChain kdl = testing::KdlChainFromUrdfString(s.urdf, s.base, s.tip);
+    ASSERT_EQ(static_cast<int>(kdl.chain.getNrOfJoints()), n);
+    KDL::ChainFkSolverPos_recursive fk(kdl.chain);
+    KDL::JntArray q(n);
+    q.data = s.q_ref;
+    std::vector<KDL::Frame> frames(kdl.chain.getNrOfSegments());
+    ASSERT_GE(fk.JntToCart(q, frames), 0);
+    const auto at = [&](const std::string& link) {
+      const auto it = std::find(kdl.links.begin(), kdl.links.end(), link);
+      EXPECT_NE(it, kdl.links.end()) << link;
+      const int f = static_cast<int>(it - kdl.links.begin());
+      return f == 0 ? Pose::Identity() : ToEigen(frames[f - 1]);
+    };
+    const Vector3 p_pre = at(s.shaft_from).translation(), p_post = at(s.shaft_to).translation();
+    const Vector3 s_hat = (p_post - p_pre).normalized();
+    const Vector3 r = s.rcm.p_trocar_B - p_pre;
+    EXPECT_LE((r - s_hat.dot(r) * s_hat).norm(), 1e-12) << "n = " << n << ": trocar off the shaft";
+    EXPECT_NEAR((p_post - p_pre).norm(), testing::kSyntheticShaftLength, 1e-12) << "n = " << n;
+    EXPECT_LE(PoseDifference(s.path.front(), at(s.tip)), kAgreementTolerance) << "n = " << n;
+    // Every point on the circle of the helix's radius about p0 - (radius, 0), orientation fixed.
+    const Vector3 centre =
+        s.path.front().translation() - Vector3(testing::kSyntheticHelixRadius, 0.0, 0.0);
+    for (const Pose& X : s.path) {
+      const Vector3 d = X.translation() - centre;
+      EXPECT_NEAR(std::hypot(d.x(), d.y()), testing::kSyntheticHelixRadius, 1e-12) << "n = " << n;
+      EXPECT_EQ(X.linear(), s.path.front().linear()) << "n = " << n;
+    }
+    EXPECT_GT((s.path.back().translation() - s.path.front().translation()).norm(), 0.01);
+  }
+  EXPECT_THROW(testing::SyntheticChainUrdf(UrdfPath("kc1.urdf"), 8), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-add_library(rcmik_test_support STATIC finite_difference.cc)
+add_library(rcmik_test_support STATIC finite_difference.cc synthetic_chain.cc)
 target_link_libraries(rcmik_test_support PUBLIC rcmik::rcmik GTest::gtest)
 target_include_directories(rcmik_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 rcmik_set_warnings(rcmik_test_support)
@@ -16,3 +16,14 @@ endif()
 add_library(rcmik_allocation_counter OBJECT allocation_counter.cc)
 target_include_directories(rcmik_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
 rcmik_set_warnings(rcmik_allocation_counter)
+
+# The orocos-kdl reference chain from urdfdom (kdl_agreement_test; the bench
+# compiles kdl_chain.cc itself, so that it builds without the tests).
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  add_library(rcmik_kdl_chain STATIC kdl_chain.cc)
+  target_link_libraries(rcmik_kdl_chain PUBLIC urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+  target_include_directories(rcmik_kdl_chain PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(rcmik_kdl_chain SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
+  rcmik_set_warnings(rcmik_kdl_chain)
+endif()
