@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds bench/kinematics_benchmark in Release and runs it with 5 repetitions,
-# aggregates only. Prints the path of the JSON result and, if python3 is
-# available, the medians and the analytic / central-difference ratios.
+# aggregates only (KC-1, KC-2, the synthetic chains; rcmik and, when built
+# with orocos-kdl, KDL in the same run). Prints the path of the JSON result
+# and, if python3 is available, the medians, the analytic / central-difference
+# ratios and the KDL / rcmik ratios (CPU-time medians).
 #
 # Usage: bench/run_kinematics_benchmarks.sh [BUILD_DIR] [extra benchmark flags...]
 #   BUILD_DIR defaults to <repo>/build-kin.
@@ -22,8 +24,8 @@ json="${build_dir}/kinematics_benchmark.json"
 
 echo "JSON: ${json}"
 
-if command -v python3 >/dev/null; then
-  python3 - "${json}" <<'EOF'
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "${json}" <<'EOF'
 import json, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
 median = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "median"}
@@ -32,11 +34,22 @@ print(f"{'benchmark (median of repetitions)':50s} {'real ns':>10s} {'cpu ns':>10
 for name, r in median.items():
     spread = cv[name]["cpu_time"] * 100 if name in cv else float("nan")
     print(f"{name:50s} {r['real_time']:10.1f} {r['cpu_time']:10.1f} {spread:7.1f}%")
-for chain in ("Kc1", "Kc2"):
+chains = list(dict.fromkeys(name.split("/")[0] for name in median))
+for chain in chains:
     a = median.get(f"{chain}/ManipulabilityGradientAnalytic")
     fd = median.get(f"{chain}/ManipulabilityGradientCentralDifference")
     if a and fd:
         print(f"{chain}: analytic / central difference = {a['cpu_time'] / fd['cpu_time']:.4f} "
               f"(central difference is {fd['cpu_time'] / a['cpu_time']:.1f}x slower)")
+# orocos-kdl side by side (present when the benchmark was built with orocos_kdl).
+def ratio(chain, num, den):
+    n, d = median.get(f"{chain}/{num}"), median.get(f"{chain}/{den}")
+    return f"{n['cpu_time'] / d['cpu_time']:6.2f}" if n and d else "     -"
+if any("/Kdl" in name for name in median):
+    print(f"{'chain':14s} {'KDL/rcmik FK+J':>15s} {'KDL CD/rcmik CD':>16s} {'KDL CD/rcmik exact':>19s}")
+    for chain in chains:
+        print(f"{chain:14s} {ratio(chain, 'KdlForwardKinematicsTipJacobian', 'ForwardKinematicsTipJacobian'):>15s} "
+              f"{ratio(chain, 'KdlManipulabilityGradientCentralDifference', 'ManipulabilityGradientCentralDifference'):>16s} "
+              f"{ratio(chain, 'KdlManipulabilityGradientCentralDifference', 'ManipulabilityGradientAnalytic'):>19s}")
 EOF
 fi
