@@ -139,10 +139,16 @@ target_include_directories(rcmik PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rcmik PUBLIC Eigen3::Eigen
                             PRIVATE urdfdom::urdfdom_model yaml-cpp)
-# Carried to every consumer (PUBLIC): Eigen's fixed-size members must have one
-# layout in rcmik and in the code that includes its headers, whatever
-# -march either is compiled with (AVX would raise Eigen's default to 32).
-target_compile_definitions(rcmik PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# Carried to every consumer (PUBLIC), so that rcmik and the code that
+# includes its headers agree on Eigen's memory whatever -march either is
+# compiled with (docs/library.md): EIGEN_MAX_ALIGN_BYTES=16 gives fixed-size
+# members one layout (AVX would raise it to 32); EIGEN_MALLOC_ALREADY_ALIGNED=0
+# makes every side allocate dynamic storage with Eigen's own aligned malloc,
+# whose free does not depend on the alignment used (Eigen 3.4 aligns heap
+# storage to 32 under AVX even with the cap, and frees it with a plain
+# free() where it assumes malloc's 16: a VectorX made in rcmik and freed in
+# a generic-x86-64 consumer crashed).
+target_compile_definitions(rcmik PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 # rcmik/config.h: which optional backends this build has.
 foreach(backend CERES NLOPT IPOPT)
   if(RCMIK_WITH_${backend})

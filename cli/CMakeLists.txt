@@ -26,7 +26,8 @@ configure_file(build_info_config.h.in ${PROJECT_BINARY_DIR}/generated/cli/build_
 
 # Subcommands are a library so tests can call them without a process.
 add_library(rcmik_cli STATIC arguments.cc build_info.cc compare_command.cc kinematics_command.cc
-                             compare_report.cc track_command.cc ik_command.cc)
+                             compare_report.cc track_command.cc ik_command.cc
+                             figure_script.cc)
 target_include_directories(rcmik_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(rcmik_cli PUBLIC rcmik::rcmik nlohmann_json::nlohmann_json
                                 PRIVATE yaml-cpp)

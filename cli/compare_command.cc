@@ -26,11 +26,6 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-std::string EnvOr(const char* name, const std::string& fallback) {
-  const char* value = std::getenv(name);
-  return value && *value ? std::string(value) : fallback;
-}
-
 std::string Join(const std::vector<std::string>& items, const std::string& separator) {
   std::string text;
   for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
@@ -213,67 +208,19 @@ std::string Refusal(const ScenarioInstance& instance, const std::string& solver,
   return {};
 }
 
-std::string ShellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-std::string LastLine(const std::string& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return last;
-}
-
 // Runs the figure script on `out`; fills the figures or the reason there are none.
 void DrawFigures(const CompareArguments& args, ReportInput& report, std::ostream& progress) {
-  const std::string python =
-      args.python.empty() ? EnvOr("RCMIK_PYTHON", "/usr/bin/python3") : args.python;
-  const std::string script = args.plot_script.empty()
-                                 ? EnvOr("RCMIK_PLOT_SCRIPT", RCMIK_DEFAULT_PLOT_SCRIPT)
-                                 : args.plot_script;
-  const fs::path dir = fs::path(args.out) / "figures";
-  std::error_code error;
-  fs::create_directories(dir, error);
-  fs::remove(dir / "figures.json", error);
-  if (!args.figures) {
-    report.figures_not_drawn = "not requested (--no-figures).";
-    return;
+  std::vector<std::string> arguments;
+  for (const ReportScenario& s : report.scenarios) {
+    if (s.conflict) arguments.insert(arguments.end(), {"--conflict", s.name});
+    if (s.obstacle) arguments.insert(arguments.end(), {"--obstacle", s.name});
+    if (s.moving_trocar) arguments.insert(arguments.end(), {"--breathing", s.name});
   }
-  if (access(python.c_str(), X_OK) != 0) {
-    report.figures_not_drawn = python + " was not found (set RCMIK_PYTHON).";
-  } else if (!fs::exists(script)) {
-    report.figures_not_drawn =
-        "the figure script " + script + " was not found (set RCMIK_PLOT_SCRIPT).";
-  } else {
-    progress << "rcmik compare: drawing figures with " << script << "\n";
-    const std::string log = (dir / "plot.log").string();
-    std::string command =
-        ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(args.out);
-    for (const ReportScenario& s : report.scenarios) {
-      if (s.conflict) command += " --conflict " + ShellQuote(s.name);
-      if (s.obstacle) command += " --obstacle " + ShellQuote(s.name);
-      if (s.moving_trocar) command += " --breathing " + ShellQuote(s.name);
-    }
-    const int status = std::system((command + " >" + ShellQuote(log) + " 2>&1").c_str());
-    const fs::path index = dir / "figures.json";
-    if (status != 0 || !fs::exists(index)) {
-      report.figures_not_drawn = script + " failed (" + LastLine(log) + "; log: " + log + ").";
-    } else {
-      std::ifstream in(index);
-      for (const Json& figure : Json::parse(in)) {
-        report.figures.push_back({"figures/" + figure.at("file").get<std::string>(),
-                                  figure.at("caption").get<std::string>()});
-      }
-    }
-  }
-  if (!report.figures_not_drawn.empty()) {
-    progress << "rcmik compare: warning: figures were not drawn: " << report.figures_not_drawn
-             << "\n";
-  }
+  DrawnFigures drawn = cli::DrawFigures(
+      {args.python, args.plot_script, "RCMIK_PLOT_SCRIPT", RCMIK_DEFAULT_PLOT_SCRIPT}, args.figures,
+      args.out, arguments, "compare", progress);
+  report.figures = std::move(drawn.figures);
+  report.figures_not_drawn = std::move(drawn.not_drawn);
 }
 
 }  // namespace

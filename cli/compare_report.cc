@@ -493,7 +493,7 @@ void WriteConflictSection(const ReportInput& input, std::ostream& out) {
     out << "\n";
     WriteConflictFindings(input, s, out);
   }
-  for (const ReportFigure& figure : input.figures) {
+  for (const Figure& figure : input.figures) {
     if (figure.file.find("conflict_errors_") == std::string::npos) continue;
     out << "![" << figure.caption << "](" << figure.file << ")\n\n" << figure.caption << "\n\n";
   }
@@ -501,7 +501,7 @@ void WriteConflictSection(const ReportInput& input, std::ostream& out) {
 
 // The figure `figures/<prefix><scenario>.png`, if drawn, with its caption.
 void WriteFigure(const ReportInput& input, const std::string& file, std::ostream& out) {
-  for (const ReportFigure& figure : input.figures) {
+  for (const Figure& figure : input.figures) {
     if (figure.file != "figures/" + file) continue;
     out << "![" << figure.caption << "](" << figure.file << ")\n\n" << figure.caption << "\n\n";
   }
@@ -859,7 +859,7 @@ void WriteResultsMarkdown(const ReportInput& input, std::ostream& out) {
     out << "Figures were not drawn: " << input.figures_not_drawn << "\n";
     return;
   }
-  for (const ReportFigure& figure : input.figures) {
+  for (const Figure& figure : input.figures) {
     if (SectionFigure(figure.file)) continue;  // in its section
     out << "![" << figure.caption << "](" << figure.file << ")\n\n" << figure.caption << "\n\n";
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/figure_script.h"
 #include "rcmik/kinematics/types.h"
 #include "rcmik/problems/settings.h"
 
@@ -65,17 +66,12 @@ struct ReportScenario {
   std::vector<std::string> differences;
 };
 
-struct ReportFigure {
-  std::string file;  // relative to results.md
-  std::string caption;
-};
-
 struct ReportInput {
   nlohmann::ordered_json summary;  // summary.json: {"machine": ..., "runs": [...]}
   std::vector<ReportScenario> scenarios;
   std::vector<std::string> solvers;
   PublishedTables published;
-  std::vector<ReportFigure> figures;
+  std::vector<Figure> figures;    // files relative to results.md
   std::string figures_not_drawn;  // why there are no figures ("" if drawn)
   std::string command;            // the command line that produced the report
 };

@@ -17,6 +17,7 @@
 #include "cli/build_info.h"
 #include "cli/compare_command.h"
 #include "cli/exit_codes.h"
+#include "cli/figure_script.h"
 #include "cli/track_command.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/problems/scenario.h"
@@ -33,11 +34,6 @@ using cli::UsageError;
 std::string DefaultSuiteFile() { return cli::DataDir() + "/suites/default.yaml"; }
 
 namespace {
-
-std::string EnvOr(const char* name, const std::string& fallback) {
-  const char* value = std::getenv(name);
-  return value && *value ? std::string(value) : fallback;
-}
 
 std::string Join(const std::vector<std::string>& items, const std::string& separator) {
   std::string text;
@@ -132,63 +128,15 @@ Json RunCase(const SuiteSpec& spec, const CaseSpec& c, const std::vector<std::st
   return j;
 }
 
-std::string ShellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (char ch : text) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return quoted + "'";
-}
-
-std::string LastLine(const std::string& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return last;
-}
-
 // Runs tools/plot_suite.py on `json_file`; fills report.figures or the reason.
 void DrawFigures(const SuiteArguments& args, const std::string& json_file, SuiteReport& report,
                  std::ostream& progress) {
-  const std::string python =
-      args.python.empty() ? EnvOr("RCMIK_PYTHON", "/usr/bin/python3") : args.python;
-  const std::string script =
-      args.plot_script.empty()
-          ? EnvOr("RCMIK_PLOT_SUITE_SCRIPT", std::string(RCMIK_SOURCE_DIR) + "/tools/plot_suite.py")
-          : args.plot_script;
-  const fs::path dir = fs::path(args.out) / "figures";
-  std::error_code error;
-  fs::create_directories(dir, error);
-  fs::remove(dir / "figures.json", error);
-  if (!args.figures) {
-    report.figures_not_drawn = "not requested (--no-figures).";
-    return;
-  }
-  if (access(python.c_str(), X_OK) != 0) {
-    report.figures_not_drawn = python + " was not found (set RCMIK_PYTHON).";
-  } else if (!fs::exists(script)) {
-    report.figures_not_drawn =
-        "the figure script " + script + " was not found (set RCMIK_PLOT_SUITE_SCRIPT).";
-  } else {
-    const std::string log = (dir / "plot.log").string();
-    const std::string command = ShellQuote(python) + " " + ShellQuote(script) + " " +
-                                ShellQuote(args.out) + " --suite-json " + ShellQuote(json_file);
-    const int status = std::system((command + " >" + ShellQuote(log) + " 2>&1").c_str());
-    const fs::path index = dir / "figures.json";
-    if (status != 0 || !fs::exists(index)) {
-      report.figures_not_drawn = script + " failed (" + LastLine(log) + "; log: " + log + ").";
-    } else {
-      std::ifstream in(index);
-      for (const Json& figure : Json::parse(in)) {
-        report.figures.push_back({"figures/" + figure.at("file").get<std::string>(),
-                                  figure.at("caption").get<std::string>()});
-      }
-    }
-  }
-  if (!report.figures_not_drawn.empty()) {
-    progress << "rcmik suite: warning: figures were not drawn: " << report.figures_not_drawn
-             << "\n";
-  }
+  cli::DrawnFigures drawn =
+      cli::DrawFigures({args.python, args.plot_script, "RCMIK_PLOT_SUITE_SCRIPT",
+                        std::string(RCMIK_SOURCE_DIR) + "/tools/plot_suite.py"},
+                       args.figures, args.out, {"--suite-json", json_file}, "suite", progress);
+  report.figures = std::move(drawn.figures);
+  report.figures_not_drawn = std::move(drawn.not_drawn);
 }
 
 void WriteFile(const std::string& file, const std::string& text) {

@@ -245,7 +245,7 @@ void WriteSuiteMarkdown(const SuiteReport& report, std::ostream& out) {
   if (report.figures.empty()) {
     out << "Not drawn: " << report.figures_not_drawn << "\n";
   }
-  for (const SuiteFigure& figure : report.figures) {
+  for (const cli::Figure& figure : report.figures) {
     out << "![" << figure.caption << "](" << figure.file << ")\n\n" << figure.caption << "\n\n";
   }
 }

@@ -8,17 +8,15 @@
 #include <string>
 #include <vector>
 
-namespace rcmik::suite {
+#include "cli/figure_script.h"
 
-struct SuiteFigure {
-  std::string file, caption;
-};
+namespace rcmik::suite {
 
 struct SuiteReport {
   const nlohmann::ordered_json* document = nullptr;  // suite.json's content
   // The same cases with every run's per-point solve times ("times_us").
   const std::vector<nlohmann::ordered_json>* cases_with_times = nullptr;
-  std::vector<SuiteFigure> figures;
+  std::vector<cli::Figure> figures;
   std::string figures_not_drawn;  // why there are no figures ("" if drawn)
 };
 

@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev liborocos-kdl-dev
   python3-numpy python3-matplotlib python3-yaml
   python3-dev python3-pybind11 pybind11-dev python3-pytest
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin clang-format
 )
 if [ "${1:-}" = fuzz ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()

@@ -1,6 +1,8 @@
 // `rcmik ik` through the built binary (issue 15 item 2): the JSON summary and
 // results.csv of a run, and every bad input with its exit code
 // (cli/exit_codes.h) and a one-line message naming the flag, file and line.
+#include "cli/ik_command.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
