@@ -6,8 +6,14 @@
 // rows, box on every variable; about 23 sides active at the optimum, so
 // close to a vertex: the hard case for an active-set method).
 // Cold: every solve starts from scratch on a different random problem.
-// Warm: a control-loop sequence (each problem a small perturbation of the
-// previous one) solved with the previous active set.
+// Warm: a control-loop sequence (each problem a small perturbation of g and
+// the row bounds of the previous one) solved with the previous active set;
+// H and A are unchanged, so the solver keeps its factorisation.
+// WarmMoving: the same with H and A drifting too (as when the Jacobian moves
+// every cycle), so the factorisation is rebuilt on every solve.
+// Counters (Goldfarb-Idnani): qp_iterations (dual steps, equalities
+// included), active_set_changes (inequality additions and drops),
+// equality_steps, reused (share of solves that kept the factorisation).
 //
 //   build-qp/bin/qp_benchmark --benchmark_format=json --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
@@ -52,7 +58,10 @@ std::vector<QpProblem> IndependentPool(Shape shape) {
 }
 
 // A random walk: g and the row bounds drift by ~1e-3 per step.
-std::vector<QpProblem> ControlLoopPool(Shape shape) {
+// With moving_matrices, H <- (I + B)^T H (I + B) (B ~ 1e-3 on the pattern of
+// H, so H stays positive definite and keeps its blocks) and each nonzero of
+// A moves by ~1e-3 relative.
+std::vector<QpProblem> ControlLoopPool(Shape shape, bool moving_matrices = false) {
   std::mt19937 rng(4321 + shape);
   std::normal_distribution<double> normal(0.0, 1e-3);
   std::vector<QpProblem> pool{MakeProblem(shape, rng)};
@@ -64,12 +73,25 @@ std::vector<QpProblem> ControlLoopPool(Shape shape) {
       if (std::isfinite(next.lbA(i))) next.lbA(i) += shift;
       if (std::isfinite(next.ubA(i))) next.ubA(i) += shift;
     }
+    if (moving_matrices) {
+      const int n = next.num_variables();
+      MatrixX B = MatrixX::Identity(n, n);
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) B(i, j) += next.H(i, j) != 0.0 ? normal(rng) : 0.0;
+      }
+      next.H = (B.transpose() * next.H * B).eval();
+      next.H = (0.5 * (next.H + next.H.transpose())).eval();
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < next.num_constraints(); ++i) next.A(i, j) *= 1.0 + normal(rng);
+      }
+    }
     pool.push_back(next);
   }
   return pool;
 }
 
-void Run(benchmark::State& state, QpSolver& solver, const std::vector<QpProblem>& pool) {
+void Run(benchmark::State& state, QpSolver& solver, const std::vector<QpProblem>& pool,
+         const GoldfarbIdnaniSolver* statistics = nullptr) {
   const int n = pool.front().num_variables();
   const int m = pool.front().num_constraints();
   solver.Setup(n, m);
@@ -78,15 +100,30 @@ void Run(benchmark::State& state, QpSolver& solver, const std::vector<QpProblem>
   std::size_t k = 0;
   long iterations = 0;
   long failures = 0;
+  long changes = 0;
+  long equality_steps = 0;
+  long reused = 0;
   for (auto _ : state) {
     solver.Solve(pool[k], solution);
     benchmark::DoNotOptimize(solution.x.data());
     iterations += solution.iterations;
     failures += solution.status != QpStatus::kOptimal;
+    if (statistics != nullptr) {
+      changes += statistics->statistics().active_set_changes();
+      equality_steps += statistics->statistics().equality_steps;
+      reused += statistics->statistics().reused_active_set;
+    }
     k = (k + 1) % pool.size();
   }
-  state.counters["qp_iterations"] =
-      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  auto average = [](long count) {
+    return benchmark::Counter(static_cast<double>(count), benchmark::Counter::kAvgIterations);
+  };
+  state.counters["qp_iterations"] = average(iterations);
+  if (statistics != nullptr) {
+    state.counters["active_set_changes"] = average(changes);
+    state.counters["equality_steps"] = average(equality_steps);
+    state.counters["reused"] = average(reused);
+  }
   state.counters["failures"] = static_cast<double>(failures);
   state.counters["n"] = n;
   state.counters["m"] = m;
@@ -96,12 +133,17 @@ void BM_GoldfarbIdnaniCold(benchmark::State& state) {
   GoldfarbIdnaniSolver::Options options;
   options.warm_start = false;
   GoldfarbIdnaniSolver solver(options);
-  Run(state, solver, IndependentPool(static_cast<Shape>(state.range(0))));
+  Run(state, solver, IndependentPool(static_cast<Shape>(state.range(0))), &solver);
 }
 
 void BM_GoldfarbIdnaniWarm(benchmark::State& state) {
   GoldfarbIdnaniSolver solver;
-  Run(state, solver, ControlLoopPool(static_cast<Shape>(state.range(0))));
+  Run(state, solver, ControlLoopPool(static_cast<Shape>(state.range(0))), &solver);
+}
+
+void BM_GoldfarbIdnaniWarmMoving(benchmark::State& state) {
+  GoldfarbIdnaniSolver solver;
+  Run(state, solver, ControlLoopPool(static_cast<Shape>(state.range(0)), true), &solver);
 }
 
 void BM_IpoptCold(benchmark::State& state) {
@@ -125,6 +167,7 @@ void Shapes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_GoldfarbIdnaniCold)->Apply(Shapes);
 BENCHMARK(BM_GoldfarbIdnaniWarm)->Apply(Shapes);
+BENCHMARK(BM_GoldfarbIdnaniWarmMoving)->Apply(Shapes);
 BENCHMARK(BM_IpoptCold)->Apply(Shapes);
 BENCHMARK(BM_IpoptControlLoop)->Apply(Shapes);
 

@@ -101,6 +101,13 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   m_ = m;
   L_.setZero(n, n);
   inv_l_diagonal_.setZero(n);
+  J_start_.setZero(n, n);
+  H_previous_.setZero(n, n);
+  A_previous_.setZero(m, n);
+  hessian_valid_ = false;
+  a_valid_ = false;
+  active_set_reusable_ = false;
+  reuse_count_ = 0;
   J_.setZero(n, n);
   R_.setZero(n, n);
   inv_r_diagonal_.setZero(n);
@@ -143,10 +150,12 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
   solution.bound_multipliers.setZero();
   solution.constraint_multipliers.setZero();
   problem_ = &problem;
-  num_active_ = 0;
-  q_ = 0;
+  num_active_ = 0;  // q_ is kept: Start::kReuse continues from the previous active set
   previous_count_valid_ = previous_count_;
   previous_count_ = -1;
+  const bool active_set_reusable = active_set_reusable_;
+  active_set_reusable_ = false;
+  statistics_ = Statistics{};
 
   auto fail = [&](QpStatus status) {
     solution.status = status;
@@ -154,35 +163,77 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
     return status;
   };
   if (!CheckInputs(problem)) return fail(input_status_);
-  // Inverse row norms of A; zero rows are either always satisfied (ignored)
-  // or prove infeasibility.
-  Az_.setZero();
-  for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+  // Inverse row norms of A (kept while A is unchanged); zero rows are either
+  // always satisfied (ignored) or prove infeasibility.
+  const bool reuse = options_.reuse_factorization;
+  const bool same_a = reuse && a_valid_ && problem.A.rows() == A_previous_.rows() &&
+                      problem.A.cols() == A_previous_.cols() && problem.A == A_previous_;
+  if (!same_a) {
+    a_valid_ = false;
+    Az_.setZero();
+    for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+  }
   const double tol = options_.feasibility_tolerance;
   for (int i = 0; i < m; ++i) {
-    const double norm = std::sqrt(Az_(i));
-    if (!std::isfinite(norm)) {
-      message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
-      return fail(QpStatus::kNumericalError);
+    if (!same_a) {
+      const double norm = std::sqrt(Az_(i));
+      if (!std::isfinite(norm)) {
+        message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
+        return fail(QpStatus::kNumericalError);
+      }
+      zero_row_[i] = norm == 0.0;
+      inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
     }
-    zero_row_[i] = norm == 0.0;
-    inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
-    if (norm == 0.0 && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
+    if (zero_row_[i] && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
       solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
       solution.has_certificate = true;
       message_ = "infeasible: a zero row of A has bounds excluding 0";
       return fail(QpStatus::kInfeasible);
     }
   }
-  if (!FactorizeHessian(problem)) return fail(QpStatus::kNumericalError);
+  if (!same_a && reuse) {
+    A_previous_ = problem.A;
+    a_valid_ = true;
+  }
+  // Cholesky of H and L^-T, kept while the lower triangle of H is unchanged.
+  bool same_h = reuse && hessian_valid_;
+  for (int j = 0; j < n && same_h; ++j) {
+    same_h = problem.H.col(j).tail(n - j) == H_previous_.col(j).tail(n - j);
+  }
+  statistics_.reused_hessian = same_h;
+  if (!same_h) {
+    hessian_valid_ = false;
+    if (!FactorizeHessian(problem)) return fail(QpStatus::kNumericalError);
+    InvertFactor();
+    if (reuse) {
+      H_previous_.triangularView<Eigen::Lower>() = problem.H;
+      hessian_valid_ = true;
+    }
+  }
 
   const bool warm = options_.warm_start && previous_count_valid_ >= 0;
+  Start start = warm ? Start::kWarm : Start::kCold;
+  if (warm && active_set_reusable && same_a && same_h && reuse_count_ < kMaxFactorizationReuses) {
+    // The previous final factorisation holds if the same sides are equalities.
+    bool same_pattern = true;
+    for (int j = 0; j < n && same_pattern; ++j) {
+      same_pattern = (problem.lb(j) == problem.ub(j)) == (is_equality_[j] != 0);
+    }
+    for (int i = 0; i < m && same_pattern; ++i) {
+      same_pattern = (problem.lbA(i) == problem.ubA(i)) == (is_equality_[n + i] != 0);
+    }
+    if (same_pattern) start = Start::kReuse;
+  }
+  reuse_count_ = start == Start::kReuse ? reuse_count_ + 1 : 0;
+  statistics_.reused_active_set = start == Start::kReuse;
   bool warm_failed = false;
   int iterations = 0;
-  QpStatus status = SolveOnce(solution, warm, warm_failed, iterations);
+  QpStatus status = SolveOnce(solution, start, warm_failed, iterations);
   if (warm &&
       (warm_failed || status == QpStatus::kNumericalError || status == QpStatus::kMaxIterations)) {
-    status = SolveOnce(solution, false, warm_failed, iterations);
+    statistics_.retried_cold = true;
+    reuse_count_ = 0;
+    status = SolveOnce(solution, Start::kCold, warm_failed, iterations);
   }
   solution.status = status;
   solution.iterations = iterations;
@@ -197,6 +248,7 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
       previous_side_[previous_count_] = active_side_[j];
       ++previous_count_;
     }
+    active_set_reusable_ = reuse && num_redundant_ == 0;
   }
   num_active_ = q_;
   problem_ = nullptr;
@@ -281,24 +333,30 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   return ok;
 }
 
-void GoldfarbIdnaniSolver::StartUnconstrained() {
-  const QpProblem& problem = *problem_;
+void GoldfarbIdnaniSolver::InvertFactor() {
   const int n = n_;
-  const int m = m_;
   // J = L^-T (upper triangular), column by column from L J^T = I:
   //   J(0:k, k) = -sum_{i<k} L(k, i) J(0:i, i) / L(k, k),  J(k, k) = 1 / L(k, k).
-  // (The strict lower triangle of J_ is zeroed here; rotations fill it later.)
+  // (The strict lower triangle is zero.)
   for (int k = 0; k < n; ++k) {
-    double* __restrict__ jk = J_.col(k).data();
+    double* __restrict__ jk = J_start_.col(k).data();
     for (int r = 0; r < n; ++r) jk[r] = 0.0;
     const double inverse = inv_l_diagonal_(k);
     for (int i = 0; i < k; ++i) {
       const double f = -inverse * L_(k, i);
-      const double* __restrict__ ji = J_.col(i).data();
+      const double* __restrict__ ji = J_start_.col(i).data();
       for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
     }
     jk[k] = inverse;
   }
+}
+
+void GoldfarbIdnaniSolver::StartUnconstrained() {
+  const QpProblem& problem = *problem_;
+  const int n = n_;
+  const int m = m_;
+  num_redundant_ = 0;
+  J_ = J_start_;  // rotations fill the strict lower triangle later
   // x = -H^-1 g = -J (J^T g).
   w_.noalias() = J_.triangularView<Eigen::Upper>().transpose() * problem.g;
   x_.noalias() = J_.triangularView<Eigen::Upper>() * w_;
@@ -485,6 +543,7 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
       // Dual-only step, then drop the blocking side.
       u_.head(q) -= t1 * r_.head(q);
       multiplier += t1;
+      statistics_.drops += !is_equality;
       DropActive(drop);
       continue;
     }
@@ -500,8 +559,10 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
     multiplier += t;
     if (t2 <= t1) {
       AppendToFactorization(id, side, is_equality, multiplier);
+      statistics_.additions += !is_equality;
       return AddResult::kAdded;
     }
+    statistics_.drops += !is_equality;
     DropActive(drop);
   }
 }
@@ -566,12 +627,10 @@ bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
   return x_.allFinite() && u_.head(q).allFinite();
 }
 
-QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& warm_failed,
+QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, Start start, bool& warm_failed,
                                          int& iterations) {
   warm_failed = false;
-  StartUnconstrained();
   const int n = n_;
-  const int num_constraints = n_ + m_;
 
   auto finish = [&](AddResult result, int id, int side) {
     switch (result) {
@@ -589,47 +648,32 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
     }
   };
 
-  // Equalities first, as one batch (they are never dropped): factorise the
-  // independent ones, then move x once to the minimiser on their manifold.
-  // Dependent ones are deferred: redundant if satisfied there, else added
-  // one by one, which proves infeasibility with a certificate.
-  int num_deferred = 0;
-  for (int id = 0; id < num_constraints; ++id) {
-    if (!is_equality_[id] || state_[id] != kFree) continue;
-    if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
-    ++iterations;
-    ComputeJtn(id, 1);
-    if (q_ == n || IsDependent()) {
-      SetState(id, kDeferred);
-      ++num_deferred;
-      continue;
+  int num_equalities = 0;  // active equalities (never dropped)
+  int num_base = 0;        // leading active sides that x_equality_, u_equality_ are stationary for
+  if (start == Start::kReuse) {
+    // The previous optimum's J, R and active set, for the new g and bounds:
+    // drop the sides that became open, then minimise from x0 = -J J^T g.
+    for (int k = q_ - 1; k >= 0; --k) {
+      if (is_equality_active_[k]) {
+        ++num_equalities;
+        continue;
+      }
+      if (std::isfinite(Bound(active_id_[k], active_side_[k]))) continue;
+      if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
+      ++iterations;
+      ++statistics_.drops;
+      DropActive(k);
     }
-    AppendToFactorization(id, 1, true, 0.0);
+    w_.noalias() = J_.transpose() * problem_->g;
+    x_equality_.noalias() = J_ * w_;
+    x_equality_ = -x_equality_;
+  } else {
+    const AddResult result = StartWithEqualities(start == Start::kWarm, iterations);
+    if (result != AddResult::kAdded) return finish(result, failed_id_, failed_side_);
+    num_equalities = q_;
   }
-  // A warm start solves for equalities and previous sides together (from the
-  // unconstrained x, which is a valid base), unless deferred ones need x now.
-  const bool equalities_solved = q_ > 0 && (!warm || num_deferred > 0);
-  if (equalities_solved) {
-    x_equality_ = x_;
-    if (!SolveOnActiveSet(0)) return finish(AddResult::kNumericalError, -1, 0);
-  }
-  for (int id = 0; id < num_constraints && num_deferred > 0; ++id) {
-    if (state_[id] != kDeferred) continue;
-    --num_deferred;
-    SetState(id, kFree);
-    UpdateAx();
-    const int side = Slack(id, 1) <= 0.0 ? 1 : -1;
-    const AddResult result = AddConstraint(id, side, true, iterations);
-    if (result == AddResult::kRedundant) {
-      SetState(id, kRedundant);
-    } else if (result != AddResult::kAdded) {
-      return finish(result, id, side);
-    }
-  }
-
-  if (warm) {
-    const int num_equalities = q_;
-    const int num_base = equalities_solved ? num_equalities : 0;
+  if (start == Start::kWarm) {
+    num_base = equalities_solved_ ? num_equalities : 0;
     x_equality_ = x_;
     u_equality_.head(num_base) = u_.head(num_base);
     for (int k = 0; k < previous_count_valid_ && q_ < n; ++k) {
@@ -639,7 +683,10 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
       ComputeJtn(id, side);
       if (IsDependent()) continue;
       AppendToFactorization(id, side, false, 0.0);
+      ++statistics_.warm_start_sides;
     }
+  }
+  if (start != Start::kCold) {
     // Minimise on the active set; drop the most negative inequality
     // multiplier and re-solve until none is negative.
     while (q_ > num_base) {
@@ -649,8 +696,8 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
       }
       int most_negative = -1;
       double lowest = 0.0;
-      for (int j = num_equalities; j < q_; ++j) {
-        if (u_(j) < lowest) {
+      for (int j = 0; j < q_; ++j) {
+        if (!is_equality_active_[j] && u_(j) < lowest) {
           lowest = u_(j);
           most_negative = j;
         }
@@ -658,6 +705,7 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
       if (most_negative < 0) break;
       if (iterations >= options_.max_iterations) return finish(AddResult::kMaxIterations, -1, 0);
       ++iterations;
+      ++statistics_.drops;
       DropActive(most_negative);
     }
     if (q_ == num_base) {
@@ -677,6 +725,59 @@ QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, bool warm, bool& 
   }
   message_ = "optimal";
   return QpStatus::kOptimal;
+}
+
+GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::StartWithEqualities(bool warm,
+                                                                          int& iterations) {
+  StartUnconstrained();
+  const int n = n_;
+  const int num_constraints = n_ + m_;
+  failed_id_ = -1;
+  failed_side_ = 0;
+  // Equalities first, as one batch (they are never dropped): factorise the
+  // independent ones, then move x once to the minimiser on their manifold.
+  // Dependent ones are deferred: redundant if satisfied there, else added
+  // one by one, which proves infeasibility with a certificate.
+  int num_deferred = 0;
+  for (int id = 0; id < num_constraints; ++id) {
+    if (!is_equality_[id] || state_[id] != kFree) continue;
+    if (iterations >= options_.max_iterations) return AddResult::kMaxIterations;
+    ++iterations;
+    ++statistics_.equality_steps;
+    ComputeJtn(id, 1);
+    if (q_ == n || IsDependent()) {
+      SetState(id, kDeferred);
+      ++num_deferred;
+      continue;
+    }
+    AppendToFactorization(id, 1, true, 0.0);
+  }
+  // A warm start solves for equalities and previous sides together (from the
+  // unconstrained x, which is a valid base), unless deferred ones need x now.
+  equalities_solved_ = q_ > 0 && (!warm || num_deferred > 0);
+  if (equalities_solved_) {
+    x_equality_ = x_;
+    if (!SolveOnActiveSet(0)) return AddResult::kNumericalError;
+  }
+  for (int id = 0; id < num_constraints && num_deferred > 0; ++id) {
+    if (state_[id] != kDeferred) continue;
+    --num_deferred;
+    SetState(id, kFree);
+    UpdateAx();
+    const int side = Slack(id, 1) <= 0.0 ? 1 : -1;
+    const int before = iterations;
+    const AddResult result = AddConstraint(id, side, true, iterations);
+    statistics_.equality_steps += iterations - before;
+    if (result == AddResult::kRedundant) {
+      SetState(id, kRedundant);
+      ++num_redundant_;
+    } else if (result != AddResult::kAdded) {
+      failed_id_ = id;
+      failed_side_ = side;
+      return result;
+    }
+  }
+  return AddResult::kAdded;
 }
 
 void GoldfarbIdnaniSolver::FillCertificate(int id, int side, QpSolution& solution) const {

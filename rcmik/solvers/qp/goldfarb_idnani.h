@@ -37,6 +37,17 @@
 // minimises the QP subject to the active sides, with admissible multipliers),
 // from which step 2 continues.
 //
+// Factorisation reuse (Options::reuse_factorization): when the lower triangle
+// of H is bitwise equal to the previous Solve's, its Cholesky factor and
+// L^-T are reused. When A is equal too, the previous solve ended optimal,
+// the equality pattern (which sides have lb == ub) is the same and it had no
+// redundant equality, the warm start keeps the previous final factorisation
+// (J, R of the active set) instead of rebuilding it: sides whose bound became
+// infinite are dropped, then x, u are recomputed for the new g and bounds on
+// that active set (x = x0 + J1 R^-T (b - N^T x0), x0 = -J J^T g) and
+// negative multipliers dropped as above. After kMaxFactorizationReuses such
+// solves in a row the factorisation is rebuilt (this bounds the drift of rounding).
+//
 // Memory: after Setup(n, m), Solve() on a problem of the same sizes does no
 // heap allocation (all workspaces are preallocated; a test counts
 // allocations). A Solve with other sizes calls Setup() itself first.
@@ -70,7 +81,27 @@ class GoldfarbIdnaniSolver final : public QpSolver {
     double positive_definite_tolerance = 1e-14;
     // Start from the previous optimal solve's active set when sizes match.
     bool warm_start = true;
+    // Reuse the factorisation of H (and, with warm_start and an unchanged A,
+    // of the previous active set) when the data are bitwise unchanged.
+    bool reuse_factorization = true;
   };
+
+  // What the last Solve did (for benchmarks and tests).
+  struct Statistics {
+    int equality_steps = 0;          // dual steps spent adding equalities
+    int warm_start_sides = 0;        // previous sides appended by the warm start
+    int additions = 0;               // inequality sides added by the dual iteration
+    int drops = 0;                   // sides dropped (warm start and dual iteration)
+    bool reused_hessian = false;     // Cholesky of H and L^-T reused
+    bool reused_active_set = false;  // the previous active set's J, R reused
+    bool retried_cold = false;       // the warm attempt failed and was redone cold
+    // Inequality active-set changes: what a warm start should keep small.
+    int active_set_changes() const { return additions + drops; }
+  };
+
+  // Consecutive solves that reuse the previous active set's factorisation
+  // before it is rebuilt from H.
+  static constexpr int kMaxFactorizationReuses = 64;
 
   GoldfarbIdnaniSolver() : GoldfarbIdnaniSolver(Options{}) {}
   explicit GoldfarbIdnaniSolver(const Options& options);
@@ -80,10 +111,15 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   QpStatus Solve(const QpProblem& problem, QpSolution& solution) override;
   std::string_view last_message() const override { return message_; }
 
-  // Forgets the previous active set: the next Solve starts cold.
-  void ResetWarmStart() { previous_count_ = -1; }
+  // Forgets the previous active set and factorisations: the next Solve starts cold.
+  void ResetWarmStart() {
+    previous_count_ = -1;
+    active_set_reusable_ = false;
+    hessian_valid_ = false;
+  }
   // Number of active sides in the last solution (bounds and rows).
   int num_active() const { return num_active_; }
+  const Statistics& statistics() const { return statistics_; }
 
   const Options& options() const { return options_; }
   void set_options(const Options& options) { options_ = options; }
@@ -96,8 +132,15 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   // (normal +a, a^T x >= lo), -1 upper (normal -a, -a^T x >= -up).
   bool CheckInputs(const QpProblem& problem);       // sets message_, input_status_
   bool FactorizeHessian(const QpProblem& problem);  // L, or message_ on failure
+  void InvertFactor();                              // J_start_ = L^-T
   void StartUnconstrained();                        // J = L^-T, x = -H^-1 g, q = 0
-  QpStatus SolveOnce(QpSolution& solution, bool warm, bool& warm_failed, int& iterations);
+  enum class Start { kCold, kWarm, kReuse };
+  bool ReuseActiveSet();  // Start::kReuse: previous J, R; x0 = -J J^T g
+  QpStatus SolveOnce(QpSolution& solution, Start start, bool& warm_failed, int& iterations);
+  // Start::kCold / kWarm: StartUnconstrained, then the equality batch and the
+  // deferred equalities. kAdded on success, else the failing side in
+  // failed_id_ / failed_side_ (-1 / 0 when there is none).
+  AddResult StartWithEqualities(bool warm, int& iterations);
   double Bound(int id, int side) const;      // b of the side
   double Slack(int id, int side) const;      // n^T x - b (< 0: violated)
   void SetState(int id, std::int8_t state);  // state_ and penalty_
@@ -122,8 +165,19 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   QpStatus input_status_ = QpStatus::kNumericalError;
 
   // Problem data copied or derived per Solve.
-  MatrixX L_;                          // n x n lower Cholesky factor, H = L L^T
-  VectorX inv_l_diagonal_;             // n, 1 / L_ii
+  MatrixX L_;                         // n x n lower Cholesky factor, H = L L^T
+  VectorX inv_l_diagonal_;            // n, 1 / L_ii
+  MatrixX J_start_;                   // n x n, L^-T (upper triangular)
+  MatrixX H_previous_;                // n x n, lower triangle of the factorised H
+  MatrixX A_previous_;                // m x n, A of the previous Solve
+  bool hessian_valid_ = false;        // L_, J_start_ factorise H_previous_
+  bool a_valid_ = false;              // A_previous_, inv_row_norm_, zero_row_ are current
+  bool active_set_reusable_ = false;  // J_, R_ and the active set hold the last optimum
+  int reuse_count_ = 0;               // consecutive Start::kReuse solves
+  int num_redundant_ = 0;             // redundant equalities of the running solve
+  bool equalities_solved_ = false;    // x_, u_ minimise on the equalities (StartWithEqualities)
+  int failed_id_ = -1;                // side that ended StartWithEqualities early
+  int failed_side_ = 0;
   MatrixX J_;                          // n x n, J = L^-T Q
   MatrixX R_;                          // n x n, upper-left q x q block used
   VectorX inv_r_diagonal_;             // n, 1 / R_jj for the active block
@@ -160,6 +214,7 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   int previous_count_ = -1;        // -1: no previous solution to warm start from
   int previous_count_valid_ = -1;  // previous_count_ as seen by the running Solve
   int num_active_ = 0;
+  Statistics statistics_;
 };
 
 }  // namespace rcmik

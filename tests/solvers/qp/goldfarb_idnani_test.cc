@@ -285,10 +285,14 @@ TEST(GoldfarbIdnaniTest, WarmStartGivesTheSameAnswerInFewerIterations) {
   std::mt19937 rng(11);
   int total_warm = 0;
   int total_cold = 0;
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const QpProblem first = trial % 2 == 0 ? MakeDenseQp(24, 48, rng) : MakeIkQp(11, 11, 3, 6, rng);
     const QpProblem second = Perturbed(first, rng);
-    GoldfarbIdnaniSolver warm;
+    // Half the trials rebuild the factorisation (the warm start proper), half
+    // keep the previous one (H and A are unchanged here).
+    GoldfarbIdnaniSolver::Options warm_options;
+    warm_options.reuse_factorization = trial % 4 < 2;
+    GoldfarbIdnaniSolver warm(warm_options);
     GoldfarbIdnaniSolver::Options cold_options;
     cold_options.warm_start = false;
     GoldfarbIdnaniSolver cold(cold_options);
@@ -305,6 +309,9 @@ TEST(GoldfarbIdnaniTest, WarmStartGivesTheSameAnswerInFewerIterations) {
     EXPECT_TRUE(SatisfiesKkt(second, warm_solution, kKkt, "warm start"));
     EXPECT_LT(warm_solution.iterations, cold_solution.iterations)
         << "trial " << trial << ": " << cold.num_active() << " active sides";
+    EXPECT_EQ(warm.statistics().reused_active_set, warm_options.reuse_factorization);
+    EXPECT_LT(warm.statistics().active_set_changes(), cold.statistics().active_set_changes())
+        << "trial " << trial;
     total_warm += warm_solution.iterations;
     total_cold += cold_solution.iterations;
   }
@@ -341,6 +348,169 @@ TEST(GoldfarbIdnaniTest, WarmStartFromUnrelatedProblemIsStillCorrect) {
     QpSolution solution;
     ASSERT_EQ(solver.Solve(qp, solution), QpStatus::kOptimal) << "problem " << k;
     EXPECT_TRUE(SatisfiesKkt(qp, solution, kKkt, "problem " + std::to_string(k)));
+  }
+}
+
+// Relative distance of x to a cold solve's x.
+double DistanceToCold(const QpProblem& qp, const QpSolution& solution) {
+  GoldfarbIdnaniSolver::Options options;
+  options.warm_start = false;
+  GoldfarbIdnaniSolver cold(options);
+  QpSolution reference;
+  if (cold.Solve(qp, reference) != QpStatus::kOptimal) return kQpInfinity;
+  return (solution.x - reference.x).cwiseAbs().maxCoeff() / (1 + reference.x.cwiseAbs().maxCoeff());
+}
+
+// A control loop with H and A fixed: every solve after the first keeps the
+// previous factorisation (but every kMaxFactorizationReuses + 1-th, which
+// rebuilds it), stays exact over a long sequence (no drift) and changes few
+// active sides.
+TEST(GoldfarbIdnaniTest, ReusedFactorizationStaysExactOverALongSequence) {
+  std::mt19937 rng(21);
+  for (const bool ik : {true, false}) {
+    QpProblem qp = ik ? MakeIkQp(12, 12, 3, 33, rng) : MakeDenseQp(24, 48, rng);
+    const int num_equalities = static_cast<int>((qp.lbA.array() == qp.ubA.array()).count());
+    GoldfarbIdnaniSolver solver;
+    QpSolution solution;
+    int reused = 0;
+    long changes = 0;
+    constexpr int kSolves = 300;
+    for (int k = 0; k < kSolves; ++k) {
+      qp = Perturbed(qp, rng);
+      ASSERT_EQ(solver.Solve(qp, solution), QpStatus::kOptimal) << "solve " << k;
+      ASSERT_TRUE(SatisfiesKkt(qp, solution, kKkt, "solve " + std::to_string(k)));
+      ASSERT_LE(DistanceToCold(qp, solution), kWarmColdTolerance) << "solve " << k;
+      reused += solver.statistics().reused_active_set;
+      if (k > 0) changes += solver.statistics().active_set_changes();
+      EXPECT_EQ(solver.statistics().reused_hessian, k > 0);
+      EXPECT_EQ(solver.statistics().equality_steps,
+                solver.statistics().reused_active_set ? 0 : num_equalities)
+          << "solve " << k;
+    }
+    const int rebuilds = (kSolves - 1) / (GoldfarbIdnaniSolver::kMaxFactorizationReuses + 1);
+    EXPECT_EQ(reused, kSolves - 1 - rebuilds) << (ik ? "IK" : "dense");
+    // A 1e-3 drift moves the optimum a little: on average at most two sides.
+    EXPECT_LE(static_cast<double>(changes) / (kSolves - 1), 2.0) << (ik ? "IK" : "dense");
+  }
+}
+
+// A kept factorisation from a wrong active set (an unrelated g and row
+// bounds, same H and A) still gives the exact optimum.
+TEST(GoldfarbIdnaniTest, ReusedFactorizationFromAStaleActiveSetIsExact) {
+  std::mt19937 rng(22);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 40; ++trial) {
+    const QpProblem first =
+        trial % 2 == 0 ? MakeDenseQp(24, 48, rng) : MakeIkQp(12, 12, 3, 33, rng);
+    GoldfarbIdnaniSolver solver;
+    QpSolution solution;
+    ASSERT_EQ(solver.Solve(first, solution), QpStatus::kOptimal);
+    QpProblem second = first;
+    for (int i = 0; i < second.g.size(); ++i) second.g(i) = 10.0 * normal(rng);
+    const QpStatus status = solver.Solve(second, solution);
+    ASSERT_TRUE(solver.statistics().reused_active_set) << "trial " << trial;
+    ASSERT_EQ(status, QpStatus::kOptimal) << solver.last_message();
+    EXPECT_TRUE(SatisfiesKkt(second, solution, kKkt, "trial " + std::to_string(trial)));
+    EXPECT_LE(DistanceToCold(second, solution), kWarmColdTolerance) << "trial " << trial;
+  }
+}
+
+// Bounds of previously active sides opened, an inequality turned into an
+// equality, redundant equalities, an infeasible problem in between: the
+// kept factorisation is adjusted or not used, and every answer is exact.
+TEST(GoldfarbIdnaniTest, ReusedFactorizationHandlesChangedBoundsAndStatuses) {
+  std::mt19937 rng(23);
+  const QpProblem base = MakeDenseQp(24, 48, rng);
+  GoldfarbIdnaniSolver solver;
+  QpSolution solution;
+  ASSERT_EQ(solver.Solve(base, solution), QpStatus::kOptimal);
+  // Open every side that is active at the optimum (rows and bounds).
+  QpProblem opened = base;
+  int num_opened = 0;
+  for (int i = 0; i < base.num_constraints(); ++i) {
+    if (base.lbA(i) == base.ubA(i)) continue;
+    if (solution.constraint_multipliers(i) < 0) opened.lbA(i) = -kQpInfinity, ++num_opened;
+    if (solution.constraint_multipliers(i) > 0) opened.ubA(i) = kQpInfinity, ++num_opened;
+  }
+  for (int j = 0; j < base.num_variables(); ++j) {
+    if (base.lb(j) == base.ub(j)) continue;
+    if (solution.bound_multipliers(j) < 0) opened.lb(j) = -kQpInfinity, ++num_opened;
+    if (solution.bound_multipliers(j) > 0) opened.ub(j) = kQpInfinity, ++num_opened;
+  }
+  ASSERT_GT(num_opened, 3);
+  ASSERT_EQ(solver.Solve(opened, solution), QpStatus::kOptimal) << solver.last_message();
+  EXPECT_TRUE(solver.statistics().reused_active_set);
+  EXPECT_GE(solver.statistics().drops, num_opened);
+  EXPECT_TRUE(SatisfiesKkt(opened, solution, kKkt, "opened"));
+  EXPECT_LE(DistanceToCold(opened, solution), kWarmColdTolerance);
+
+  // An inequality row becomes an equality: the pattern changed, rebuilt.
+  QpProblem equality = base;
+  const int row = base.num_constraints() - 1;
+  ASSERT_NE(equality.lbA(row), equality.ubA(row));
+  equality.lbA(row) = equality.ubA(row) =
+      std::isfinite(base.lbA(row)) ? base.lbA(row) : base.ubA(row);
+  ASSERT_EQ(solver.Solve(equality, solution), QpStatus::kOptimal) << solver.last_message();
+  EXPECT_FALSE(solver.statistics().reused_active_set);
+  EXPECT_TRUE(solver.statistics().reused_hessian);
+  EXPECT_TRUE(SatisfiesKkt(equality, solution, kKkt, "equality"));
+  EXPECT_LE(DistanceToCold(equality, solution), kWarmColdTolerance);
+
+  // Infeasible in between (same H and A): the status and certificate as from
+  // cold, and the next feasible problem is exact.
+  QpProblem infeasible = base;
+  infeasible.lbA(0) = infeasible.ubA(0) = 1e3;
+  ASSERT_EQ(solver.Solve(base, solution), QpStatus::kOptimal);
+  ASSERT_EQ(solver.Solve(infeasible, solution), QpStatus::kInfeasible) << solver.last_message();
+  EXPECT_TRUE(IsInfeasibilityCertificate(infeasible, solution, 1e-8, 1e-8, "infeasible"));
+  ASSERT_EQ(solver.Solve(base, solution), QpStatus::kOptimal);
+  EXPECT_FALSE(solver.statistics().reused_active_set);  // nothing to reuse after a failure
+  EXPECT_TRUE(SatisfiesKkt(base, solution, kKkt, "after infeasible"));
+  EXPECT_LE(DistanceToCold(base, solution), kWarmColdTolerance);
+
+  // Redundant equalities: the active set is rebuilt (their consistency
+  // depends on the bounds), the answer is exact.
+  QpProblem redundant = base;
+  redundant.A.row(row) = 2.0 * base.A.row(0);
+  redundant.lbA(row) = redundant.ubA(row) = 2.0 * base.lbA(0);
+  ASSERT_EQ(base.lbA(0), base.ubA(0));
+  ASSERT_EQ(solver.Solve(redundant, solution), QpStatus::kOptimal) << solver.last_message();
+  ASSERT_EQ(solver.Solve(redundant, solution), QpStatus::kOptimal) << solver.last_message();
+  EXPECT_FALSE(solver.statistics().reused_active_set);
+  EXPECT_TRUE(SatisfiesKkt(redundant, solution, kKkt, "redundant"));
+  EXPECT_LE(DistanceToCold(redundant, solution), kWarmColdTolerance);
+}
+
+// Only the lower triangle of H is read: a change above the diagonal keeps the
+// factorisation; one below it does not. reuse_factorization = false never reuses.
+TEST(GoldfarbIdnaniTest, FactorizationIsReusedOnlyForAnUnchangedLowerTriangle) {
+  std::mt19937 rng(24);
+  const QpProblem base = MakeIkQp(11, 11, 3, 6, rng);
+  for (const bool reuse : {true, false}) {
+    GoldfarbIdnaniSolver::Options options;
+    options.reuse_factorization = reuse;
+    GoldfarbIdnaniSolver solver(options);
+    QpSolution solution;
+    ASSERT_EQ(solver.Solve(base, solution), QpStatus::kOptimal);
+    QpProblem upper = base;
+    upper.H(0, 5) += 1.0;
+    ASSERT_EQ(solver.Solve(upper, solution), QpStatus::kOptimal);
+    EXPECT_EQ(solver.statistics().reused_hessian, reuse);
+    EXPECT_LE(DistanceToCold(base, solution), kWarmColdTolerance);
+    QpProblem lower = base;
+    lower.H(5, 0) += 1e-3;
+    lower.H(0, 5) += 1e-3;
+    ASSERT_EQ(solver.Solve(lower, solution), QpStatus::kOptimal);
+    EXPECT_FALSE(solver.statistics().reused_hessian);
+    EXPECT_FALSE(solver.statistics().reused_active_set);
+    EXPECT_TRUE(SatisfiesKkt(lower, solution, kKkt, "lower"));
+    EXPECT_LE(DistanceToCold(lower, solution), kWarmColdTolerance);
+    QpProblem moved_a = lower;
+    moved_a.A(0, 0) += 1e-3;
+    ASSERT_EQ(solver.Solve(moved_a, solution), QpStatus::kOptimal);
+    EXPECT_EQ(solver.statistics().reused_hessian, reuse);
+    EXPECT_FALSE(solver.statistics().reused_active_set);
+    EXPECT_LE(DistanceToCold(moved_a, solution), kWarmColdTolerance);
   }
 }
 
