@@ -1,14 +1,16 @@
 // Cost against chain length (issue 14 item 4, docs/scaling.md): on the
 // synthetic chains of 9-40 joints (tests/support/synthetic_chain.h: the Gen3
 // arm with a k-joint pitch/yaw tool, an RCM on its shaft, a helix of the tip
-// starting at FK(q_ref)), with rcmik's default settings (manipulability on):
-//   PathPoint/<solver>/<n>: one Solve of path point kPoint from the solver's
-//     own converged point kPoint - 1, tracked from q_ref (as in
+// starting at FK(q_ref)), with rcmik's default settings, manipulability
+// optimisation on (m_on, the default) and off (m_off):
+//   PathPoint/<solver>/<m_on|m_off>/<n>: one Solve of path point kPoint from
+//     the solver's own converged point kPoint - 1, tracked from q_ref (as in
 //     bench/solver_benchmark.cc), for hqp, nsp, nlopt and ipopt;
-//   Step/<solver>/<n>: one control cycle (Step) of hqp and nsp there.
+//   Step/<solver>/<m_on|m_off>/<n>: one control cycle (Step) of hqp and nsp there.
 // max_time_ms = 1e3 so that the iteration budget, not the clock, ends a
 // solve. Counters: joints, converged (share of timed solves), solver_iterations
-// (of the last one), seeds_converged (of the kPoint tracked points before).
+// (of the last one), seeds_converged (of the kPoint tracked points before),
+// seed_joints_at_limits (joints of the seed within 1e-6 of a limit).
 // The kinematics over the same chains are in bench/kinematics_benchmark.cc.
 // Usage: bench/run_scaling_benchmarks.sh (writes docs/scaling.md).
 #include <benchmark/benchmark.h>
@@ -16,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "rcmik/solvers/registry.h"
@@ -30,8 +33,9 @@ constexpr double kTimeBudgetMs = 1e3;  // per point: iterations decide
 const char* const kPathPointSolvers[] = {"hqp", "nsp", "nlopt", "ipopt"};
 const char* const kStepSolvers[] = {"hqp", "nsp"};
 
-SolverSettings Settings() {
-  SolverSettings settings;  // rcmik's defaults: manipulability on
+SolverSettings Settings(bool manipulability) {
+  SolverSettings settings;  // rcmik's defaults
+  settings.manipulability = manipulability;
   settings.max_time_ms = kTimeBudgetMs;
   return settings;
 }
@@ -51,15 +55,16 @@ const testing::SyntheticChain& Chain(int n) {
 struct Seed {
   VectorX q;
   int converged = 0;
+  int at_limits = 0;  // joints within 1e-6 of a limit at q
 };
-const Seed& TrackedSeed(const std::string& solver_name, int n) {
-  static std::map<std::pair<std::string, int>, Seed> seeds;
-  const auto key = std::make_pair(solver_name, n);
+const Seed& TrackedSeed(const std::string& solver_name, int n, bool manipulability) {
+  static std::map<std::tuple<std::string, int, bool>, Seed> seeds;
+  const auto key = std::make_tuple(solver_name, n, manipulability);
   const auto found = seeds.find(key);
   if (found != seeds.end()) return found->second;
   const testing::SyntheticChain& chain = Chain(n);
   std::unique_ptr<IkSolver> seeder = CreateSolver(solver_name);
-  seeder->Setup(chain.model, chain.rcm, Settings());
+  seeder->Setup(chain.model, chain.rcm, Settings(manipulability));
   Seed seed{chain.q_ref, 0};
   SolveResult r;
   for (int i = 0; i < kPoint; ++i) {
@@ -69,14 +74,20 @@ const Seed& TrackedSeed(const std::string& solver_name, int n) {
       ++seed.converged;
     }
   }
+  const VectorX& lower = chain.model.lower_limits();
+  const VectorX& upper = chain.model.upper_limits();
+  for (int j = 0; j < n; ++j) {
+    seed.at_limits += seed.q[j] - lower[j] < 1e-6 || upper[j] - seed.q[j] < 1e-6 ? 1 : 0;
+  }
   return seeds[key] = seed;
 }
 
-void BM_PathPoint(benchmark::State& state, const std::string& solver_name, int n) {
+void BM_PathPoint(benchmark::State& state, const std::string& solver_name, int n,
+                  bool manipulability) {
   const testing::SyntheticChain& chain = Chain(n);
-  const Seed& seed = TrackedSeed(solver_name, n);
+  const Seed& seed = TrackedSeed(solver_name, n, manipulability);
   std::unique_ptr<IkSolver> solver = CreateSolver(solver_name);
-  solver->Setup(chain.model, chain.rcm, Settings());
+  solver->Setup(chain.model, chain.rcm, Settings(manipulability));
   SolveResult result;
   int converged = 0, runs = 0;
   for (auto _ : state) {
@@ -89,13 +100,14 @@ void BM_PathPoint(benchmark::State& state, const std::string& solver_name, int n
   state.counters["converged"] = runs > 0 ? static_cast<double>(converged) / runs : 0.0;
   state.counters["solver_iterations"] = result.iterations;
   state.counters["seeds_converged"] = seed.converged;
+  state.counters["seed_joints_at_limits"] = seed.at_limits;
 }
 
-void BM_Step(benchmark::State& state, const std::string& solver_name, int n) {
+void BM_Step(benchmark::State& state, const std::string& solver_name, int n, bool manipulability) {
   const testing::SyntheticChain& chain = Chain(n);
-  const Seed& seed = TrackedSeed(solver_name, n);
+  const Seed& seed = TrackedSeed(solver_name, n, manipulability);
   std::unique_ptr<IkSolver> solver = CreateSolver(solver_name);
-  solver->Setup(chain.model, chain.rcm, Settings());
+  solver->Setup(chain.model, chain.rcm, Settings(manipulability));
   VectorX qdot(n);
   bool ok = true;
   for (auto _ : state) {
@@ -105,23 +117,27 @@ void BM_Step(benchmark::State& state, const std::string& solver_name, int n) {
   if (!ok) state.SkipWithError("Step did not return kOk");
   state.counters["joints"] = n;
   state.counters["seeds_converged"] = seed.converged;
+  state.counters["seed_joints_at_limits"] = seed.at_limits;
 }
 
 void RegisterAll() {
-  for (const int n : testing::kSyntheticSizes) {
-    for (const char* solver : kStepSolvers) {
-      if (!SolverAvailable(solver)) continue;
-      benchmark::RegisterBenchmark(
-          ("Step/" + std::string(solver) + "/" + std::to_string(n)).c_str(), BM_Step,
-          std::string(solver), n)
-          ->Unit(benchmark::kMicrosecond);
-    }
-    for (const char* solver : kPathPointSolvers) {
-      if (!SolverAvailable(solver)) continue;  // an optional backend not in this build
-      benchmark::RegisterBenchmark(
-          ("PathPoint/" + std::string(solver) + "/" + std::to_string(n)).c_str(), BM_PathPoint,
-          std::string(solver), n)
-          ->Unit(benchmark::kMicrosecond);
+  for (const bool m : {true, false}) {
+    const std::string on = m ? "/m_on/" : "/m_off/";
+    for (const int n : testing::kSyntheticSizes) {
+      for (const char* solver : kStepSolvers) {
+        if (!SolverAvailable(solver)) continue;
+        benchmark::RegisterBenchmark(
+            ("Step/" + std::string(solver) + on + std::to_string(n)).c_str(), BM_Step,
+            std::string(solver), n, m)
+            ->Unit(benchmark::kMicrosecond);
+      }
+      for (const char* solver : kPathPointSolvers) {
+        if (!SolverAvailable(solver)) continue;  // an optional backend not in this build
+        benchmark::RegisterBenchmark(
+            ("PathPoint/" + std::string(solver) + on + std::to_string(n)).c_str(), BM_PathPoint,
+            std::string(solver), n, m)
+            ->Unit(benchmark::kMicrosecond);
+      }
     }
   }
 }

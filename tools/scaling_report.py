@@ -37,17 +37,17 @@ KINEMATICS = [
     ("KdlForwardKinematicsTipJacobian", "KDL FK + tip Jacobian", 0),
     ("KdlManipulabilityGradientCentralDifference", "KDL central-difference gradient of m (2n J)", 0),
 ]
-SOLVERS = [
-    ("Step/hqp", "hqp Step", 1),
-    ("Step/nsp", "nsp Step", 1),
-    ("PathPoint/hqp", "hqp path point", 1),
-    ("PathPoint/nsp", "nsp path point", 1),
-    ("PathPoint/nlopt", "nlopt path point", 1),
-    ("PathPoint/ipopt", "ipopt path point", 1),
-]
+# Manipulability optimisation on (panel 1) and off (panel 2).
+SOLVERS = [("%s/%s/%s" % (kind, solver, m), "%s %s, m %s" % (solver, what, m[2:]), panel)
+           for m, panel in (("m_on", 1), ("m_off", 2))
+           for kind, solver, what in (("Step", "hqp", "Step"), ("Step", "nsp", "Step"),
+                                      ("PathPoint", "hqp", "path point"),
+                                      ("PathPoint", "nsp", "path point"),
+                                      ("PathPoint", "nlopt", "path point"),
+                                      ("PathPoint", "ipopt", "path point"))]
 
 
-PER_ITERATION = ["PathPoint/hqp", "PathPoint/nsp", "PathPoint/nlopt", "PathPoint/ipopt"]
+PER_ITERATION = [key for key, _, _ in SOLVERS if key.startswith("PathPoint/")]
 
 
 def per_iteration(points):
@@ -74,8 +74,8 @@ def series(kin, sol):
         if chain.startswith("Synthetic") and what in out:
             out[what][int(chain[len("Synthetic"):])] = b
     for name, b in sol.items():
-        kind, solver, n = name.split("/")
-        key = kind + "/" + solver
+        kind, solver, m, n = name.split("/")
+        key = "/".join((kind, solver, m))
         if key in out:
             out[key][int(n)] = b
     return out
@@ -137,7 +137,7 @@ def main():
 
     # ---- figure ----
     os.makedirs(os.path.dirname(args.figure), exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2))
+    fig, axes = plt.subplots(1, 3, figsize=(18, 5.6))
     fits = {}
     for key, points in data.items():
         if not points:
@@ -154,7 +154,9 @@ def main():
         if f is not None:
             ax.plot(ns, [math.exp(f[2]) * n ** f[0] for n in ns], "--", color=line.get_color(),
                     linewidth=0.8)
-    for ax, title in zip(axes, ("Kinematics (one call)", "Solvers (one Step, one path point)")):
+    for ax, title in zip(axes, ("Kinematics (one call)",
+                                "Solvers, manipulability on (one Step, one path point)",
+                                "Solvers, manipulability off")):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xticks(sizes)
@@ -202,12 +204,14 @@ def main():
       "differences of m (2n times FK + J + m, step 1e-6); and orocos-kdl on the same chain "
       "(`ChainFkSolverPos_recursive` + `ChainJntToJacSolver`; central differences of "
       "sqrt(det(J J^T)) with 2n `JntToJac`).")
-    w("- Solvers (`bench/scaling_benchmark.cc`, rcmik's default settings, manipulability on, "
-      "RCM task): one Step of hqp and nsp, and one path point (Solve of point 10 from the "
+    w("- Solvers (`bench/scaling_benchmark.cc`, rcmik's default settings with the manipulability "
+      "optimisation on (m on, the default) and off (m off), each solver's default task layout "
+      "with the RCM): one Step of hqp and nsp, and one path point (Solve of point 10 from the "
       "solver's own converged point 9, tracked from q_ref) of hqp, nsp, nlopt and ipopt, "
       "through the solver registry; max_time_ms = 1e3 so that iterations, not the clock, end "
       "a solve. A path point counts the solver's iterations, which change with n (the "
-      "per-iteration time is in the table too). Sizes where a timed solve or one of the 10 "
+      "per-iteration time is in the tables too; it is the path point's time over the "
+      "iterations of its last timed solve). Sizes where a timed solve or one of the 10 "
       "tracked points before it did not converge are marked and left out of the fits.\n")
     w("![time against n](%s)\n" % rel_figure)
     w("## Fitted exponents p (t ~ n^p, least squares on log-log)\n")
@@ -227,6 +231,12 @@ def main():
             "-" if lo is None else fmt_us(to_us(lo)), "-" if hi is None else fmt_us(to_us(hi)),
             "-" if lo is None or hi is None else "%.1f" % (to_us(hi) / to_us(lo))))
     w("")
+    loose = [label for key, label, points in rows if fit(points) and fit(points)[1] < 0.9]
+    if loose:
+        w("R^2 below 0.9 over n = %d-%d (%s): a power law does not describe these series over the "
+          "range (their iteration counts change with n, or a cost that does not grow with n "
+          "dominates); read their medians and per-iteration rows rather than p.\n" % (
+              sizes[0], sizes[-1], "; ".join(loose)))
     w("## Medians (CPU time, us)\n")
     w("| series | " + " | ".join("n = %d" % n for n in sizes) + " |")
     w("|---|" + "---|" * len(sizes))
@@ -242,6 +252,8 @@ def main():
             cell = fmt_us(to_us(b))
             if "solver_iterations" in b:
                 cell += " (%d it)" % b["solver_iterations"]
+            if b.get("seed_joints_at_limits", 0) > 0:
+                cell += " (%d joints at limits)" % b["seed_joints_at_limits"]
             if not valid(b):
                 cell += " **not converged**"
             cells.append(cell)
