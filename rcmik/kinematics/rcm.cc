@@ -27,7 +27,8 @@ RcmState::RcmState(const Model& model)
   J_post.setZero();
 }
 
-bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state) {
+bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
+                bool with_jacobian) {
   const Vector3 p_pre = data.X_BF[rcm.pre_frame].translation();
   const Vector3 p_s = data.X_BF[rcm.post_frame].translation() - p_pre;
   state.shaft_length = p_s.norm();
@@ -44,6 +45,7 @@ bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, Rc
   state.residual_B = rcm.p_trocar_B - state.p_rcm_B;
   state.error = state.residual_B.norm();
   state.shaft_fraction = along / state.shaft_length;
+  if (!with_jacobian) return true;
 
   // Eqs. 15-16: J_rcm = P J_pre + (s r^T + (s.r) I) P (J_post - J_pre) / |p_s|, P = I - s s^T.
   FrameJacobian(model, data, rcm.pre_frame, state.J_pre);

@@ -44,9 +44,12 @@ struct RcmState {
 
 // Requires ForwardKinematics at q. Returns false when the shaft frames
 // coincide (|p_s| below kMinShaftLength): the shaft line is then undefined,
-// error is +inf and J_rcm zero. Otherwise fills `state` and returns true.
+// error is +inf and J_rcm zero. Otherwise fills `state` and returns true;
+// without `with_jacobian`, everything but J_rcm (and its scratch), which is
+// left as it was.
 inline constexpr double kMinShaftLength = 1e-9;  // m
-bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state);
+bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
+                bool with_jacobian = true);
 
 // Orthonormal columns u, v spanning the plane perpendicular to the unit shaft
 // direction s, where p_trocar - p_rcm always lies: u is the base axis least

@@ -5,13 +5,11 @@
 #include <limits>
 
 #include "rcmik/kinematics/se3.h"
+#include "rcmik/tasks/manipulability_task.h"
+#include "rcmik/tasks/pose_task.h"
+#include "rcmik/tasks/rcm_task.h"
 
 namespace rcmik {
-namespace {
-// m below which the log-m row is taken at this m (a singular chain).
-constexpr double kMinManipulability = 1e-9;
-}  // namespace
-
 namespace {
 Stack DefaultStack(const Model& model, const std::optional<RcmGeometry>& rcm,
                    const SolverSettings& settings) {
@@ -34,25 +32,42 @@ IkEvaluation::IkEvaluation(const IkProblem& problem)
       rcm_(problem.rcm()),
       data_(problem.model()),
       manipulability_workspace_(problem.num_joints()),
-      rcm_state_(problem.model()),
+      own_rcm_state_(problem.model()),
       J_ee_(6, problem.num_joints()),
-      pose_A_(6, problem.num_joints()),
-      rcm_task_A_(2, problem.num_joints()),
-      gradient_(problem.num_joints()),
-      manipulability_A_(problem.num_joints()),
+      own_gradient_(problem.num_joints()),
       qdot_lower_(problem.num_joints()),
       qdot_upper_(problem.num_joints()) {
   J_ee_.setZero();
-  pose_A_.setZero();
-  rcm_task_A_.setZero();
-  gradient_.setZero();
-  manipulability_A_.setZero();
+  own_gradient_.setZero();
+  qdot_lower_.setZero();
+  qdot_upper_.setZero();
   for (const auto& level : stack().levels) {
     std::vector<TaskRows> rows;
     for (const StackTask& t : level) rows.push_back(MakeRows(t));
     level_rows_.push_back(std::move(rows));
   }
   for (const StackTask& t : stack().constraints) constraint_rows_.push_back(MakeRows(t));
+  // The first task of each kind that reports what the accessors do.
+  for (std::size_t k = 0; k < level_rows_.size(); ++k) {
+    for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
+      const Task* task = stack().levels[k][i].task.get();
+      const TaskRows* rows = &level_rows_[k][i];
+      if (const auto* rcm = dynamic_cast<const RcmTask*>(task)) {
+        if (!rcm_rows_ && rcm_ && rcm->pre_frame() == rcm_->pre_frame &&
+            rcm->post_frame() == rcm_->post_frame) {
+          rcm_rows_ = rows;
+          rcm_state_ = &RcmTask::State(*rows->workspace);
+        }
+      } else if (const auto* pose = dynamic_cast<const PoseTask*>(task)) {
+        if (!pose_rows_ && pose->variant() == PoseVariant::kFull) pose_rows_ = rows;
+      } else if (const auto* m = dynamic_cast<const ManipulabilityTask*>(task)) {
+        if (!manipulability_rows_ && m->manipulability_kind() == ManipulabilityKind::kFull) {
+          manipulability_rows_ = rows;
+          gradient_ = &ManipulabilityTask::Gradient(*rows->workspace);
+        }
+      }
+    }
+  }
 }
 
 IkEvaluation::TaskRows IkEvaluation::MakeRows(const StackTask& t) const {
@@ -67,9 +82,10 @@ void IkEvaluation::SetTrocar(const Vector3& p_trocar_B) {
   if (rcm_) rcm_->p_trocar_B = p_trocar_B;
 }
 
-void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd) {
+void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
+                                 bool with_jacobian) {
   const Vector3 trocar = rcm_ ? rcm_->p_trocar_B : Vector3::Zero();
-  const TaskContext context{model(), data_, q, X_BEd, trocar};
+  const TaskContext context{model(), data_, q, X_BEd, trocar, with_jacobian};
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
     rows.valid = t.task->Evaluate(context, *rows.workspace, rows.value, rows.jacobian);
@@ -105,27 +121,23 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
   const Model& model = problem_.model();
   const int tip = model.tip_frame();
   ForwardKinematics(model, data_, q);
-  FrameJacobian(model, data_, tip, J_ee_);
-  const Pose& X_BE = data_.X_BF[tip];
-  e_ee_ = PoseError(X_BE, X_BEd);
-  pose_error_ = e_ee_.norm();
-  if (rcm_) rcm_valid_ = ComputeRcm(model, data_, *rcm_, rcm_state_);
-  EvaluateStack(q, X_BEd);
-  if (!with_tasks) {
-    manipulability_ = Manipulability(J_ee_);
-    return;
+  EvaluateStack(q, X_BEd, with_tasks);
+  pose_error_ = pose_rows_ ? pose_rows_->value.norm() : PoseError(data_.X_BF[tip], X_BEd).norm();
+  if (rcm_rows_) {
+    rcm_valid_ = rcm_rows_->valid;
+  } else if (rcm_) {
+    rcm_valid_ = ComputeRcm(model, data_, *rcm_, own_rcm_state_, with_tasks);
   }
-  manipulability_ = ManipulabilityAndGradient(J_ee_, ManipulabilityKind::kFull,
-                                              manipulability_workspace_, gradient_);
-  // grad(log m); the floor only guards a singular configuration (m = 0).
-  manipulability_A_ =
-      (settings().dt / std::max(manipulability_, kMinManipulability)) * gradient_.transpose();
-  PoseErrorJacobian(X_BE, X_BEd, J_ee_, pose_A_);
-  if (rcm_ && rcm_valid_) {
-    const Eigen::Matrix<double, 3, 2> U = ShaftNormalBasis(rcm_state_.shaft_direction_B);
-    rcm_task_A_.noalias() = U.transpose() * rcm_state_.J_rcm;
-    rcm_task_b_.noalias() = settings().gains.K_r1 * U.transpose() * rcm_state_.residual_B;
+  if (manipulability_rows_) {
+    manipulability_ = ManipulabilityTask::Manipulability(*manipulability_rows_->workspace);
+  } else {
+    FrameJacobian(model, data_, tip, J_ee_);
+    manipulability_ = with_tasks
+                          ? ManipulabilityAndGradient(J_ee_, ManipulabilityKind::kFull,
+                                                      manipulability_workspace_, own_gradient_)
+                          : Manipulability(J_ee_);
   }
+  if (!with_tasks) return;
   const double inv_dt = 1.0 / settings().dt;
   qdot_lower_ = ((model.lower_limits() - q) * inv_dt).cwiseMax(-model.velocity_limits());
   qdot_upper_ = ((model.upper_limits() - q) * inv_dt).cwiseMin(model.velocity_limits());

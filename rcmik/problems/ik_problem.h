@@ -88,22 +88,23 @@ class IkEvaluation {
   // the next call; the problem's own trocar before the first call.
   void SetTrocar(const Vector3& p_trocar_B);
 
-  // Evaluates everything at q for the target pose. With `with_tasks` false
-  // only the errors and m are computed (no Jacobians, no gradient): the cheap
-  // check of a returned configuration. Does not allocate.
+  // Evaluates the stack at q for the target pose, and the errors and m
+  // (read from the stack's own RCM, pose and manipulability tasks where it
+  // has them: each is computed once). With `with_tasks` false every task runs
+  // in its value-only mode (TaskContext::with_jacobian): values, errors and m
+  // but no Jacobians, no gradient, no velocity bounds; the cheap check of a
+  // trial or a returned configuration. Does not allocate.
   void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true);
 
   // Results of the last Evaluate.
   const Data& data() const { return data_; }
-  const Matrix6X& tip_jacobian() const {
-    return J_ee_;
-  }  // 6 x n, rcmik/kinematics/types.h convention
-  const Vector6& pose_error_vector() const { return e_ee_; }
-  double pose_error() const { return pose_error_; }                        // |e|
-  double rcm_error() const { return has_rcm() ? rcm_state_.error : 0.0; }  // m
-  const RcmState& rcm_state() const { return rcm_state_; }
-  double manipulability() const { return manipulability_; }
-  const VectorX& manipulability_gradient() const { return gradient_; }
+  double pose_error() const { return pose_error_; }                         // |Log6(X_BE^-1 X_BEd)|
+  double rcm_error() const { return has_rcm() ? rcm_state().error : 0.0; }  // m
+  // J_rcm only after an Evaluate with tasks.
+  const RcmState& rcm_state() const { return *rcm_state_; }
+  double manipulability() const { return manipulability_; }  // m of the 6 x n tip Jacobian
+  // grad(m) (n), after an Evaluate with tasks.
+  const VectorX& manipulability_gradient() const { return *gradient_; }
   bool rcm_valid() const { return rcm_valid_; }  // false if the shaft frames coincide
   // Every task and constraint of the stack under its tolerance (objectives
   // and posture never block), every task defined at q.
@@ -113,7 +114,7 @@ class IkEvaluation {
   // the order of stack().levels[k] and stack().constraints.
   struct TaskRows {
     VectorX value;     // c(q), task.rows()
-    MatrixX jacobian;  // dc/dq, task.rows() x n
+    MatrixX jacobian;  // dc/dq, task.rows() x n; after an Evaluate with tasks
     double error = 0.0;
     bool valid = true;  // false where the task is undefined at q
     std::unique_ptr<TaskWorkspace> workspace;
@@ -129,46 +130,36 @@ class IkEvaluation {
   // The same over every task and constraint of the stack.
   double error_ratio() const;
 
-  // Task rows (valid after Evaluate with tasks).
-  const Matrix3X& rcm_A() const { return rcm_state_.J_rcm; }
-  Vector3 rcm_b() const { return settings().gains.K_r1 * rcm_state_.residual_B; }
-  // The RCM task on the two directions perpendicular to the shaft
-  // (rcmik/kinematics/rcm.h ShaftNormalBasis; 2 x n, 2):
-  // p_trocar - p_rcm is always perpendicular to the shaft, and the third row
-  // of J_rcm (p_rcm sliding along the shaft) is no part of the task; kept as
-  // a strict row it would remove a degree of freedom the pose needs.
-  const Eigen::Matrix<double, 2, Eigen::Dynamic>& rcm_task_A() const { return rcm_task_A_; }
-  const Eigen::Vector2d& rcm_task_b() const { return rcm_task_b_; }
-  const Matrix6X& pose_A() const { return pose_A_; }
-  Vector6 pose_b() const { return settings().gains.K_r2 * e_ee_; }
-  Eigen::Ref<const Eigen::RowVectorXd> manipulability_A() const { return manipulability_A_; }
-  double manipulability_b() const { return settings().gains.K_r3; }
-
-  // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max.
+  // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max;
+  // after an Evaluate with tasks.
   const VectorX& velocity_lower() const { return qdot_lower_; }
   const VectorX& velocity_upper() const { return qdot_upper_; }
 
  private:
-  void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd);
+  void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian);
   TaskRows MakeRows(const StackTask& t) const;
 
   const IkProblem& problem_;
   std::optional<RcmGeometry> rcm_;  // the problem's, with the current trocar
   std::vector<std::vector<TaskRows>> level_rows_;
   std::vector<TaskRows> constraint_rows_;
+  // The stack's tasks that compute what the accessors above report (null:
+  // none, computed here): the RCM of rcm_'s shaft, the full pose, the full
+  // manipulability.
+  const TaskRows* rcm_rows_ = nullptr;
+  const TaskRows* pose_rows_ = nullptr;
+  const TaskRows* manipulability_rows_ = nullptr;
   double min_clearance_ = 0.0;
   Data data_;
   ManipulabilityWorkspace manipulability_workspace_;
-  RcmState rcm_state_;
-  Matrix6X J_ee_, pose_A_;
-  Eigen::Matrix<double, 2, Eigen::Dynamic> rcm_task_A_;
-  Eigen::Vector2d rcm_task_b_ = Eigen::Vector2d::Zero();
-  Vector6 e_ee_ = Vector6::Zero();
+  RcmState own_rcm_state_;
+  const RcmState* rcm_state_ = &own_rcm_state_;
+  Matrix6X J_ee_;
   double pose_error_ = 0.0;
   double manipulability_ = 0.0;
   bool rcm_valid_ = true;
-  VectorX gradient_;
-  Eigen::RowVectorXd manipulability_A_;
+  VectorX own_gradient_;
+  const VectorX* gradient_ = &own_gradient_;
   VectorX qdot_lower_, qdot_upper_;
 };
 

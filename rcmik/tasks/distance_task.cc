@@ -62,17 +62,22 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
                             Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
   auto& ws = static_cast<DistanceWorkspace&>(workspace);
   const Vector3 a = ctx.data.X_BF[frame_a_].translation();
-  FrameJacobian(ctx.model, ctx.data, frame_a_, ws.J_a);
-  if (!is_segment()) ws.J_b.setZero();
   const Vector3 b = is_segment() ? Vector3(ctx.data.X_BF[frame_b_].translation()) : a;
-  if (is_segment()) FrameJacobian(ctx.model, ctx.data, frame_b_, ws.J_b);
+  if (ctx.with_jacobian) {
+    FrameJacobian(ctx.model, ctx.data, frame_a_, ws.J_a);
+    if (!is_segment()) ws.J_b.setZero();
+    if (is_segment()) FrameJacobian(ctx.model, ctx.data, frame_b_, ws.J_b);
+  }
 
   if (obstacle_ == Obstacle::kHalfSpace) {
     const double d_a = plane_.normal_B.dot(a - plane_.point_B);
     const double d_b = plane_.normal_B.dot(b - plane_.point_B);
     const bool use_a = !is_segment() || d_a <= d_b;
     value[0] = (use_a ? d_a : d_b) - min_;
-    jacobian.row(0).noalias() = plane_.normal_B.transpose() * (use_a ? ws.J_a : ws.J_b).topRows(3);
+    if (ctx.with_jacobian) {
+      jacobian.row(0).noalias() =
+          plane_.normal_B.transpose() * (use_a ? ws.J_a : ws.J_b).topRows(3);
+    }
     return true;
   }
   // Sphere: the closest point of the segment to the centre.
@@ -86,6 +91,7 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
   if (centre_distance < kMinCentreDistance) return false;
   const Vector3 u = offset / centre_distance;
   value[0] = centre_distance - sphere_.radius - min_;
+  if (!ctx.with_jacobian) return true;
   jacobian.row(0).noalias() = (1.0 - t) * u.transpose() * ws.J_a.topRows(3);
   if (is_segment()) jacobian.row(0).noalias() += t * u.transpose() * ws.J_b.topRows(3);
   return true;

@@ -21,11 +21,12 @@ std::unique_ptr<TaskWorkspace> JointLimitTask::MakeWorkspace(const Model& /*mode
 bool JointLimitTask::Evaluate(const TaskContext& ctx, TaskWorkspace& /*workspace*/,
                               Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
   const int k = static_cast<int>(joints_.size());
-  jacobian.setZero();
+  if (ctx.with_jacobian) jacobian.setZero();
   for (int r = 0; r < k; ++r) {
     const int i = joints_[r];
     value[r] = ctx.q[i] - lower_[i];
     value[k + r] = upper_[i] - ctx.q[i];
+    if (!ctx.with_jacobian) continue;
     jacobian(r, i) = 1.0;
     jacobian(k + r, i) = -1.0;
   }

@@ -34,10 +34,19 @@ double ManipulabilityTask::Manipulability(const TaskWorkspace& workspace) {
   return static_cast<const ManipulabilityTaskWorkspace&>(workspace).m;
 }
 
+const VectorX& ManipulabilityTask::Gradient(const TaskWorkspace& workspace) {
+  return static_cast<const ManipulabilityTaskWorkspace&>(workspace).gradient;
+}
+
 bool ManipulabilityTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
                                   Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
   auto& ws = static_cast<ManipulabilityTaskWorkspace&>(workspace);
   FrameJacobian(ctx.model, ctx.data, tip_frame_, ws.J);
+  if (!ctx.with_jacobian) {
+    ws.m = rcmik::Manipulability(ws.J, kind_);
+    value[0] = std::log(std::max(ws.m, kMinManipulability));
+    return std::isfinite(value[0]);
+  }
   ws.m = ManipulabilityAndGradient(ws.J, kind_, ws.scratch, ws.gradient);
   const double m = std::max(ws.m, kMinManipulability);
   value[0] = std::log(m);

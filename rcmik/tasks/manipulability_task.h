@@ -28,8 +28,10 @@ class ManipulabilityTask final : public Task {
   bool Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::Ref<VectorX> value,
                 Eigen::Ref<MatrixX> jacobian) const override;
 
-  // m itself at the last Evaluate.
+  // m itself at the last Evaluate, and grad(m) (n) at the last one with the
+  // Jacobian.
   static double Manipulability(const TaskWorkspace& workspace);
+  static const VectorX& Gradient(const TaskWorkspace& workspace);
   ManipulabilityKind manipulability_kind() const { return kind_; }
 
  private:

@@ -21,6 +21,7 @@ std::unique_ptr<TaskWorkspace> PostureTask::MakeWorkspace(const Model& /*model*/
 bool PostureTask::Evaluate(const TaskContext& ctx, TaskWorkspace& /*workspace*/,
                            Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
   value = q_ref_ - ctx.q;
+  if (!ctx.with_jacobian) return true;
   jacobian.setZero();
   jacobian.diagonal().setConstant(-1.0);
   return true;

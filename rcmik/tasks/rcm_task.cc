@@ -42,11 +42,11 @@ bool RcmTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::
   geometry.pre_frame = pre_frame_;
   geometry.post_frame = post_frame_;
   geometry.p_trocar_B = ctx.p_trocar_B;
-  if (!ComputeRcm(ctx.model, ctx.data, geometry, ws.state)) return false;
+  if (!ComputeRcm(ctx.model, ctx.data, geometry, ws.state, ctx.with_jacobian)) return false;
   const Eigen::Matrix<double, 3, 2> U =
       ws.frozen_basis ? *ws.frozen_basis : ShaftNormalBasis(ws.state.shaft_direction_B);
   value.noalias() = U.transpose() * ws.state.residual_B;
-  jacobian.noalias() = -U.transpose() * ws.state.J_rcm;
+  if (ctx.with_jacobian) jacobian.noalias() = -U.transpose() * ws.state.J_rcm;
   return true;
 }
 

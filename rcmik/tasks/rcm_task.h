@@ -35,7 +35,8 @@ class RcmTask final : public Task {
   // Evaluate then uses the basis of this shaft direction instead of the
   // current one (nullopt: back to the current one).
   static void FreezeBasis(TaskWorkspace& workspace, const std::optional<Vector3>& shaft_direction);
-  // The full RCM state (p_rcm, e_rcm, shaft) of the last Evaluate.
+  // The full RCM state (p_rcm, e_rcm, shaft) of the last Evaluate (J_rcm
+  // only from one with the Jacobian).
   static const RcmState& State(const TaskWorkspace& workspace);
 
   int pre_frame() const { return pre_frame_; }

@@ -33,12 +33,16 @@ enum class TaskKind { kEquality, kInequality, kObjective };
 // What a task sees at one configuration. ForwardKinematics(model, data, q)
 // has run; X_BEd is the tip target of the current path point and p_trocar_B
 // the trocar at that point (it may move: RcmMotion in rcmik/problems/scenario.h).
+// Without with_jacobian only the value (and what Error reads) is wanted, e.g.
+// by a line-search trial: a task may then leave the Jacobian as it is and
+// skip the work (value-only mode; the value must equal the full evaluation's).
 struct TaskContext {
   const Model& model;
   const Data& data;
   Eigen::Ref<const VectorX> q;  // n joint values, chain order
   const Pose& X_BEd;
   const Vector3& p_trocar_B;
+  bool with_jacobian = true;
 };
 
 // Per-task scratch space, sized for one model.
@@ -59,9 +63,9 @@ class Task {
 
   virtual std::unique_ptr<TaskWorkspace> MakeWorkspace(const Model& model) const = 0;
 
-  // c(q) into value (rows()) and dc/dq into jacobian (rows() x n), at the
-  // configuration of ctx.data. Returns false where c is undefined (e.g. the
-  // shaft frames coincide); value and jacobian are then unspecified.
+  // c(q) into value (rows()) and dc/dq into jacobian (rows() x n; only with
+  // ctx.with_jacobian), at the configuration of ctx.data. Returns false where c is undefined (e.g.
+  // the shaft frames coincide); value and jacobian are then unspecified.
   virtual bool Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::Ref<VectorX> value,
                         Eigen::Ref<MatrixX> jacobian) const = 0;
 

@@ -62,6 +62,23 @@ std::unique_ptr<IkSolver> Cascade(const ScenarioInstance& instance,
   return solver;
 }
 
+// |J qdot + K_r c| of the first equality task of `type` in the solver's
+// stack, at its last evaluation: the residual of the linearised row
+// J qdot = -K_r c that hqp solves (eq. 1).
+double TaskResidual(const IkSolver& solver, std::string_view type, const VectorX& qdot) {
+  const IkEvaluation& p = solver.evaluation();
+  for (int k = 0; k < p.stack().num_levels(); ++k) {
+    for (int i = 0; i < static_cast<int>(p.stack().levels[k].size()); ++i) {
+      const StackTask& t = p.stack().levels[k][i];
+      if (t.task->type() != type) continue;
+      const IkEvaluation::TaskRows& rows = p.level_rows(k, i);
+      return (rows.jacobian * qdot + t.gain * rows.value).norm();
+    }
+  }
+  ADD_FAILURE() << "no task " << type << " in " << solver.name() << "'s stack";
+  return 0.0;
+}
+
 class EverySolver : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EverySolver, ReturnsFiniteConfigurationsWithinLimitsOnThePaperScenarios) {
@@ -263,9 +280,8 @@ TEST(HierarchicalQp, LowerLevelsDoNotChangeTheRcmLevel) {
     ASSERT_EQ(rcm_only->Step(instance.path[i], q, qdot_1), StepStatus::kOk);
     ASSERT_EQ(cascade.Step(instance.path[i], q, qdot_2), StepStatus::kOk);
     ASSERT_EQ(cascade.num_solved_levels(), 2);
-    const IkEvaluation& p = cascade.evaluation();
-    const double residual_1 = (p.rcm_task_A() * qdot_1 - p.rcm_task_b()).norm();
-    const double residual_2 = (p.rcm_task_A() * qdot_2 - p.rcm_task_b()).norm();
+    const double residual_1 = TaskResidual(cascade, "rcm", qdot_1);
+    const double residual_2 = TaskResidual(cascade, "rcm", qdot_2);
     EXPECT_NEAR(residual_2, residual_1, 1e-9) << "point " << i;
     // And the lower level did change the motion (the test can fail).
     EXPECT_GT((qdot_2 - qdot_1).norm(), 1e-6);
@@ -418,12 +434,10 @@ TEST(HierarchicalQp, WeightedQpTradesTheRcmOnAConflictingTarget) {
     ASSERT_EQ(rcm_only.Step(instance.path[i], q, qdot_rcm), StepStatus::kOk);
     ASSERT_EQ(hqp->Step(instance.path[i], q, qdot_hqp), StepStatus::kOk);
     ASSERT_EQ(wqp->Step(instance.path[i], q, qdot_wqp), StepStatus::kOk);
-    const IkEvaluation& p = rcm_only.evaluation();
-    const auto rcm_residual = [&](const VectorX& qdot) {
-      return (p.rcm_task_A() * qdot - p.rcm_task_b()).norm();
-    };
+    // hqp's evaluation at q holds both rows ([[rcm], [pose, manipulability]]).
+    const auto rcm_residual = [&](const VectorX& qdot) { return TaskResidual(*hqp, "rcm", qdot); };
     const auto pose_residual = [&](const VectorX& qdot) {
-      return (p.pose_A() * qdot - p.pose_b()).norm();
+      return TaskResidual(*hqp, "pose", qdot);
     };
     EXPECT_NEAR(rcm_residual(qdot_hqp), rcm_residual(qdot_rcm), 1e-9) << "point " << i;
     EXPECT_GT(rcm_residual(qdot_wqp) - rcm_residual(qdot_rcm), kMargin) << "point " << i;
@@ -463,13 +477,11 @@ TEST(HierarchicalQp, ManipulabilityLevelDoesNotChangeThePoseLevel) {
       ASSERT_TRUE(restoration.Run(instance.path[i - 1], q, iterations, [] { return false; }));
       ASSERT_EQ(two.Step(instance.path[i], q, qdot_2), StepStatus::kOk);
       ASSERT_EQ(hqp3->Step(instance.path[i], q, qdot_3), StepStatus::kOk);
-      const IkEvaluation& p = two.evaluation();
-      const double pose_2 = (p.pose_A() * qdot_2 - p.pose_b()).norm();
-      const double pose_3 = (p.pose_A() * qdot_3 - p.pose_b()).norm();
+      const double pose_2 = TaskResidual(two, "pose", qdot_2);
+      const double pose_3 = TaskResidual(two, "pose", qdot_3);
       EXPECT_NEAR(pose_3, pose_2, 1e-9) << name << " point " << i;
       if (instance.rcm) {
-        EXPECT_NEAR((p.rcm_task_A() * qdot_3 - p.rcm_task_b()).norm(),
-                    (p.rcm_task_A() * qdot_2 - p.rcm_task_b()).norm(), 1e-9)
+        EXPECT_NEAR(TaskResidual(two, "rcm", qdot_3), TaskResidual(two, "rcm", qdot_2), 1e-9)
             << name << " point " << i;
       }
       EXPECT_GT((qdot_3 - qdot_2).norm(), 1e-6) << name << " point " << i;

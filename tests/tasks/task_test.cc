@@ -129,6 +129,54 @@ TEST_P(EveryTask, JacobianMatchesCentralDifferences) {
   }
 }
 
+// The value-only mode (TaskContext::with_jacobian false, the line-search
+// trials of IkSolver) gives the full evaluation's value and error exactly,
+// for every registered type, from a workspace that last evaluated elsewhere.
+TEST_P(EveryTask, ValueOnlyEqualsTheFullEvaluation) {
+  const Chain& chain = GetParam();
+  const Model model = LoadChain(chain.urdf);
+  const std::string shaft_to = ShaftEnd(model, chain);
+  const Pose X_BEd = Exp6((Vector6() << 0.4, -0.1, 0.3, 0.3, -0.2, 0.5).finished());
+  const Vector3 trocar(0.45, -0.02, 0.4);
+  const TaskBuildContext context{model, chain.shaft_from, shaft_to};
+  Data data(model);
+  for (const std::string& type : TaskTypes()) {
+    const int variants = type == "distance" ? 4 : 1;
+    for (int variant = 0; variant < variants; ++variant) {
+      const auto task =
+          MakeTask(GenericSpec(type, model, chain.shaft_from, shaft_to, variant), context, type);
+      auto full_ws = task->MakeWorkspace(model);
+      auto value_ws = task->MakeWorkspace(model);
+      VectorX full(task->rows()), value_only(task->rows());
+      MatrixX jacobian(task->rows(), model.num_joints());
+      for (int k = 0; k < kConfigurations; ++k) {
+        const VectorX q = RandomConfiguration(model.lower_limits(), model.upper_limits(), 500 + k);
+        const std::string where = std::string(chain.urdf) + " " + type + " variant " +
+                                  std::to_string(variant) + " q#" + std::to_string(k);
+        ForwardKinematics(model, data, q);
+        const bool full_ok =
+            task->Evaluate({model, data, q, X_BEd, trocar}, *full_ws, full, jacobian);
+        const bool value_ok =
+            task->Evaluate({model, data, q, X_BEd, trocar, /*with_jacobian=*/false}, *value_ws,
+                           value_only, jacobian);
+        EXPECT_EQ(value_ok, full_ok) << where;
+        EXPECT_EQ(value_only, full) << where;
+        EXPECT_EQ(task->Error(*value_ws, value_only), task->Error(*full_ws, full)) << where;
+        if (type == "manipulability" || type == "translational_manipulability") {
+          EXPECT_EQ(ManipulabilityTask::Manipulability(*value_ws),
+                    ManipulabilityTask::Manipulability(*full_ws))
+              << where;
+        }
+        if (type == "rcm") {
+          EXPECT_EQ(RcmTask::State(*value_ws).residual_B, RcmTask::State(*full_ws).residual_B)
+              << where;
+          EXPECT_EQ(RcmTask::State(*value_ws).error, RcmTask::State(*full_ws).error) << where;
+        }
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Chains, EveryTask, ::testing::ValuesIn(kChains),
                          [](const ::testing::TestParamInfo<Chain>& param) {
                            std::string name = param.param.urdf;

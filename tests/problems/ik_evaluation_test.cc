@@ -1,0 +1,98 @@
+// IkEvaluation (rcmik/problems/ik_problem.h): what it reports (pose and RCM
+// errors, m and its gradient) is read from the stack's own tasks where the
+// stack has them and computed from the kinematics layer where it has not;
+// both must agree with the kinematics layer computed directly, and the
+// value-only evaluation (with_tasks false) with the full one.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rcmik/kinematics/manipulability.h"
+#include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
+#include "rcmik/problems/ik_problem.h"
+#include "rcmik/problems/scenario.h"
+#include "tests/support/finite_difference.h"
+
+namespace rcmik {
+namespace {
+
+std::string ScenarioFile(const std::string& name) {
+  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+// The stacks: the paper's (rcm, pose and manipulability tasks read), one
+// without any of them (all computed here), and one of reduced variants.
+std::vector<Stack> Stacks(const ScenarioInstance& instance) {
+  const Scenario& s = instance.scenario;
+  const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
+  auto spec = [](const char* type) {
+    TaskSpec t;
+    t.type = type;
+    return t;
+  };
+  std::vector<Stack> stacks;
+  stacks.push_back(PaperStack(instance.model, s.rcm->shaft_from, s.rcm->shaft_to, s.solver));
+  TaskSpec posture = spec("posture");
+  posture.reference = s.q0;
+  stacks.push_back(BuildStack({{posture}}, {}, context, s.solver));
+  stacks.push_back(
+      BuildStack({{spec("rcm")}, {spec("position")}, {spec("translational_manipulability")}}, {},
+                 context, s.solver));
+  return stacks;
+}
+
+TEST(IkEvaluation, ReportsWhatTheKinematicsLayerComputes) {
+  for (const char* name : {"kc2_helix_rcm", "iiwa_insertion_helix_rcm"}) {
+    const Scenario scenario = LoadScenario(ScenarioFile(name));
+    const ScenarioInstance instance = InstantiateScenario(scenario, 3);
+    const Model& model = instance.model;
+    const int n = model.num_joints();
+    Data data(model);
+    Matrix6X J(6, n);
+    ManipulabilityWorkspace mw(n);
+    VectorX gradient(n);
+    RcmState rcm_state(model);
+    int stack_index = 0;
+    for (const Stack& stack : Stacks(instance)) {
+      const IkProblem problem(model, instance.rcm, scenario.solver, stack);
+      IkEvaluation full(problem), value_only(problem);
+      for (int k = 0; k < 5; ++k) {
+        const VectorX q =
+            testing::RandomConfiguration(model.lower_limits(), model.upper_limits(), 40 + k);
+        const Pose& X_BEd = instance.path[k % instance.path.size()];
+        const std::string where =
+            std::string(name) + " stack " + std::to_string(stack_index) + " q#" + std::to_string(k);
+        full.Evaluate(q, X_BEd);
+        value_only.Evaluate(q, X_BEd, /*with_tasks=*/false);
+
+        ForwardKinematics(model, data, q);
+        FrameJacobian(model, data, model.tip_frame(), J);
+        const double m = ManipulabilityAndGradient(J, ManipulabilityKind::kFull, mw, gradient);
+        ASSERT_TRUE(ComputeRcm(model, data, *instance.rcm, rcm_state)) << where;
+        const double pose_error = PoseError(data.X_BF[model.tip_frame()], X_BEd).norm();
+
+        EXPECT_NEAR(full.pose_error(), pose_error, 1e-14) << where;
+        EXPECT_NEAR(full.rcm_error(), rcm_state.error, 1e-14) << where;
+        EXPECT_TRUE(full.rcm_state().J_rcm.isApprox(rcm_state.J_rcm, 1e-12)) << where;
+        EXPECT_NEAR(full.manipulability(), m, 1e-12 * m) << where;
+        EXPECT_TRUE(full.manipulability_gradient().isApprox(gradient, 1e-10)) << where;
+        // The value-only evaluation: the same values and errors.
+        EXPECT_EQ(value_only.pose_error(), full.pose_error()) << where;
+        EXPECT_EQ(value_only.rcm_error(), full.rcm_error()) << where;
+        EXPECT_EQ(value_only.manipulability(), full.manipulability()) << where;
+        EXPECT_EQ(value_only.error_ratio(), full.error_ratio()) << where;
+        EXPECT_EQ(value_only.Converged(), full.Converged()) << where;
+        for (int l = 0; l < stack.num_levels(); ++l) {
+          for (int i = 0; i < static_cast<int>(stack.levels[l].size()); ++i) {
+            EXPECT_EQ(value_only.level_rows(l, i).value, full.level_rows(l, i).value) << where;
+          }
+        }
+      }
+      ++stack_index;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rcmik
