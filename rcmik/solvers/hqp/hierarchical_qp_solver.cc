@@ -46,7 +46,11 @@ void HierarchicalQpSolver::DoSetup() {
   qp_.assign(levels, GoldfarbIdnaniSolver());
   problem_.assign(levels, QpProblem());
   solution_.assign(levels, QpSolution());
+  reduced_qp_.assign(levels, GoldfarbIdnaniSolver());
+  reduced_problem_.assign(levels, QpProblem());
+  reduced_solution_.assign(levels, QpSolution());
   level_qdot_.assign(levels, VectorX::Zero(n));
+  slack_.assign(levels, VectorX::Zero(n));
   level_damping_.assign(levels, p.pose_damping());
   int equality_rows = 0;    // least-squares rows of the levels above
   int inequality_rows = 0;  // constraints and inequality tasks down to this level
@@ -69,6 +73,9 @@ void HierarchicalQpSolver::DoSetup() {
     problem_[k].Resize(2 * n, rows);
     solution_[k].Resize(2 * n, rows);
     qp_[k].Setup(2 * n, rows);
+    reduced_problem_[k].Resize(n, rows);
+    reduced_solution_[k].Resize(n, rows);
+    reduced_qp_[k].Setup(n, rows);
     for (const StackTask& t : stack.levels[k]) {
       if (LeastSquares(t)) equality_rows += t.task->rows();
     }
@@ -108,11 +115,10 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       if (!p.level_rows(k, i).valid) return StepStatus::kNumericalError;
     }
     solved_levels_ = k + 1;
-    QpProblem& qp = problem_[k];
     const double K_d = level_damping_[k];
     const double K_w = k == 0 ? gains.K_w1 : gains.K_w2;
 
-    // Objective of eq. 1 in x = [u; s], qdot = u + s.
+    // Objective of eq. 1 in qdot: 1/2 qdot^T M qdot + h^T qdot.
     M_.setZero();
     M_.diagonal().setConstant(K_d);
     h_.setZero();
@@ -124,26 +130,13 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       M_.noalias() += A.transpose() * A;
       h_.noalias() -= A.transpose() * task_b_.head(task_rows_);
     }
-    qp.H.topLeftCorner(n, n) = M_;
-    qp.H.topRightCorner(n, n) = M_;
-    qp.H.bottomLeftCorner(n, n) = M_;
-    qp.H.bottomRightCorner(n, n) = M_;
-    qp.H.bottomRightCorner(n, n).diagonal().array() += K_w;
-    qp.g.head(n) = h_;
-    qp.g.tail(n) = h_;
-
-    // Bounds: u within the joint bounds; s free at level 1, then kept.
-    qp.lb.head(n) = p.velocity_lower();
-    qp.ub.head(n) = p.velocity_upper();
-    if (k == 0) {
-      qp.lb.tail(n).setConstant(-kQpInfinity);
-      qp.ub.tail(n).setConstant(kQpInfinity);
-    } else {
-      const auto s_prev = solution_[k - 1].x.tail(n);
-      qp.lb.tail(n) = s_prev.cwiseMin(0.0);
-      qp.ub.tail(n) = s_prev.cwiseMax(0.0);
-    }
-
+    // The level in qdot alone, qdot within the joint bounds (the slack-free
+    // problem: see the header for when it is the level's exact solution).
+    QpProblem& reduced = reduced_problem_[k];
+    reduced.H = M_;
+    reduced.g = h_;
+    reduced.lb = p.velocity_lower();
+    reduced.ub = p.velocity_upper();
     int r = 0;
     // Equality rows of every higher task, at the values the last level reached.
     if (k > 0) {
@@ -153,10 +146,9 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
           if (!LeastSquares(stack.levels[j][i])) continue;
           LoadLeastSquares(j, i);
           const auto A = task_A_.topRows(task_rows_);
-          qp.A.block(r, 0, task_rows_, n) = A;
-          qp.A.block(r, n, task_rows_, n) = A;
-          qp.lbA.segment(r, task_rows_).noalias() = A * qdot_prev;
-          qp.ubA.segment(r, task_rows_) = qp.lbA.segment(r, task_rows_);
+          reduced.A.middleRows(r, task_rows_) = A;
+          reduced.lbA.segment(r, task_rows_).noalias() = A * qdot_prev;
+          reduced.ubA.segment(r, task_rows_) = reduced.lbA.segment(r, task_rows_);
           r += task_rows_;
         }
       }
@@ -165,10 +157,9 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // tasks of this level and the levels above.
     auto inequality = [&](const StackTask& t, const IkEvaluation::TaskRows& rows) {
       const int m = t.task->rows();
-      qp.A.block(r, 0, m, n) = rows.jacobian;
-      qp.A.block(r, n, m, n) = rows.jacobian;
-      qp.lbA.segment(r, m) = -t.gain * rows.value;
-      qp.ubA.segment(r, m).setConstant(kQpInfinity);
+      reduced.A.middleRows(r, m) = rows.jacobian;
+      reduced.lbA.segment(r, m) = -t.gain * rows.value;
+      reduced.ubA.segment(r, m).setConstant(kQpInfinity);
       r += m;
     };
     for (int j = 0; j < static_cast<int>(stack.constraints.size()); ++j) {
@@ -181,19 +172,66 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       }
     }
 
+    // Below a slack-free level, s is bounded to 0 and the level is the
+    // reduced problem exactly; at level 1 it is the level's solution when no
+    // joint bound is active (then s = 0 is optimal: the slack's gradient is
+    // the bounds' multipliers).
+    const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
+    if (slack_free_above) {
+      const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
+      const bool exact = k > 0 || (status == QpStatus::kOptimal &&
+                                   reduced_solution_[k].bound_multipliers.isZero(0.0));
+      if (exact) {
+        if (status != QpStatus::kOptimal) {
+          // The higher level's optimum satisfies this level's equality rows by
+          // construction; a failure here is numerical (near-dependent rows of an
+          // almost rank-deficient J_rcm) or this level's own inequalities cannot
+          // be met with the levels above: keep the higher level's solution.
+          level_qdot_[k] = level_qdot_[k - 1];
+          slack_[k] = slack_[k - 1];
+          continue;
+        }
+        level_qdot_[k] = reduced_solution_[k].x;
+        slack_[k].setZero();
+        continue;
+      }
+    }
+
+    // The level in x = [u; s], qdot = u + s: u within the joint bounds; s
+    // free at level 1, then kept.
+    QpProblem& qp = problem_[k];
+    qp.H.topLeftCorner(n, n) = M_;
+    qp.H.topRightCorner(n, n) = M_;
+    qp.H.bottomLeftCorner(n, n) = M_;
+    qp.H.bottomRightCorner(n, n) = M_;
+    qp.H.bottomRightCorner(n, n).diagonal().array() += K_w;
+    qp.g.head(n) = h_;
+    qp.g.tail(n) = h_;
+    qp.lb.head(n) = reduced.lb;
+    qp.ub.head(n) = reduced.ub;
+    if (k == 0) {
+      qp.lb.tail(n).setConstant(-kQpInfinity);
+      qp.ub.tail(n).setConstant(kQpInfinity);
+    } else {
+      qp.lb.tail(n) = slack_[k - 1].cwiseMin(0.0);
+      qp.ub.tail(n) = slack_[k - 1].cwiseMax(0.0);
+    }
+    qp.A.leftCols(n) = reduced.A;
+    qp.A.rightCols(n) = reduced.A;
+    qp.lbA = reduced.lbA;
+    qp.ubA = reduced.ubA;
+
     const QpStatus status = qp_[k].Solve(qp, solution_[k]);
     if (status != QpStatus::kOptimal && k > 0) {
-      // The higher level's optimum satisfies this level's equality rows by
-      // construction; a failure here is numerical (near-dependent rows of an
-      // almost rank-deficient J_rcm) or this level's own inequalities cannot
-      // be met with the levels above: keep the higher level's solution.
-      solution_[k].x = solution_[k - 1].x;
+      // As above: keep the higher level's solution.
       level_qdot_[k] = level_qdot_[k - 1];
+      slack_[k] = slack_[k - 1];
       continue;
     }
     if (status == QpStatus::kInfeasible) return StepStatus::kInfeasible;
     if (status != QpStatus::kOptimal) return StepStatus::kNumericalError;
     level_qdot_[k] = solution_[k].x.head(n) + solution_[k].x.tail(n);
+    slack_[k] = solution_[k].x.tail(n);
   }
   if (solved_levels_ == 0) {
     qdot.setZero();

@@ -26,6 +26,14 @@
 // optimisation phase (IkSolver::optimising()); by BuildStack's rule they are
 // in the last levels. The QP backend is the in-house Goldfarb-Idnani solver
 // (rcmik/solvers/qp/), warm-started per level.
+//
+// Each level is first solved in qdot alone (n variables, lb <= qdot <= ub,
+// s = 0). That is the level's solution exactly when every level above had
+// s = 0 (the bounds then fix s = 0) or, at level 1, when no joint bound is
+// active there (the gradient in s equals the one in u, which is zero, so
+// s = 0 satisfies the KKT conditions of the strictly convex level). Only
+// otherwise (a step that presses a joint bound) is the level solved again in
+// [u; s]: tracking steps away from the limits solve n-variable QPs.
 #pragma once
 
 #include <vector>
@@ -76,10 +84,14 @@ class HierarchicalQpSolver : public IkSolver {
   Priorities priorities_;
   StackLayout layout_;
 
-  std::vector<GoldfarbIdnaniSolver> qp_;  // one per level
+  std::vector<GoldfarbIdnaniSolver> qp_;  // one per level, in [u; s]
   std::vector<QpProblem> problem_;
   std::vector<QpSolution> solution_;
+  std::vector<GoldfarbIdnaniSolver> reduced_qp_;  // one per level, in qdot
+  std::vector<QpProblem> reduced_problem_;
+  std::vector<QpSolution> reduced_solution_;
   std::vector<VectorX> level_qdot_;
+  std::vector<VectorX> slack_;         // s of each level's solution (0 from the reduced one)
   std::vector<double> level_damping_;  // K_d per level
   int solved_levels_ = 0;              // levels solved in the last DoStep
   MatrixX task_A_;                     // rows of the task being loaded, up to max rows x n
