@@ -133,8 +133,10 @@ class IkSolver {
   virtual bool strict_priorities() const { return false; }
 
   // Phase 2 of the iteration: a step must keep every task error under
-  // max(its value before the step, kOptimisationBand x its tolerance).
-  static constexpr double kOptimisationBand = 10.0;
+  // max(its value before the step, kOptimisationBand x its tolerance); phase
+  // 3's Gauss-Newton steps take such errors under tolerance in one or two
+  // iterations (docs/manipulability.md).
+  static constexpr double kOptimisationBand = 100.0;
   // Phases 1 and 3, strict solvers: the RCM error may grow within a step to
   // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
   // normal tracking step), never further.
@@ -147,8 +149,9 @@ class IkSolver {
   // the fraction kStallProgress.
   static constexpr int kStallWindow = 50;
   static constexpr double kStallProgress = 1e-2;
-  // Phase 2 ends once a step raises log m by less than this.
-  static constexpr double kMinLogManipulabilityGain = 1e-6;
+  // Phase 2 ends once a step raises log m by less than this (m then climbs
+  // on at the next path point, which starts from this one's q).
+  static constexpr double kMinLogManipulabilityGain = 3e-5;
 
  protected:
   // Called at the end of Setup, with problem() and evaluation() ready: size
