@@ -46,21 +46,22 @@ std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requeste
   return requested;
 }
 
+std::string Scientific(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
 // The command line that reproduces a run (for results.md).
 std::string CommandLine(const CompareArguments& args) {
   std::string command = "rcmik compare";
   if (!args.scenarios.empty()) command += " --scenarios " + Join(args.scenarios, " ");
   if (!args.solvers.empty()) command += " --solvers " + Join(args.solvers, " ");
   if (args.points) command += " --points " + std::to_string(*args.points);
+  if (args.max_time_ms) command += " --max-time-ms " + Scientific(*args.max_time_ms);
   command += " --out " + args.out;
   if (!args.figures) command += " --no-figures";
   return command;
-}
-
-std::string Scientific(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%g", value);
-  return text;
 }
 
 std::string MatrixText(const Matrix3& R) {
@@ -250,12 +251,17 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
   if (args.points && *args.points < 1) {
     throw UsageError("--points: must be >= 1 (got " + std::to_string(*args.points) + ")");
   }
+  if (args.max_time_ms && !(std::isfinite(*args.max_time_ms) && *args.max_time_ms > 0.0)) {
+    throw UsageError("--max-time-ms: must be finite and > 0 (got " + Scientific(*args.max_time_ms) +
+                     ")");
+  }
   if (args.out.empty()) throw UsageError("--out: must not be empty");
   report.published = LoadPublishedTables(DataDir() + "/published/paper_tables.yaml");
   std::vector<ScenarioInstance> instances;
   std::set<std::string> names;
   for (const std::string& file : args.scenarios.empty() ? DefaultScenarios() : args.scenarios) {
     instances.push_back(LoadTrackScenario(file, args.points));
+    if (args.max_time_ms) instances.back().scenario.solver.max_time_ms = *args.max_time_ms;
     const ScenarioInstance& instance = instances.back();
     if (!names.insert(instance.scenario.name).second) {
       throw UsageError("--scenarios: two scenarios named '" + instance.scenario.name + "'");

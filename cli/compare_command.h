@@ -15,10 +15,13 @@ struct CompareArguments {
   std::vector<std::string> scenarios;  // scenario files; empty: DefaultScenarios()
   std::vector<std::string> solvers;    // registered names; empty: every registered solver
   std::optional<int> points;           // overrides every scenario's N; must be >= 1
-  std::string out = "results";         // output directory
-  bool figures = true;                 // run the figure script
-  std::string python;                  // "": $RCMIK_PYTHON, else /usr/bin/python3
-  std::string plot_script;             // "": $RCMIK_PLOT_SCRIPT, else the source tree's
+  // Overrides every scenario's solver.max_time_ms (ms per path point, > 0):
+  // e.g. 1e4 so that iteration budgets decide on a slow or loaded machine.
+  std::optional<double> max_time_ms;
+  std::string out = "results";  // output directory
+  bool figures = true;          // run the figure script
+  std::string python;           // "": $RCMIK_PYTHON, else /usr/bin/python3
+  std::string plot_script;      // "": $RCMIK_PLOT_SCRIPT, else the source tree's
 };
 
 // The directory of the paper's scenarios and the published tables:

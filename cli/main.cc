@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   int compare_points = 0;
   CLI::Option* compare_points_option = compare->add_option(
       "--points", compare_points, "number of path points of every scenario (overrides N, >= 1)");
+  double compare_max_time_ms = 0.0;
+  CLI::Option* compare_max_time_option =
+      compare->add_option("--max-time-ms", compare_max_time_ms,
+                          "time budget per path point, ms (overrides every scenario's, > 0)");
   compare->add_option("--out", compare_args.out, "output directory (default: results)");
   bool no_figures = false;
   compare->add_flag("--no-figures", no_figures, "do not run tools/plot_results.py");
@@ -104,6 +108,7 @@ int main(int argc, char** argv) {
 
   if (track_points_option->count() > 0) track_args.points = track_points;
   if (compare_points_option->count() > 0) compare_args.points = compare_points;
+  if (compare_max_time_option->count() > 0) compare_args.max_time_ms = compare_max_time_ms;
   compare_args.figures = !no_figures;
 
   try {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -268,19 +269,9 @@ TEST_F(CompareTest, PublishedValuesAreLabelledAsPublished) {
   EXPECT_THAT(md, HasSubstr("except those labelled \"published (paper), not measured here\""));
 }
 
-// Scenario copies with a budget no point reaches, so that nothing depends on time.
-std::string WithoutTimeBudget(const fs::path& dir, const std::string& name) {
-  std::string text = ReadFile(Scenario(name));
-  const std::string budget = "max_time_ms: 10.0";
-  const std::size_t at = text.find(budget);
-  EXPECT_NE(at, std::string::npos);
-  text.replace(at, budget.size(), "max_time_ms: 1.0e6");
-  const std::string urdf = "urdf: ../urdf/";
-  text.replace(text.find(urdf), urdf.size(), "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
-  const fs::path file = dir / (name + ".yaml");
-  std::ofstream(file) << text;
-  return file.string();
-}
+// A per-point budget no point reaches (--max-time-ms), so that iteration
+// budgets decide and nothing depends on the machine's speed or load.
+constexpr double kNoTimeBudgetMs = 1e6;
 
 // points.csv without its solve_us column.
 std::string WithoutTimes(const std::string& csv) {
@@ -299,10 +290,10 @@ std::string WithoutTimes(const std::string& csv) {
 
 TEST_F(CompareTest, TwoRunsGiveIdenticalNumbersTimingsAside) {
   CompareArguments args;
-  args.scenarios = {WithoutTimeBudget(dir_, "kc1_helix_rcm"),
-                    WithoutTimeBudget(dir_, "kc2_lissajous")};
+  args.scenarios = {Scenario("kc1_helix_rcm"), Scenario("kc2_lissajous")};
   args.solvers = {"hqp", "wqp", "nsp"};
   args.points = 12;
+  args.max_time_ms = kNoTimeBudgetMs;
   args.figures = false;
   std::stringstream progress;
   args.out = (dir_ / "a").string();
@@ -345,6 +336,16 @@ TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {
     ADD_FAILURE() << "no error for --points 0";
   } catch (const UsageError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--points: must be >= 1 (got 0)"));
+  }
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    args = Reduced("out");
+    args.max_time_ms = bad;
+    try {
+      RunCompare(args, progress);
+      ADD_FAILURE() << "no error for --max-time-ms " << bad;
+    } catch (const UsageError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--max-time-ms: must be finite and > 0"));
+    }
   }
   args = Reduced("out");
   args.scenarios.push_back((dir_ / "missing.yaml").string());
@@ -459,6 +460,10 @@ TEST_F(CompareTest, StackScenarioSectionsShowClearanceRcmAndRefusals) {
   for (const std::string& name : StackScenarioNames()) args.scenarios.push_back(Scenario(name));
   args.solvers = {"hqp", "nsp"};
   args.points = 6;
+  // Cut by the clock mid-iteration, hqp may stop at a q the next steps would
+  // bring back over the plane (measured: -0.9 mm under load); with
+  // iterations deciding it keeps the constraint at every point.
+  args.max_time_ms = kNoTimeBudgetMs;
   args.out = (dir_ / "out").string();
   args.figures = false;
   std::stringstream progress;
@@ -717,6 +722,9 @@ TEST_F(CompareTest, BinaryExitCodesForBadArguments) {
   run = Rcmik(dir_, "compare --points 0" + scenario + out);
   EXPECT_EQ(run.exit_code, kExitUsage);
   EXPECT_THAT(run.err, HasSubstr("rcmik: --points: must be >= 1 (got 0)"));
+  run = Rcmik(dir_, "compare --max-time-ms 0" + scenario + out);
+  EXPECT_EQ(run.exit_code, kExitUsage);
+  EXPECT_THAT(run.err, HasSubstr("rcmik: --max-time-ms: must be finite and > 0 (got 0)"));
   run = Rcmik(dir_, "compare --scenarios " + (dir_ / "missing.yaml").string() + out);
   EXPECT_EQ(run.exit_code, kExitInputFile);
   EXPECT_THAT(run.err, HasSubstr("missing.yaml: scenario file not found"));
