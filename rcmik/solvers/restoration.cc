@@ -63,12 +63,43 @@ void ForEachRow(const IkEvaluation& p, bool with_inequalities, bool lowest_first
   }
 }
 
-int CountRows(const IkEvaluation& p, bool with_inequalities) {
+int CountRows(const IkEvaluation& p, bool lowest_first) {
   int rows = 0;
   ForEachRow(
-      p, with_inequalities, /*lowest_first=*/with_inequalities,
+      p, /*with_inequalities=*/true, lowest_first,
       [&](const StackTask& t, const IkEvaluation::TaskRows&, RowUse use) { rows += Rows(t, use); });
   return rows;
+}
+
+// The row walk of Restoration::Residual and LinearisedStep::Compute: every
+// task's c(q) into value.segment(row, k) and dc/dq into
+// jacobian->middleRows(row, k) (if jacobian is not null), the RCM as its
+// 3-row residual p_trocar - p_rcm with dc/dq = -J_rcm; then
+// f(task, use, row, k). False if some task is undefined at q (its rows are
+// left as they were).
+template <typename F>
+bool WriteRows(const IkEvaluation& p, bool lowest_first, VectorX& value, MatrixX* jacobian,
+               const F& f) {
+  bool valid = true;
+  int row = 0;
+  ForEachRow(p, /*with_inequalities=*/true, lowest_first,
+             [&](const StackTask& t, const IkEvaluation::TaskRows& rows, RowUse use) {
+               const int k = Rows(t, use);
+               if (!rows.valid) {
+                 valid = false;
+               } else if (use == RowUse::kRcm) {
+                 const RcmState& state = RcmTask::State(*rows.workspace);
+                 value.segment<3>(row) = state.residual_B;
+                 if (jacobian) jacobian->middleRows<3>(row) = -state.J_rcm;
+                 f(t, use, row, k);
+               } else {
+                 value.segment(row, k) = rows.value;
+                 if (jacobian) jacobian->middleRows(row, k) = rows.jacobian;
+                 f(t, use, row, k);
+               }
+               row += k;
+             });
+  return valid;
 }
 
 }  // namespace
@@ -94,7 +125,7 @@ const char* Restoration::FallbackMessage(SolveStatus backend) {
 
 void Restoration::Setup(IkEvaluation& problem) {
   problem_ = &problem;
-  const int rows = CountRows(problem, /*with_inequalities=*/true);
+  const int rows = CountRows(problem, /*lowest_first=*/true);
   const int n = problem.num_joints();
   J_.setZero(rows, n);
   H_.setZero(n, n);
@@ -142,44 +173,16 @@ bool Restoration::Residual(const Pose& X_BEd, const VectorX& q, bool with_jacobi
   IkEvaluation& p = *problem_;
   p.Evaluate(q, X_BEd, with_jacobian);
   if (p.has_rcm() && !p.rcm_valid()) return false;
-  bool valid = true;
-  int row = 0;
-  ForEachRow(p, /*with_inequalities=*/true, /*lowest_first=*/true,
-             [&](const StackTask& t, const IkEvaluation::TaskRows& rows, RowUse use) {
-               const int k = Rows(t, use);
-               valid &= rows.valid;
-               if (!rows.valid) {
-                 row += k;
-                 return;
-               }
-               switch (use) {
-                 case RowUse::kRcm: {
-                   const RcmState& state = RcmTask::State(*rows.workspace);
-                   r_.segment<3>(row) = state.residual_B;
-                   if (with_jacobian) J_.middleRows<3>(row) = -state.J_rcm;
-                   break;
-                 }
-                 case RowUse::kEquality:
-                   r_.segment(row, k) = rows.value;
-                   if (with_jacobian) J_.middleRows(row, k) = rows.jacobian;
-                   break;
-                 case RowUse::kHinge:
-                   for (int i = 0; i < k; ++i) {
-                     const double c = rows.value[i];
-                     r_[row + i] = std::min(c, 0.0);
-                     if (!with_jacobian) continue;
-                     if (c < 0.0) {
-                       J_.row(row + i) = rows.jacobian.row(i);
-                     } else {
-                       J_.row(row + i).setZero();
-                     }
-                   }
-                   break;
-                 case RowUse::kNone:
-                   break;
-               }
-               row += k;
-             });
+  const bool valid =
+      WriteRows(p, /*lowest_first=*/true, r_, with_jacobian ? &J_ : nullptr,
+                [&](const StackTask&, RowUse use, int row, int k) {
+                  if (use != RowUse::kHinge) return;
+                  for (int i = row; i < row + k; ++i) {  // min(c, 0): only a violated row pulls
+                    if (!(r_[i] >= 0.0)) continue;       // violated (or NaN: refused below)
+                    r_[i] = 0.0;
+                    if (with_jacobian) J_.row(i).setZero();
+                  }
+                });
   if (!valid) return false;
   cost_ = 0.5 * r_.squaredNorm();
   converged_ = p.Converged();
@@ -241,48 +244,108 @@ bool Restoration::Iterate(const Pose& X_BEd, VectorX& q) {
 }
 
 void LinearisedStep::Setup(const IkEvaluation& problem) {
-  const int rows = CountRows(problem, /*with_inequalities=*/false);
-  A_.setZero(rows, problem.num_joints());
+  const int rows = CountRows(problem, /*lowest_first=*/false);
+  const int n = problem.num_joints();
+  A_.setZero(rows, n);
+  G_.setZero(rows, n);
   gram_.setZero(rows, rows);
   b_.setZero(rows);
+  h_.setZero(rows);
   y_.setZero(rows);
+  inequality_.setConstant(rows, false);
+  active_.setConstant(rows, false);
   llt_.compute(MatrixX::Identity(rows, rows));
+  H_.setZero(n, n);
+  H_llt_.compute(MatrixX::Identity(n, n));
+  HinvGt_.setZero(n, rows);
+  schur_.setZero(rows, rows);
+  schur_llt_.compute(MatrixX::Identity(rows, rows));
+  mu_.setZero(rows);
+  qdot_free_.setZero(n);
+}
+
+bool LinearisedStep::Solve(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot) {
+  gram_.noalias() = A_ * A_.transpose();
+  gram_.diagonal().array() += problem.settings().gains.K_d1;
+  llt_.compute(gram_);
+  if (llt_.info() != Eigen::Success) return false;
+  y_ = llt_.solve(b_);
+  qdot.noalias() = A_.transpose() * y_;
+  return qdot.allFinite();
+}
+
+bool LinearisedStep::HoldDampers(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot) {
+  // The same least squares in its primal form, H qdot = A^T b with
+  // H = A^T A + K_d1 I (the inequality rows are zero rows of A), plus the
+  // active dampers G_a qdot = h_a by their multipliers mu:
+  //   qdot = qdot_free + H^-1 G_a^T mu,  (G_a H^-1 G_a^T) mu = h_a - G_a qdot_free.
+  // A damper the step violates joins the active set, until the step keeps
+  // every damper (at most one pass per row); inactive rows of the Schur
+  // system are the identity with mu = 0.
+  H_.noalias() = A_.transpose() * A_;
+  H_.diagonal().array() += problem.settings().gains.K_d1;
+  H_llt_.compute(H_);
+  if (H_llt_.info() != Eigen::Success) return false;
+  qdot_free_ = qdot;
+  active_.setConstant(false);
+  for (Eigen::Index pass = 0; pass < A_.rows(); ++pass) {
+    bool added = false;
+    for (Eigen::Index i = 0; i < A_.rows(); ++i) {
+      if (!inequality_[i] || active_[i] || G_.row(i).dot(qdot) >= h_[i]) continue;
+      active_[i] = true;
+      added = true;
+    }
+    if (!added) return true;
+    for (Eigen::Index i = 0; i < A_.rows(); ++i) {
+      if (active_[i]) {
+        HinvGt_.col(i) = G_.row(i).transpose();
+      } else {
+        HinvGt_.col(i).setZero();
+      }
+    }
+    H_llt_.solveInPlace(HinvGt_);
+    schur_.noalias() = G_ * HinvGt_;
+    for (Eigen::Index i = 0; i < A_.rows(); ++i) {
+      mu_[i] = active_[i] ? h_[i] - G_.row(i).dot(qdot_free_) : 0.0;
+      if (active_[i]) continue;
+      schur_.row(i).setZero();
+      schur_.col(i).setZero();
+      schur_(i, i) = 1.0;
+    }
+    schur_llt_.compute(schur_);
+    if (schur_llt_.info() != Eigen::Success) return false;
+    schur_llt_.solveInPlace(mu_);
+    qdot = qdot_free_;
+    qdot.noalias() += HinvGt_ * mu_;
+    if (!qdot.allFinite()) return false;
+  }
+  return true;
 }
 
 StepStatus LinearisedStep::Compute(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot) {
   if (problem.has_rcm() && !problem.rcm_valid()) return StepStatus::kNumericalError;
-  bool valid = true;
-  int row = 0;
-  ForEachRow(problem, /*with_inequalities=*/false, /*lowest_first=*/false,
-             [&](const StackTask& t, const IkEvaluation::TaskRows& rows, RowUse use) {
-               const int k = Rows(t, use);
-               valid &= rows.valid;
-               if (!rows.valid) {
-                 row += k;
-                 return;
-               }
-               if (use == RowUse::kRcm) {
-                 const RcmState& state = RcmTask::State(*rows.workspace);
-                 A_.middleRows<3>(row) = state.J_rcm;
-                 b_.segment<3>(row) = t.gain * state.residual_B;
-               } else {
-                 A_.middleRows(row, k) = rows.jacobian;
-                 b_.segment(row, k) = -t.gain * rows.value;
-               }
-               row += k;
-             });
+  bool any_inequality = false;
+  const bool valid = WriteRows(problem, /*lowest_first=*/false, b_, &A_,
+                               [&](const StackTask& t, RowUse use, int row, int k) {
+                                 const bool inequality = use == RowUse::kHinge;
+                                 inequality_.segment(row, k).setConstant(inequality);
+                                 if (inequality) {  // G qdot >= h, held below
+                                   any_inequality = true;
+                                   G_.middleRows(row, k) = A_.middleRows(row, k);
+                                   h_.segment(row, k) = -t.gain * b_.segment(row, k);
+                                   A_.middleRows(row, k).setZero();
+                                   b_.segment(row, k).setZero();
+                                 } else {  // A qdot = -gain c
+                                   b_.segment(row, k) *= -t.gain;
+                                 }
+                               });
   if (!valid) return StepStatus::kNumericalError;
   if (A_.rows() == 0) {
     qdot.setZero();
     return StepStatus::kOk;
   }
-  gram_.noalias() = A_ * A_.transpose();
-  gram_.diagonal().array() += problem.settings().gains.K_d1;
-  llt_.compute(gram_);
-  if (llt_.info() != Eigen::Success) return StepStatus::kNumericalError;
-  y_ = llt_.solve(b_);
-  qdot.noalias() = A_.transpose() * y_;
-  if (!qdot.allFinite()) return StepStatus::kNumericalError;
+  if (!Solve(problem, qdot)) return StepStatus::kNumericalError;
+  if (any_inequality && !HoldDampers(problem, qdot)) return StepStatus::kNumericalError;
   qdot = qdot.cwiseMax(problem.velocity_lower()).cwiseMin(problem.velocity_upper());
   return StepStatus::kOk;
 }

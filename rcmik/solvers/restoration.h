@@ -135,17 +135,30 @@ class Restoration {
 // it cannot run a full solve; it returns the first step of the restoration
 // with the objective off instead: the damped minimum-norm solution of the
 // linearised hard equality rows (above), qdot = A^T (A A^T + K_d1 I)^-1 b
-// with A = dc/dq and b = -gain c per task (the RCM: A = J_rcm,
-// b = K_r1 (p_trocar - p_rcm)), clamped to the velocity bounds.
+// with A = dc/dq and b = -gain c per task (the RCM: c = p_trocar - p_rcm,
+// A = -J_rcm, gain K_r1), clamped to the velocity bounds. The stack's
+// inequality rows (but the joint limits) are velocity dampers
+// dc/dq qdot >= -gain c, as in hqp, held exactly: the least squares above
+// with every damper the step violates as an equality constraint at its
+// bound (LinearisedStep::HoldDampers), until the step keeps them all; the
+// clamp to the velocity bounds comes after it.
 class LinearisedStep {
  public:
   void Setup(const IkEvaluation& problem);
   StepStatus Compute(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot);
 
  private:
-  MatrixX A_, gram_;
-  VectorX b_, y_;
+  bool Solve(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot);  // the formula above
+  // qdot of Solve corrected to keep every damper (restoration.cc).
+  bool HoldDampers(const IkEvaluation& problem, Eigen::Ref<VectorX> qdot);
+
+  MatrixX A_, G_, gram_;  // G_, h_: the inequality rows
+  VectorX b_, h_, y_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> inequality_, active_;
   Eigen::LLT<MatrixX> llt_;
+  MatrixX H_, HinvGt_, schur_;  // HoldDampers
+  VectorX mu_, qdot_free_;
+  Eigen::LLT<MatrixX> H_llt_, schur_llt_;
 };
 
 }  // namespace rcmik

@@ -5,10 +5,16 @@
 // distances to the scenario's planes and spheres, and the RCM error from
 // each point's trocar, are computed here from those frames.
 //
-//   kc2_helix_tissue_plane, kc1_helix_sphere: every point's clearance
-//   (distance minus min, every constraint) >= -1e-6 m, whatever its status
-//   (a constraint is hard; a point where it keeps the pose from being reached
-//   is not converged, and the plane scenario's lower turns are such points);
+//   kc2_helix_tissue_plane, kc1_helix_sphere, and two built here from
+//   scenario files plus a plane (the breathing trocar of kc2_helix_breathing
+//   under the tissue plane; ur5e_wrist_helix_rcm, a chain of the robot set,
+//   with a plane 2 cm above its helix centre): every point's clearance
+//   (distance minus min, every constraint) >= -1e-6 m and its RCM error
+//   <= rcm_error_max (not wqp's: one level weighs the RCM with the pose),
+//   whatever its status (both are hard; a point where a
+//   constraint keeps the pose from being reached is not converged, and the
+//   plane scenarios' lower turns are such points), and every converged
+//   point reaches its pose by KDL;
 //   kc2_helix_breathing: every converged or fallback point has the RCM within
 //   rcm_error_max of that point's trocar (RcmSpec::TrocarAt).
 #include <gtest/gtest.h>
@@ -91,17 +97,23 @@ class KdlLinks {
 
   int num_joints() const { return static_cast<int>(chain_.getNrOfJoints()); }
 
-  // The origin of `link` (base frame) at q (chain order).
-  Vector3 Origin(const VectorX& q, const std::string& link) const {
+  // The frame of `link` (base frame) at q (chain order).
+  KDL::Frame FrameOf(const VectorX& q, const std::string& link) const {
     const auto found = std::find(links_.begin(), links_.end(), link);
     if (found == links_.end()) throw std::runtime_error(link + " is not on the KDL chain");
     const int segments = static_cast<int>(found - links_.begin());
-    if (segments == 0) return Vector3::Zero();
+    if (segments == 0) return KDL::Frame::Identity();
     KDL::JntArray joints(chain_.getNrOfJoints());
     for (int j = 0; j < q.size(); ++j) joints(j) = q[j];
     KDL::ChainFkSolverPos_recursive fk(chain_);
     KDL::Frame frame;
     if (fk.JntToCart(joints, frame, segments) < 0) throw std::runtime_error("KDL FK failed");
+    return frame;
+  }
+
+  // The origin of `link` (base frame) at q (chain order).
+  Vector3 Origin(const VectorX& q, const std::string& link) const {
+    const KDL::Frame frame = FrameOf(q, link);
     return Vector3(frame.p.x(), frame.p.y(), frame.p.z());
   }
 
@@ -142,6 +154,23 @@ double RcmError(const KdlLinks& kdl, const VectorX& q, const RcmSpec& rcm, const
   return (trocar - (pre + lambda * axis)).norm();
 }
 
+// The position (m) and rotation (rad) error of the tip frame at q from the
+// target X_BEd, by KDL.
+struct KdlPoseError {
+  double position = 0.0, rotation = 0.0;
+};
+KdlPoseError PoseError(const KdlLinks& kdl, const VectorX& q, const std::string& tip,
+                       const Pose& X_BEd) {
+  const KDL::Frame frame = kdl.FrameOf(q, tip);
+  const Eigen::Matrix3d R = X_BEd.rotation();
+  const Vector3 p = X_BEd.translation();
+  const KDL::Frame target(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2),
+                                        R(2, 0), R(2, 1), R(2, 2)),
+                          KDL::Vector(p.x(), p.y(), p.z()));
+  const KDL::Twist error = KDL::diff(frame, target);
+  return {error.vel.Norm(), error.rot.Norm()};
+}
+
 struct Tracked {
   ScenarioInstance instance;
   TrackResult result;
@@ -152,8 +181,29 @@ struct Tracked {
 // iteration budget decides, so results do not depend on the machine's load.
 constexpr double kTimeBudgetMs = 1e4;
 
-Tracked Track(const std::string& scenario, const std::string& solver_name) {
+// A tip constraint above the plane z = z (normal +z, min 0).
+TaskSpec TipAbovePlane(double z) {
+  TaskSpec spec;
+  spec.type = "distance";
+  spec.frame = "link_ee";
+  spec.plane = HalfSpace{Vector3(0.0, 0.0, z), Vector3::UnitZ()};
+  return spec;
+}
+
+// The plane added to a scenario file that has none (Case::plane).
+TaskSpec AddedPlane(const std::string& scenario) {
+  // kc2_helix_breathing: kc2_helix_tissue_plane's plane under the same helix.
+  if (scenario == "kc2_helix_breathing") return TipAbovePlane(0.279);
+  // ur5e_wrist_helix_rcm: 2 cm above the helix centre (z0 = 0.220250 m; the
+  // helix rises 4 cm), so that the first half of the points lie below it.
+  if (scenario == "ur5e_wrist_helix_rcm") return TipAbovePlane(0.220250 + 0.02);
+  throw std::runtime_error("no added plane for " + scenario);
+}
+
+Tracked Track(const std::string& scenario, const std::string& solver_name,
+              bool added_plane = false) {
   Scenario loaded = LoadScenario(ScenarioFile(scenario));
+  if (added_plane) loaded.constraints.push_back(AddedPlane(scenario));
   loaded.solver.max_time_ms = kTimeBudgetMs;
   Tracked t{InstantiateScenario(loaded), {}, {}};
   std::unique_ptr<IkSolver> solver = CreateSolver(solver_name);
@@ -169,36 +219,51 @@ Tracked Track(const std::string& scenario, const std::string& solver_name) {
 
 struct Case {
   std::string scenario, solver;
+  bool plane = false;  // with AddedPlane(scenario)
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << "/" << c.solver; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scenario << (c.plane ? "+plane/" : "/") << c.solver;
+}
 
 std::string CaseName(const ::testing::TestParamInfo<Case>& param) {
-  return param.param.scenario + "_" + param.param.solver;
+  return param.param.scenario + (param.param.plane ? "_plane_" : "_") + param.param.solver;
 }
 
 class DistanceConstraintTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DistanceConstraintTest, EveryReturnedQKeepsEveryConstraintByKdl) {
   const Case& c = GetParam();
-  const Tracked t = Track(c.scenario, c.solver);
+  const Tracked t = Track(c.scenario, c.solver, c.plane);
   ASSERT_EQ(t.refusal, "") << c.solver << " refused " << c.scenario;
   const Scenario& s = t.instance.scenario;
   ASSERT_FALSE(s.constraints.empty());
   const KdlLinks kdl(s.chain.urdf, s.chain.base, s.chain.tip);
   ASSERT_EQ(kdl.num_joints(), t.instance.model.num_joints());
   ASSERT_EQ(t.result.points.size(), t.instance.path.size());
+  ASSERT_TRUE(s.rcm);
   double lowest = std::numeric_limits<double>::infinity();
   int converged = 0;
   for (const PointRecord& p : t.result.points) {
+    const std::string where = c.scenario + " " + c.solver + " point " + std::to_string(p.index) +
+                              " (" + std::string(ToString(p.status)) + ")";
     double clearance = std::numeric_limits<double>::infinity();
     for (const TaskSpec& spec : s.constraints) {
       clearance = std::min(clearance, Clearance(kdl, p.q, spec));
     }
-    EXPECT_GE(clearance, -kClearanceTolerance) << c.scenario << " " << c.solver << " point "
-                                               << p.index << " (" << ToString(p.status) << ")";
-    EXPECT_NEAR(p.min_clearance_m, clearance, kAgreement) << "reported, point " << p.index;
+    EXPECT_GE(clearance, -kClearanceTolerance) << where;
+    EXPECT_NEAR(p.min_clearance_m, clearance, kAgreement) << "reported, " << where;
+    if (c.solver != "wqp") {
+      EXPECT_LE(RcmError(kdl, p.q, *s.rcm, s.rcm->TrocarAt(p.index)), s.solver.rcm_error_max)
+          << where;
+    }
     lowest = std::min(lowest, clearance);
-    converged += p.status == SolveStatus::kConverged ? 1 : 0;
+    if (p.status != SolveStatus::kConverged) continue;
+    ++converged;
+    // |log6| < max_error bounds both parts of KDL's twist of the error
+    // within a factor ~1 + |rotation| (2 leaves room for the metrics).
+    const KdlPoseError error = PoseError(kdl, p.q, s.chain.tip, t.instance.path[p.index]);
+    EXPECT_LE(error.position, 2.0 * s.solver.max_error) << where;
+    EXPECT_LE(error.rotation, 2.0 * s.solver.max_error) << where;
   }
   // The constraint is active somewhere (the scenario files place the
   // obstacles so), and the points away from the obstacle still converge.
@@ -207,19 +272,29 @@ TEST_P(DistanceConstraintTest, EveryReturnedQKeepsEveryConstraintByKdl) {
 }
 
 // The QP solvers (hqp: the paper's strict HQP; hqp3; wqp), inequalities
-// hard at every level. The NLP backends are not listed: measured at the
-// time of writing (rcmik track, full paths), ipopt and nlopt accept the
-// stack but their unconverged points (nlopt infeasible, ipopt time_budget)
-// violate it: tissue plane 38 and 31 of 100 points, down to -21 and -7 mm;
-// sphere 3 and 7 points, down to -0.013 and -12.8 mm. ceres refuses
-// inequalities (checked below). Add ipopt and nlopt here once they keep
-// the constraints at every point they return.
+// hard at every level, and the NLP backends ipopt and nlopt (the relaxed
+// NLP where the constraints keep the pose from being reached:
+// rcmik/solvers/nlp/nlp_solver_base.h). ceres refuses inequalities
+// (checked below).
 INSTANTIATE_TEST_SUITE_P(
     Obstacles, DistanceConstraintTest,
     ::testing::Values(Case{"kc2_helix_tissue_plane", "hqp"}, Case{"kc1_helix_sphere", "hqp"},
                       Case{"kc2_helix_tissue_plane", "hqp3"}, Case{"kc1_helix_sphere", "hqp3"},
-                      Case{"kc2_helix_tissue_plane", "wqp"}, Case{"kc1_helix_sphere", "wqp"}),
+                      Case{"kc2_helix_tissue_plane", "wqp"}, Case{"kc1_helix_sphere", "wqp"},
+                      Case{"kc2_helix_breathing", "hqp", true},
+                      Case{"ur5e_wrist_helix_rcm", "hqp", true}),
     CaseName);
+
+INSTANTIATE_TEST_SUITE_P(NlpObstacles, DistanceConstraintTest,
+                         ::testing::Values(Case{"kc2_helix_tissue_plane", "ipopt"},
+                                           Case{"kc2_helix_tissue_plane", "nlopt"},
+                                           Case{"kc1_helix_sphere", "ipopt"},
+                                           Case{"kc1_helix_sphere", "nlopt"},
+                                           Case{"kc2_helix_breathing", "ipopt", true},
+                                           Case{"kc2_helix_breathing", "nlopt", true},
+                                           Case{"ur5e_wrist_helix_rcm", "ipopt", true},
+                                           Case{"ur5e_wrist_helix_rcm", "nlopt", true}),
+                         CaseName);
 
 // The solvers without inequalities say so at setup, naming themselves.
 TEST(DistanceConstraintRefusalTest, SolversWithoutInequalitiesRefuseAtSetup) {

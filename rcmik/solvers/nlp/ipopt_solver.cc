@@ -35,9 +35,9 @@ void KeepFreedMemory() {
 
 class IpoptSolver::Tnlp final : public Ipopt::TNLP {
  public:
-  explicit Tnlp(IpoptSolver& solver)
+  Tnlp(IpoptSolver& solver, PointNlp& nlp)
       : solver_(solver),
-        nlp_(solver.nlp_),
+        nlp_(nlp),
         exact_hessian_(solver.options_.hessian == IpoptOptions::Hessian::kDifferences) {
     const int n = nlp_.num_variables();
     H_.setZero(n, n);
@@ -184,11 +184,18 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
   MatrixX H_;
 };
 
-struct IpoptSolver::Impl {
+// One IpoptApplication and its TNLP per point NLP (the full one, and the
+// relaxed one on a stack with inequalities): ReOptimizeTNLP needs the same
+// structure every time.
+struct IpoptSolver::Instance {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<Tnlp> tnlp;
   bool initialised = false;
   bool optimised_once = false;  // then ReOptimizeTNLP reuses the algorithm objects
+};
+
+struct IpoptSolver::Impl {
+  Instance full, relaxed;
 };
 
 IpoptSolver::IpoptSolver(const IpoptOptions& options)
@@ -198,10 +205,18 @@ IpoptSolver::~IpoptSolver() = default;
 void IpoptSolver::SetupBackend() {
   KeepFreedMemory();
   nlp_.Setup(mutable_evaluation());
-  impl_->tnlp = new Tnlp(*this);
-  impl_->app = IpoptApplicationFactory();
-  impl_->optimised_once = false;
-  Ipopt::OptionsList& o = *impl_->app->Options();
+  relaxed_nlp_.Setup(mutable_evaluation(), {}, NlpForm::kRelaxed);
+  has_relaxed_ = nlp_.num_inequalities() > 0 && relaxed_nlp_.relaxes();
+  SetupInstance(impl_->full, nlp_);
+  impl_->relaxed = Instance();
+  if (has_relaxed_) SetupInstance(impl_->relaxed, relaxed_nlp_);
+}
+
+void IpoptSolver::SetupInstance(Instance& instance, PointNlp& nlp) {
+  instance.tnlp = new Tnlp(*this, nlp);
+  instance.app = IpoptApplicationFactory();
+  instance.optimised_once = false;
+  Ipopt::OptionsList& o = *instance.app->Options();
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");
   if (options_.hessian == IpoptOptions::Hessian::kLimitedMemory) {
@@ -237,11 +252,11 @@ void IpoptSolver::SetupBackend() {
   // of IkSolver (max_time_ms), checked in intermediate_callback.
   o.SetNumericValue("max_cpu_time", 1e9);
   // "": no options file (Ipopt would read ./ipopt.opt otherwise).
-  impl_->initialised = impl_->app->Initialize("") == Ipopt::Solve_Succeeded;
-  if (impl_->initialised) WarmUp();
+  instance.initialised = instance.app->Initialize("") == Ipopt::Solve_Succeeded;
+  if (instance.initialised) WarmUp(instance, nlp);
 }
 
-void IpoptSolver::WarmUp() {
+void IpoptSolver::WarmUp(Instance& instance, PointNlp& nlp) {
   // A point near the middle of the range (0 clamped into the limits), its own
   // tip pose as the target, started 1e-3 away so that Ipopt iterates.
   const Model& model = problem().model();
@@ -253,12 +268,12 @@ void IpoptSolver::WarmUp() {
   const Pose X_BEd = data.X_BF[model.tip_frame()];
   const VectorX start =
       (q.array() + 1e-3).matrix().cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
-  if (!nlp_.Reset(X_BEd, q, start)) return;  // e.g. no shaft there: skip it
-  Tnlp& tnlp = *impl_->tnlp;
+  if (!nlp.Reset(X_BEd, q, start)) return;  // e.g. no shaft there: skip it
+  Tnlp& tnlp = *instance.tnlp;
   tnlp.warm_up_iterations = kWarmUpIterations;
   try {
-    impl_->app->OptimizeTNLP(GetRawPtr(impl_->tnlp));
-    impl_->optimised_once = true;
+    instance.app->OptimizeTNLP(GetRawPtr(instance.tnlp));
+    instance.optimised_once = true;
   } catch (...) {
   }
   tnlp.warm_up_iterations = -1;
@@ -272,17 +287,27 @@ bool IpoptSolver::FarFromFeasible(const Pose& X_BEd) {
   return nlp_.Reset(X_BEd, seed(), seed()) && nlp_.max_violation() > Restoration::kFarStart;
 }
 
-bool IpoptSolver::CanRetry() const { return impl_->initialised; }
+bool IpoptSolver::CanRetry() const { return impl_->full.initialised; }
+
+PointNlp* IpoptSolver::RelaxedNlp() { return has_relaxed_ ? &relaxed_nlp_ : nullptr; }
 
 void IpoptSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
+  Run(impl_->full, nlp_, X_BEd, result);
+}
+
+void IpoptSolver::RunRelaxed(const Pose& X_BEd, SolveResult& result) {
+  Run(impl_->relaxed, relaxed_nlp_, X_BEd, result);
+}
+
+void IpoptSolver::Run(Instance& instance, PointNlp& nlp, const Pose& X_BEd, SolveResult& result) {
   result.message = "";
-  if (!impl_->initialised) {
+  if (!instance.initialised) {
     result.status = SolveStatus::kNumericalError;
     result.message = "Ipopt could not be initialised";
     return;
   }
-  if (!StartNlp(nlp_, X_BEd, result)) return;
-  Tnlp& tnlp = *impl_->tnlp;
+  if (!StartNlp(nlp, X_BEd, result)) return;
+  Tnlp& tnlp = *instance.tnlp;
   tnlp.has_solution = false;
   tnlp.stopped_for_time = false;
   tnlp.iterations = 0;
@@ -290,16 +315,18 @@ void IpoptSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
   try {
     // The same TNLP with the same structure every time (Ipopt's condition
     // for ReOptimizeTNLP, which keeps the algorithm and MUMPS objects).
-    const Ipopt::SmartPtr<Ipopt::TNLP> tnlp_ptr = GetRawPtr(impl_->tnlp);
-    status = impl_->optimised_once ? impl_->app->ReOptimizeTNLP(tnlp_ptr)
-                                   : impl_->app->OptimizeTNLP(tnlp_ptr);
-    impl_->optimised_once = true;
+    const Ipopt::SmartPtr<Ipopt::TNLP> tnlp_ptr = GetRawPtr(instance.tnlp);
+    status = instance.optimised_once ? instance.app->ReOptimizeTNLP(tnlp_ptr)
+                                     : instance.app->OptimizeTNLP(tnlp_ptr);
+    instance.optimised_once = true;
   } catch (...) {
     status = Ipopt::NonIpopt_Exception_Thrown;
   }
   result.iterations = tnlp.iterations;
   if (tnlp.has_solution && tnlp.x_final.allFinite()) result.q = tnlp.x_final;
-  const bool reached = nlp_.Evaluate(result.q.data()) && nlp_.Converged();
+  // The full NLP: every task and constraint met; the relaxed one: its rows.
+  const bool reached =
+      nlp.Evaluate(result.q.data()) && (&nlp == &nlp_ ? nlp.Converged() : nlp.ConstraintsMet());
   switch (status) {
     case Ipopt::Solve_Succeeded:
     case Ipopt::Solved_To_Acceptable_Level:

@@ -22,14 +22,18 @@
 //     it from the IpoptData's creation, which ReOptimizeTNLP keeps); the
 //     budget is the wall clock of IkSolver (max_time_ms), checked in
 //     intermediate_callback, which stops Ipopt.
-// One IpoptApplication and TNLP per solver; the first solve is OptimizeTNLP
-// (Setup's warm-up, WarmUp), every later one ReOptimizeTNLP.
+// One IpoptApplication and TNLP per point NLP (the full one; on a stack with
+// inequalities also the relaxed one, nlp_solver_base.h step 4); the first
+// solve of each is OptimizeTNLP (Setup's warm-up, WarmUp), every later one
+// ReOptimizeTNLP.
 //
 // Globalisation as for the other NLP backends (rcmik/solvers/nlp/nlp_solver_base.h),
 // with far starts restored first: a seed violating the constraints by more
 // than Restoration::kFarStart (from a far start Ipopt spends its whole
 // budget in its own restoration phase). A restored point that Ipopt's own
 // solve from it does not improve to convergence is returned as kFallback.
+// On a stack with inequalities, a point the constraints keep from its pose
+// is solved again as the relaxed NLP (nlp_solver_base.h step 4).
 //
 // ApplicationReturnStatus -> SolveStatus:
 //   Solve_Succeeded, Solved_To_Acceptable_Level, Feasible_Point_Found,
@@ -75,6 +79,7 @@ class IpoptSolver final : public NlpSolverBase {
   std::string_view name() const override { return "ipopt"; }
 
   class Tnlp;  // the Ipopt::TNLP (ipopt_solver.cc)
+  struct Instance;
   struct Impl;
 
  protected:
@@ -82,6 +87,8 @@ class IpoptSolver final : public NlpSolverBase {
   bool FarFromFeasible(const Pose& X_BEd) override;
   void RunBackend(const Pose& X_BEd, SolveResult& result) override;
   bool CanRetry() const override;
+  PointNlp* RelaxedNlp() override;
+  void RunRelaxed(const Pose& X_BEd, SolveResult& result) override;
 
  private:
   friend class Tnlp;
@@ -93,11 +100,17 @@ class IpoptSolver final : public NlpSolverBase {
   // size on the 12-joint iiwa (docs/nlp_solvers.md), which the first path
   // point then paid within its 10 ms budget. Every path point is solved with
   // ReOptimizeTNLP afterwards.
-  void WarmUp();
+  void WarmUp(Instance& instance, PointNlp& nlp);
   static constexpr int kWarmUpIterations = 3;
+  // The application of `nlp` with the options above, warmed up.
+  void SetupInstance(Instance& instance, PointNlp& nlp);
+  // One solve of `nlp` from result.q (RunBackend, RunRelaxed).
+  void Run(Instance& instance, PointNlp& nlp, const Pose& X_BEd, SolveResult& result);
 
   IpoptOptions options_;
   PointNlp nlp_;
+  PointNlp relaxed_nlp_;  // NlpForm::kRelaxed, used if has_relaxed_
+  bool has_relaxed_ = false;
   std::unique_ptr<Impl> impl_;
 };
 

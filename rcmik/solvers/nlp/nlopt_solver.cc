@@ -17,51 +17,65 @@ NloptSolver::NloptSolver() = default;
 NloptSolver::~NloptSolver() = default;
 
 void NloptSolver::SetupBackend() {
-  nlp_.Setup(mutable_evaluation());
-  const int n = nlp_.num_variables();
-  if (nlp_.num_equalities() > n) {
+  full_.nlp.Setup(mutable_evaluation());
+  const int n = full_.nlp.num_variables();
+  if (full_.nlp.num_equalities() > n) {
     // SLSQP refuses more equality constraints than variables.
     throw InputError("nlopt: the chain has " + std::to_string(n) +
-                     " joints but the point NLP has " + std::to_string(nlp_.num_equalities()) +
+                     " joints but the point NLP has " + std::to_string(full_.nlp.num_equalities()) +
                      " equality rows (the stack's equality tasks); SLSQP needs at least as many "
                      "joints");
   }
-  opt_ = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, static_cast<unsigned>(n));
-  opt_->set_lower_bounds(std::vector<double>(nlp_.lower().data(), nlp_.lower().data() + n));
-  opt_->set_upper_bounds(std::vector<double>(nlp_.upper().data(), nlp_.upper().data() + n));
-  opt_->set_min_objective(&NloptSolver::Objective, this);
-  if (nlp_.num_equalities() > 0) {
-    opt_->add_equality_mconstraint(&NloptSolver::Equalities, this,
-                                   std::vector<double>(nlp_.num_equalities(), kConstraintTol));
-  }
-  if (nlp_.num_inequalities() > 0) {
-    opt_->add_inequality_mconstraint(&NloptSolver::Inequalities, this,
-                                     std::vector<double>(nlp_.num_inequalities(), kConstraintTol));
-  }
-  opt_->set_xtol_rel(kXtolRel);
-  opt_->set_ftol_rel(kFtolRel);
+  SetupInstance(full_);
+  relaxed_.nlp.Setup(mutable_evaluation(), {}, NlpForm::kRelaxed);
+  has_relaxed_ = full_.nlp.num_inequalities() > 0 && relaxed_.nlp.relaxes();
+  if (has_relaxed_) SetupInstance(relaxed_);
   x_.assign(n, 0.0);
 }
 
+void NloptSolver::SetupInstance(Instance& instance) {
+  const PointNlp& nlp = instance.nlp;
+  const int n = nlp.num_variables();
+  instance.solver = this;
+  instance.opt = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+  nlopt::opt& opt = *instance.opt;
+  opt.set_lower_bounds(std::vector<double>(nlp.lower().data(), nlp.lower().data() + n));
+  opt.set_upper_bounds(std::vector<double>(nlp.upper().data(), nlp.upper().data() + n));
+  opt.set_min_objective(&NloptSolver::Objective, &instance);
+  if (nlp.num_equalities() > 0) {
+    opt.add_equality_mconstraint(&NloptSolver::Equalities, &instance,
+                                 std::vector<double>(nlp.num_equalities(), kConstraintTol));
+  }
+  if (nlp.num_inequalities() > 0) {
+    opt.add_inequality_mconstraint(&NloptSolver::Inequalities, &instance,
+                                   std::vector<double>(nlp.num_inequalities(), kConstraintTol));
+  }
+  opt.set_xtol_rel(kXtolRel);
+  opt.set_ftol_rel(kFtolRel);
+}
+
+PointNlp* NloptSolver::RelaxedNlp() { return has_relaxed_ ? &relaxed_.nlp : nullptr; }
+
 double NloptSolver::Objective(unsigned n, const double* x, double* grad, void* data) {
-  auto* self = static_cast<NloptSolver*>(data);
-  ++self->evaluations_;
-  if (!self->nlp_.Evaluate(x)) {
-    self->evaluation_failed_ = true;
-    self->opt_->force_stop();
+  Instance& instance = *static_cast<Instance*>(data);
+  NloptSolver& self = *instance.solver;
+  ++self.evaluations_;
+  if (!instance.nlp.Evaluate(x)) {
+    self.evaluation_failed_ = true;
+    instance.opt->force_stop();
     if (grad) std::fill(grad, grad + n, 0.0);
     return std::numeric_limits<double>::max();
   }
-  if (self->TimeBudgetExceeded()) self->opt_->force_stop();
-  if (grad) Eigen::Map<VectorX>(grad, n) = self->nlp_.gradient();
-  return self->nlp_.objective();
+  if (self.TimeBudgetExceeded()) instance.opt->force_stop();
+  if (grad) Eigen::Map<VectorX>(grad, n) = instance.nlp.gradient();
+  return instance.nlp.objective();
 }
 
-bool NloptSolver::EvaluateFor(unsigned m, double* result, unsigned n, const double* x,
-                              double* grad) {
-  if (nlp_.Evaluate(x)) return true;
-  evaluation_failed_ = true;
-  opt_->force_stop();
+bool NloptSolver::EvaluateFor(Instance& instance, unsigned m, double* result, unsigned n,
+                              const double* x, double* grad) {
+  if (instance.nlp.Evaluate(x)) return true;
+  instance.solver->evaluation_failed_ = true;
+  instance.opt->force_stop();
   std::fill(result, result + m, 0.0);
   if (grad) std::fill(grad, grad + m * n, 0.0);
   return false;
@@ -72,36 +86,44 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 
 void NloptSolver::Equalities(unsigned m, double* result, unsigned n, const double* x, double* grad,
                              void* data) {
-  auto* self = static_cast<NloptSolver*>(data);
-  if (!self->EvaluateFor(m, result, n, x, grad)) return;
-  Eigen::Map<VectorX>(result, m) = self->nlp_.constraints().head(m);
-  if (grad) Eigen::Map<RowMajorMatrix>(grad, m, n) = self->nlp_.constraint_jacobian().topRows(m);
+  Instance& instance = *static_cast<Instance*>(data);
+  if (!EvaluateFor(instance, m, result, n, x, grad)) return;
+  Eigen::Map<VectorX>(result, m) = instance.nlp.constraints().head(m);
+  if (grad) Eigen::Map<RowMajorMatrix>(grad, m, n) = instance.nlp.constraint_jacobian().topRows(m);
 }
 
 void NloptSolver::Inequalities(unsigned m, double* result, unsigned n, const double* x,
                                double* grad, void* data) {
-  auto* self = static_cast<NloptSolver*>(data);
-  if (!self->EvaluateFor(m, result, n, x, grad)) return;
-  Eigen::Map<VectorX>(result, m) = -self->nlp_.constraints().tail(m);
+  Instance& instance = *static_cast<Instance*>(data);
+  if (!EvaluateFor(instance, m, result, n, x, grad)) return;
+  Eigen::Map<VectorX>(result, m) = -instance.nlp.constraints().tail(m);
   if (grad) {
-    Eigen::Map<RowMajorMatrix>(grad, m, n) = -self->nlp_.constraint_jacobian().bottomRows(m);
+    Eigen::Map<RowMajorMatrix>(grad, m, n) = -instance.nlp.constraint_jacobian().bottomRows(m);
   }
 }
 
-void NloptSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
+void NloptSolver::RunBackend(const Pose& X_BEd, SolveResult& result) { Run(full_, X_BEd, result); }
+
+void NloptSolver::RunRelaxed(const Pose& X_BEd, SolveResult& result) {
+  Run(relaxed_, X_BEd, result);
+}
+
+void NloptSolver::Run(Instance& instance, const Pose& X_BEd, SolveResult& result) {
+  PointNlp& nlp = instance.nlp;
+  nlopt::opt& opt = *instance.opt;
   evaluations_ = 0;
   evaluation_failed_ = false;
   result.message = "";
-  if (!StartNlp(nlp_, X_BEd, result)) return;
-  Eigen::Map<VectorX>(x_.data(), nlp_.num_variables()) = result.q;
+  if (!StartNlp(nlp, X_BEd, result)) return;
+  Eigen::Map<VectorX>(x_.data(), nlp.num_variables()) = result.q;
   // The point's budget (plus the objective callback's TimeBudgetExceeded check).
-  opt_->set_maxtime(std::max(1e-4, 1e-3 * settings().max_time_ms));
-  opt_->set_maxeval(settings().max_iterations);
+  opt.set_maxtime(std::max(1e-4, 1e-3 * settings().max_time_ms));
+  opt.set_maxeval(settings().max_iterations);
   double f = 0.0;
   nlopt::result code = nlopt::FAILURE;
   const char* failure = nullptr;
   try {
-    code = opt_->optimize(x_, f);
+    code = opt.optimize(x_, f);
   } catch (const nlopt::forced_stop&) {
     code = nlopt::FORCED_STOP;
   } catch (const nlopt::roundoff_limited&) {
@@ -114,15 +136,17 @@ void NloptSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
     code = nlopt::FAILURE;  // e.g. an inconsistent SLSQP subproblem
   }
   result.iterations = evaluations_;
-  const Eigen::Map<const VectorX> x(x_.data(), nlp_.num_variables());
+  const Eigen::Map<const VectorX> x(x_.data(), nlp.num_variables());
   if (x.allFinite()) result.q = x;
   if (failure != nullptr) {
     result.status = SolveStatus::kNumericalError;
     result.message = failure;
     return;
   }
-  // The verdict is the constraint check at the returned point.
-  const bool feasible = nlp_.Evaluate(result.q.data()) && nlp_.Converged();
+  // The verdict is the constraint check at the returned point (the relaxed
+  // NLP: its own rows).
+  const bool feasible = nlp.Evaluate(result.q.data()) &&
+                        (&instance == &full_ ? nlp.Converged() : nlp.ConstraintsMet());
   switch (code) {
     case nlopt::SUCCESS:
     case nlopt::STOPVAL_REACHED:

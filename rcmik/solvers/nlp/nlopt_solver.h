@@ -13,7 +13,9 @@
 // if the point meets the stack's tolerances (else kInfeasible);
 // MAXEVAL_REACHED is kMaxIterations and MAXTIME_REACHED / the clock's
 // FORCED_STOP kTimeBudget even at a feasible point (the optimisation did
-// not finish). Started from the seed (no far-start restoration);
+// not finish). One nlopt::opt per point NLP: the full one and, on a stack
+// with inequalities, the relaxed one (nlp_solver_base.h step 4). Started
+// from the seed (no far-start restoration);
 // globalisation in rcmik/solvers/nlp/nlp_solver_base.h; every returned point is
 // re-verified by forward kinematics.
 #pragma once
@@ -43,8 +45,19 @@ class NloptSolver final : public NlpSolverBase {
  protected:
   void SetupBackend() override;
   void RunBackend(const Pose& X_BEd, SolveResult& result) override;
+  PointNlp* RelaxedNlp() override;
+  void RunRelaxed(const Pose& X_BEd, SolveResult& result) override;
 
  private:
+  // A point NLP and its SLSQP instance (the callbacks' data).
+  struct Instance {
+    NloptSolver* solver = nullptr;
+    PointNlp nlp;
+    std::unique_ptr<nlopt::opt> opt;
+  };
+  void SetupInstance(Instance& instance);
+  void Run(Instance& instance, const Pose& X_BEd, SolveResult& result);
+
   static double Objective(unsigned n, const double* x, double* grad, void* data);
   // The equality rows c_eq, and the inequality rows as -c_in (<= 0).
   static void Equalities(unsigned m, double* result, unsigned n, const double* x, double* grad,
@@ -53,10 +66,11 @@ class NloptSolver final : public NlpSolverBase {
                            void* data);
   // Evaluates the NLP at x for a constraint callback; false (result and
   // grad zeroed, the optimisation stopped) if it cannot be evaluated.
-  bool EvaluateFor(unsigned m, double* result, unsigned n, const double* x, double* grad);
+  static bool EvaluateFor(Instance& instance, unsigned m, double* result, unsigned n,
+                          const double* x, double* grad);
 
-  PointNlp nlp_;
-  std::unique_ptr<nlopt::opt> opt_;
+  Instance full_, relaxed_;
+  bool has_relaxed_ = false;
   std::vector<double> x_;
   int evaluations_ = 0;
   bool evaluation_failed_ = false;

@@ -17,6 +17,7 @@ std::string NlpSolverBase::CheckStack(const Stack& stack) const {
 
 void NlpSolverBase::DoSetup() {
   seed_.setZero(problem().num_joints());
+  relaxed_.q.setZero(problem().num_joints());
   step_.Setup(evaluation());
   restoration_.Setup(mutable_evaluation());
   SetupBackend();
@@ -29,6 +30,12 @@ StepStatus NlpSolverBase::DoStep(Eigen::Ref<VectorX> qdot) {
 void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {
   seed_ = result.q;
   BeginPoint(X_BEd);
+  SolvePoseNlp(X_BEd, result);
+  if (result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback) return;
+  KeepConstraints(X_BEd, result);
+}
+
+void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   const auto out_of_time = [this] { return TimeBudgetExceeded(); };
   const auto solve = [&](SolveResult& r) { RunBackend(X_BEd, r); };
   if (FarFromFeasible(X_BEd)) {
@@ -40,10 +47,66 @@ void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {
       return;
     }
     result.q = seed_;
+    if (RelaxedNlp() != nullptr) {
+      // With inequalities, hard rows the LM cannot meet are most likely a
+      // pose the constraints do not allow: the relaxed NLP next (step 4),
+      // without the full NLP's budget spent on an infeasible program.
+      result.iterations = iterations;
+      result.status = SolveStatus::kInfeasible;
+      result.message = "the restoration did not meet the stack's hard rows";
+      return;
+    }
   }
   RunBackend(X_BEd, result);
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !CanRetry()) return;
   restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time);
+}
+
+void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
+  PointNlp* relaxed = RelaxedNlp();
+  if (relaxed == nullptr) return;
+  if (!TimeBudgetExceeded() && CanRetry()) {
+    relaxed_.q = seed_;
+    relaxed_.iterations = 0;
+    RunRelaxed(X_BEd, relaxed_);
+    result.iterations += relaxed_.iterations;
+    if (relaxed->Evaluate(relaxed_.q.data()) && relaxed->ConstraintsMet()) {
+      result.q = relaxed_.q;
+      if (relaxed_.status != SolveStatus::kConverged) {
+        result.status = relaxed_.status;
+        result.message =
+            "the relaxed NLP (the pose in least squares) did not finish; its last point keeps the "
+            "RCM and the constraints";
+      } else if (relaxed->Converged()) {
+        // The pose is reached after all: the full NLP from there.
+        const int iterations = result.iterations;
+        if (!TimeBudgetExceeded()) RunBackend(X_BEd, result);
+        result.iterations += iterations;
+        if (result.status != SolveStatus::kConverged) {
+          result.q = relaxed_.q;
+          result.status = SolveStatus::kFallback;
+          result.message =
+              "the relaxed NLP (the pose in least squares) reached the pose; the objective was "
+              "not optimised";
+        }
+      } else {
+        result.status = SolveStatus::kInfeasible;
+        result.message =
+            "the constraints keep the pose from being reached: the pose in least "
+            "squares with the RCM and the constraints held";
+      }
+      return;
+    }
+  }
+  // No relaxed point (the budget, a failure): never return a q that crosses
+  // a constraint the seed keeps.
+  if (!relaxed->Reset(X_BEd, seed_, result.q) || relaxed->InequalitiesMet()) return;
+  if (relaxed->Evaluate(seed_.data()) && relaxed->InequalitiesMet()) {
+    result.q = seed_;
+    result.message =
+        "the solve ended at a point that crosses a constraint: returned the seed, which keeps "
+        "them";
+  }
 }
 
 bool NlpSolverBase::StartNlp(PointNlp& nlp, const Pose& X_BEd, SolveResult& result) const {

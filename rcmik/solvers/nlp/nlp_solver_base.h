@@ -10,7 +10,11 @@
 //      `ceres`) and the seed violates the hard rows by more than
 //      Restoration::kFarStart, the Restoration (rcmik/solvers/restoration.h) runs
 //      first and the backend solves from the restored point (kFallback at
-//      the restored point if that solve does not converge);
+//      the restored point if that solve does not converge); if the
+//      restoration fails on a stack with inequalities, step 4 follows at
+//      once (hard rows the LM cannot meet from there are most likely a pose
+//      the constraints do not allow; the full NLP would spend the budget on
+//      its infeasibility);
 //   3. else the backend solves from the seed (RunBackend); if that fails
 //      with budget left (a local method can stall far from the target, e.g.
 //      on a first path point 2.8 rad from q0), the restoration runs from the
@@ -19,7 +23,22 @@
 //      restored point itself is returned with status kFallback (it meets the
 //      tolerances, but the objective was not optimised and the backend itself
 //      did not converge; `message` says how the backend's solve from it
-//      ended); if the restoration fails, the first attempt's status stands.
+//      ended); if the restoration fails, the first attempt's status stands;
+//   4. a point still neither kConverged nor kFallback, on a stack with
+//      inequalities (KeepConstraints; ipopt, nlopt): the constraints keep
+//      the pose from being reached, or the backend failed. With budget left
+//      the backend solves the relaxed NLP (point_nlp.h, NlpForm::kRelaxed:
+//      the pose in least squares, the RCM, the constraints and the limits
+//      hard) from the seed; if its point holds those rows it is returned:
+//      kInfeasible (the pose is not reached) if the relaxed NLP was solved;
+//      if it reached the pose after all, the backend's full solve from
+//      there (kConverged, or that point as kFallback); else the relaxed
+//      solve's own status (a budget). If it does not
+//      hold them and the point returned so far violates an inequality that
+//      the seed keeps, the seed is returned (status unchanged, `message`
+//      says so). So a returned q crosses a constraint by more than its
+//      tolerance only if the seed did and the budget ran out or the relaxed
+//      NLP failed.
 //
 // The stack: every backend builds its problem from IkProblem::stack(); the
 // NLP has no priorities (rcmik/solvers/nlp/point_nlp.h). CheckStack here accepts
@@ -55,6 +74,12 @@ class NlpSolverBase : public IkSolver {
   // Whether a failed first solve is retried from a restored point (false:
   // e.g. the backend could not be initialised).
   virtual bool CanRetry() const { return true; }
+  // The backend's relaxed NLP (NlpForm::kRelaxed), or null: no inequality
+  // rows, nothing to relax, or a backend without one (ceres).
+  virtual PointNlp* RelaxedNlp() { return nullptr; }
+  // One solve of the relaxed NLP from result.q, as RunBackend (kConverged:
+  // solved with its constraint rows met).
+  virtual void RunRelaxed(const Pose& /*X_BEd*/, SolveResult& /*result*/) {}
 
   // Starts a point NLP from result.q: false (with result set) if the start
   // cannot be evaluated, or if it is already the minimiser (feasible, no
@@ -69,7 +94,11 @@ class NlpSolverBase : public IkSolver {
   Restoration& restoration() { return restoration_; }
 
  private:
+  void SolvePoseNlp(const Pose& X_BEd, SolveResult& result);     // steps 2-3
+  void KeepConstraints(const Pose& X_BEd, SolveResult& result);  // step 4
+
   VectorX seed_;
+  SolveResult relaxed_;  // KeepConstraints' solve
   LinearisedStep step_;
   Restoration restoration_;
 };

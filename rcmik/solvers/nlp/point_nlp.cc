@@ -8,7 +8,7 @@
 
 namespace rcmik {
 
-void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights) {
+void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm form) {
   problem_ = &problem;
   weights_ = weights;
   n_ = problem.num_joints();
@@ -16,21 +16,36 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights) {
   inequalities_.clear();
   objectives_.clear();
   soft_.clear();
+  relaxed_.clear();
   m_eq_ = m_in_ = 0;
   // The objectives' weights relative to the paper's manipulability weight.
   const double K_t3 =
       problem.settings().gains.K_t3 > 0.0 ? problem.settings().gains.K_t3 : TaskGains().K_t3;
   const Stack& stack = problem.stack();
+  const auto hard = [](const StackTask& t) {
+    return t.task->kind() == TaskKind::kEquality && !std::isinf(t.tolerance);
+  };
+  // kRelaxed: the highest level with a hard equality keeps it hard.
+  int hard_level = stack.num_levels();
+  for (int k = stack.num_levels() - 1; k >= 0; --k) {
+    if (std::any_of(stack.levels[k].begin(), stack.levels[k].end(), hard)) hard_level = k;
+  }
+  const bool relaxed = form == NlpForm::kRelaxed;
   auto add = [&](const StackTask& t, int level, int index) {
     Term term;
     term.level = level;
     term.index = index;
     term.rows = t.task->rows();
+    term.tolerance = t.tolerance;
     switch (t.task->kind()) {
       case TaskKind::kEquality:
         if (std::isinf(t.tolerance)) {  // soft: (w / 2) |c|^2 in f
           term.weight = t.weight;
           soft_.push_back(std::move(term));
+          return;
+        }
+        if (relaxed && level > hard_level) {  // (1/2) |c|^2 in f
+          relaxed_.push_back(std::move(term));
           return;
         }
         term.rcm = t.task->type() == "rcm";
@@ -45,6 +60,7 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights) {
         inequalities_.push_back(std::move(term));
         return;
       case TaskKind::kObjective:
+        if (relaxed) return;  // no objective in the relaxed form
         term.weight = weights_.w_m * (t.weight / K_t3);
         term.paper_manipulability = t.task->type() == "manipulability";
         objectives_.push_back(std::move(term));
@@ -64,7 +80,7 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights) {
     add(stack.constraints[j], -1, static_cast<int>(j));
   }
   for (Term& t : inequalities_) t.row += m_eq_;  // after the equalities
-  optimising_ = !objectives_.empty() || !soft_.empty();
+  optimising_ = !objectives_.empty() || !soft_.empty() || !relaxed_.empty();
   seed_.setZero(n_);
   start_.setZero(n_);
   lower_ = problem.model().lower_limits();
@@ -154,9 +170,18 @@ bool PointNlp::Evaluate(const double* q) {
       f_ -= t.weight * rows.value[0];
       grad_.noalias() -= t.weight * rows.jacobian.row(0).transpose();
     }
+  } else if (!relaxed_.empty()) {
+    f_ = 0.5 * weights_.w_relaxed * (qv - seed_).squaredNorm();
+    grad_ = weights_.w_relaxed * (qv - seed_);
   } else {
     f_ = 0.5 * (qv - seed_).squaredNorm();
     grad_ = qv - seed_;
+  }
+  for (const Term& t : relaxed_) {
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
+    if (!rows.valid) return false;
+    f_ += 0.5 * rows.value.squaredNorm();
+    grad_.noalias() += rows.jacobian.transpose() * rows.value;
   }
   for (const Term& t : soft_) {
     const IkEvaluation::TaskRows& rows = RowsOf(t);
@@ -167,6 +192,18 @@ bool PointNlp::Evaluate(const double* q) {
   valid_ = std::isfinite(f_) && grad_.allFinite() && c_.allFinite() && Jc_.allFinite();
   return valid_;
 }
+
+bool PointNlp::Met(const std::vector<Term>& terms) const {
+  if (!valid_) return false;
+  return std::all_of(terms.begin(), terms.end(), [&](const Term& t) {
+    const IkEvaluation::TaskRows& rows = RowsOf(t);
+    return rows.valid && rows.error < t.tolerance;
+  });
+}
+
+bool PointNlp::ConstraintsMet() const { return Met(equalities_) && Met(inequalities_); }
+
+bool PointNlp::InequalitiesMet() const { return Met(inequalities_); }
 
 double PointNlp::max_violation() const {
   double violation = m_eq_ > 0 ? c_.head(m_eq_).lpNorm<Eigen::Infinity>() : 0.0;

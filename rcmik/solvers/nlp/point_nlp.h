@@ -25,7 +25,9 @@
 // No priorities: every equality of every level is a constraint, so levels
 // that conflict (a pose the RCM does not allow) make the NLP infeasible,
 // which the backend reports (kInfeasible, or a budget status); the strict
-// solvers (hqp) are the ones that trade a lower level for a higher one.
+// solvers (hqp) are the ones that trade a lower level for a higher one. On
+// a stack with inequalities such a point is solved again in the relaxed
+// form below (nlp_solver_base.h step 4), which keeps them.
 //
 // RCM rows: the residual p_trocar - p_rcm is always orthogonal to the shaft
 // direction s, so its 3 x n Jacobian has rank 2 at best; as three equality
@@ -49,6 +51,19 @@
 // so that the optimum moves along the self-motion manifold to a high m.
 // These are rcmik-internal constants, not scenario keys.
 //
+// The relaxed form (NlpForm::kRelaxed), for a point where the constraints
+// keep the pose from being reached (the NLP above is then infeasible):
+//
+//   min_q   sum_r (1/2) |c_r(q)|^2 + (w_relaxed / 2) |q - seed|^2 + soft terms
+//   s.t.    the equalities of the highest level that has one (the RCM on the
+//           paper's stack), every inequality and constraint, the joint limits
+//
+// r: the equality tasks of the lower levels (the pose), now least squares
+// in their own units (rad, m), as hqp's lower level is; no objective (the
+// manipulability is off: the point is not an optimum of the paper's
+// problem). A stack whose equalities all sit on one level has nothing to
+// relax (relaxes() is false). nlp_solver_base.h says when it is solved.
+//
 // Globalisation: rcmik/solvers/nlp/nlp_solver_base.h (the Restoration of
 // rcmik/solvers/restoration.h, then the NLP again from the restored point).
 //
@@ -66,13 +81,20 @@ namespace rcmik {
 struct NlpWeights {
   double w_m = 1.0;     // weight of -log m(q) (the paper's K_t3), objectives on
   double w_reg = 1e-2;  // weight of (1/2)|q - seed|^2, objectives on
+  // Weight of (1/2)|q - seed|^2 in the relaxed form: it only picks a point
+  // along the least-squares minimisers' self-motion; small next to the
+  // relaxed rows' |J^T c| (a residual of 1e-3 m pulls ~1e-3 per rad).
+  double w_relaxed = 1e-6;
 };
+
+// Which program PointNlp builds (point_nlp.h above).
+enum class NlpForm { kFull, kRelaxed };
 
 class PointNlp {
  public:
   // Sizes everything for `problem` and its stack (which must outlive this
   // object).
-  void Setup(IkEvaluation& problem, const NlpWeights& weights = {});
+  void Setup(IkEvaluation& problem, const NlpWeights& weights = {}, NlpForm form = NlpForm::kFull);
 
   // Starts a new point: target, seed (the centre of the regularisation) and
   // start (where the iteration starts; both n values inside the limits).
@@ -95,6 +117,16 @@ class PointNlp {
   // The objective has terms besides |q - seed|^2 (an objective task or a
   // soft equality): the seed is then not the minimiser at a feasible seed.
   bool optimising() const { return optimising_; }
+  // kRelaxed: some equality task is a least-squares term (a lower level's).
+  bool relaxes() const { return !relaxed_.empty(); }
+
+  // Every constraint row of this NLP (its equalities and inequalities) under
+  // its task's tolerance at the last Evaluate, every task defined there; in
+  // the relaxed form the relaxed rows are not checked.
+  bool ConstraintsMet() const;
+  // Every inequality row (the stack's inequality tasks and constraints)
+  // under its tolerance at the last Evaluate.
+  bool InequalitiesMet() const;
 
   // Evaluates at q (n values) unless q is the cached point. Returns false if
   // the values are not finite or a task is undefined at q.
@@ -134,7 +166,8 @@ class PointNlp {
     int index = 0;   // within its level / the constraints
     int row = 0;     // first row in c (constraints) or 0 (objective terms)
     int rows = 0;
-    double weight = 0.0;  // objective terms: w_o or w_s
+    double weight = 0.0;     // objective terms: w_o or w_s
+    double tolerance = 0.0;  // the stack task's (constraint rows)
     // The RCM task: its rows U^T (p_trocar - p_rcm), -U^T J_rcm in the basis
     // U frozen at Reset, from the problem's RcmTask::State (the rows of
     // RcmTask::FreezeBasis without a second ComputeRcm, and the problem's
@@ -144,12 +177,14 @@ class PointNlp {
     bool paper_manipulability = false;  // the "manipulability" task (6 x n m)
   };
   const IkEvaluation::TaskRows& RowsOf(const Term& t) const;
+  bool Met(const std::vector<Term>& terms) const;
 
   IkEvaluation* problem_ = nullptr;
   NlpWeights weights_;
   bool optimising_ = false;
   int n_ = 0, m_eq_ = 0, m_in_ = 0;
   std::vector<Term> equalities_, inequalities_, objectives_, soft_;
+  std::vector<Term> relaxed_;  // kRelaxed: the equalities in least squares
   Pose X_BEd_ = Pose::Identity();
   VectorX seed_, start_, lower_, upper_;
   VectorX q_cached_;

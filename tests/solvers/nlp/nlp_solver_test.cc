@@ -433,7 +433,7 @@ ScenarioInstance TissuePlaneHelix() {
 
 class NlpDistanceConstraintTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(NlpDistanceConstraintTest, ConvergedPointsKeepThePlaneAndPointsAboveItConverge) {
+TEST_P(NlpDistanceConstraintTest, EveryPointKeepsThePlaneAndPointsAboveItConverge) {
   const ScenarioInstance instance = TissuePlaneHelix();
   std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
   SetupForScenario(*solver, instance, instance.scenario.solver);
@@ -443,36 +443,106 @@ TEST_P(NlpDistanceConstraintTest, ConvergedPointsKeepThePlaneAndPointsAboveItCon
   const Model& model = instance.model;
   Data data(model);
   int above = 0, below = 0;
-  double worst_unconverged = 0.0;
   for (const PointRecord& p : result.points) {
-    // The clearance by forward kinematics. Every converged point keeps it;
-    // a point below the plane is infeasible for the NLP (the pose is an
-    // equality constraint, the NLP has no priorities) and the backend's
-    // returned q there does not keep the plane yet (measured: down to
-    // -2.3 mm for ipopt; the follow-up is a relaxed NLP with the lower levels
-    // as soft terms for such points), so those are only reported.
+    // The clearance by forward kinematics: every point keeps it.
     ForwardKinematics(model, data, p.q);
     const double clearance = data.X_BF[model.tip_frame()].translation().z() - kPlaneZ;
-    if (p.status == SolveStatus::kConverged) {
-      EXPECT_GE(clearance, -1e-6) << GetParam() << " point " << p.index;
-    } else {
-      worst_unconverged = std::min(worst_unconverged, clearance);
-    }
+    EXPECT_GE(clearance, -1e-6) << GetParam() << " point " << p.index;
     const double target_z = instance.path[p.index].translation().z();
     if (target_z > kPlaneZ + 1e-3) {
       ++above;
       EXPECT_EQ(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
     } else if (target_z < kPlaneZ - 1e-3) {
-      ++below;  // the plane keeps the pose from being reached
-      EXPECT_NE(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
+      // The plane keeps the pose from being reached: the relaxed NLP's point
+      // (nlp_solver_base.h step 4), with the RCM held and the tip on the
+      // plane (the nearest pose in least squares presses it there).
+      ++below;
+      EXPECT_EQ(p.status, SolveStatus::kInfeasible) << GetParam() << " point " << p.index;
+      EXPECT_LT(p.rcm_error_m, instance.scenario.solver.rcm_error_max) << "point " << p.index;
+      EXPECT_LT(clearance, 1e-4) << GetParam() << " point " << p.index;
+      EXPECT_GT(p.pose_error, 0.5 * (kPlaneZ - target_z)) << "point " << p.index;
     }
   }
   EXPECT_GT(above, 20);
   EXPECT_GT(below, 20);
-  RecordProperty("worst_unconverged_clearance_m", std::to_string(worst_unconverged));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpDistanceConstraintTest, ::testing::Values("nlopt", "ipopt"));
+
+// The relaxed form of the point NLP (NlpForm::kRelaxed) on the paper's
+// stack with the plane: the RCM's 2 rows stay equalities and the plane an
+// inequality, the pose becomes (1/2)|e|^2 (e = Log6, |e| the pose error),
+// no -log m; its analytic gradient against central differences.
+TEST(PointNlpTest, RelaxedFormIsThePoseInLeastSquaresWithItsGradient) {
+  const ScenarioInstance instance = TissuePlaneHelix();
+  const std::optional<Stack> stack = ScenarioStack(instance, StackLayout::kTwoLevel);
+  ASSERT_TRUE(stack);
+  const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver, *stack);
+  IkEvaluation problem(definition);
+  PointNlp nlp;
+  const NlpWeights weights;
+  nlp.Setup(problem, weights, NlpForm::kRelaxed);
+  EXPECT_TRUE(nlp.relaxes());
+  EXPECT_EQ(nlp.num_equalities(), 2);
+  EXPECT_EQ(nlp.num_inequalities(), 1);
+  const VectorX& seed = instance.scenario.q0;
+  for (unsigned s = 1; s <= 3; ++s) {
+    const VectorX q = rcmik::testing::RandomConfiguration(instance.model.lower_limits(),
+                                                          instance.model.upper_limits(), s);
+    ASSERT_TRUE(nlp.Reset(instance.path[0], seed, q));
+    const double pose_error = problem.pose_error();
+    EXPECT_NEAR(nlp.objective(),
+                0.5 * pose_error * pose_error + 0.5 * weights.w_relaxed * (q - seed).squaredNorm(),
+                1e-12 * (1.0 + nlp.objective()));
+    EXPECT_NEAR(nlp.constraints()[2], problem.min_clearance(), 1e-15);
+    const MatrixX analytic = nlp.gradient().transpose();
+    const auto objective = [&](const VectorX& x) {
+      EXPECT_TRUE(nlp.Evaluate(x.data()));
+      return VectorX::Constant(1, nlp.objective());
+    };
+    EXPECT_TRUE(rcmik::testing::MatchesCentralDifference(objective, q, analytic)) << "seed " << s;
+  }
+}
+
+// IkSolver::Step of the NLP backends (LinearisedStep) holds the plane as a
+// velocity damper, dc/dq qdot >= -gain c: from a converged point 9 mm above
+// the plane toward a target 11 mm below it, the rate of the clearance along
+// qdot (central differences by forward kinematics) is at least -gain c,
+// where the same step without the constraint drives the tip through it.
+TEST(NlpStepTest, LinearisedStepHoldsTheDistanceDamper) {
+  const ScenarioInstance instance = TissuePlaneHelix();
+  const Model& model = instance.model;
+  Data data(model);
+  const auto clearance = [&](const VectorX& q) {
+    ForwardKinematics(model, data, q);
+    return data.X_BF[model.tip_frame()].translation().z() - kPlaneZ;
+  };
+  for (const std::string name : {"nlopt", "ipopt"}) {
+    std::unique_ptr<IkSolver> solver = MakeBackend(name);
+    SetupForScenario(*solver, instance, instance.scenario.solver);
+    std::unique_ptr<IkSolver> unconstrained = MakeBackend(name);
+    unconstrained->Setup(model, instance.rcm, instance.scenario.solver);
+    SolveResult solved;
+    solver->Solve(instance.path[60], StartConfiguration(instance), solved);
+    ASSERT_TRUE(solved.status == SolveStatus::kConverged || solved.status == SolveStatus::kFallback)
+        << name << " " << ToString(solved.status);
+    const VectorX& q = solved.q;
+    const double c = clearance(q);
+    ASSERT_GT(c, 5e-3) << name;
+    const Pose& below = instance.path[10];
+    ASSERT_LT(below.translation().z(), kPlaneZ - 5e-3);
+    VectorX qdot(model.num_joints()), qdot_free(model.num_joints());
+    ASSERT_EQ(solver->Step(below, q, qdot), StepStatus::kOk) << name;
+    ASSERT_EQ(unconstrained->Step(below, q, qdot_free), StepStatus::kOk) << name;
+    const double h = 1e-6;
+    const auto rate = [&](const VectorX& v) {
+      return (clearance(q + h * v) - clearance(q - h * v)) / (2.0 * h);
+    };
+    const double gain = solver->problem().stack().constraints[0].gain;
+    EXPECT_GE(rate(qdot), -gain * c - 1e-6) << name;
+    EXPECT_LT(rate(qdot_free), -gain * c - 1e-3) << name << ": the damper was not active";
+  }
+}
 
 // ceres (least squares: no inequalities but the joint limits) and nsp refuse
 // the stack at Setup with an InputError; ceres names the task (nsp's message
