@@ -51,6 +51,7 @@ void HierarchicalQpSolver::DoSetup() {
   reduced_solution_.assign(levels, QpSolution());
   level_qdot_.assign(levels, VectorX::Zero(n));
   slack_.assign(levels, VectorX::Zero(n));
+  slack_level_one_last_ = false;
   level_damping_.assign(levels, p.pose_damping());
   int equality_rows = 0;    // least-squares rows of the levels above
   int inequality_rows = 0;  // constraints and inequality tasks down to this level
@@ -176,8 +177,10 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // reduced problem exactly; at level 1 it is the level's solution when no
     // joint bound is active (then s = 0 is optimal: the slack's gradient is
     // the bounds' multipliers).
+    // A level that needed the slack in the last step (a joint held at its
+    // bound, e.g. a point that cannot converge) goes to [u; s] directly.
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
-    if (slack_free_above) {
+    if (slack_free_above && !(k == 0 && slack_level_one_last_)) {
       const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
       const bool exact = k > 0 || (status == QpStatus::kOptimal &&
                                    reduced_solution_[k].bound_multipliers.isZero(0.0));
@@ -233,6 +236,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     level_qdot_[k] = solution_[k].x.head(n) + solution_[k].x.tail(n);
     slack_[k] = solution_[k].x.tail(n);
   }
+  slack_level_one_last_ = solved_levels_ > 0 && !slack_[0].isZero(0.0);
   if (solved_levels_ == 0) {
     qdot.setZero();
     return StepStatus::kOk;

@@ -33,7 +33,8 @@
 // active there (the gradient in s equals the one in u, which is zero, so
 // s = 0 satisfies the KKT conditions of the strictly convex level). Only
 // otherwise (a step that presses a joint bound) is the level solved again in
-// [u; s]: tracking steps away from the limits solve n-variable QPs.
+// [u; s]: tracking steps away from the limits solve n-variable QPs. After a
+// step whose level 1 had slack, the next step's level 1 starts in [u; s].
 #pragma once
 
 #include <vector>
@@ -92,6 +93,7 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<QpSolution> reduced_solution_;
   std::vector<VectorX> level_qdot_;
   std::vector<VectorX> slack_;         // s of each level's solution (0 from the reduced one)
+  bool slack_level_one_last_ = false;  // the last step's level 1 had s != 0
   std::vector<double> level_damping_;  // K_d per level
   int solved_levels_ = 0;              // levels solved in the last DoStep
   MatrixX task_A_;                     // rows of the task being loaded, up to max rows x n
