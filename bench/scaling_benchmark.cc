@@ -6,7 +6,8 @@
 //   PathPoint/<solver>/<m_on|m_off>/<n>: one Solve of path point kPoint from
 //     the solver's own converged point kPoint - 1, tracked from q_ref (as in
 //     bench/solver_benchmark.cc), for hqp, nsp, nlopt and ipopt;
-//   Step/<solver>/<m_on|m_off>/<n>: one control cycle (Step) of hqp and nsp there.
+//   Step/<solver>/<m_on|m_off>/<n>: one control cycle (Step) of hqp and nsp,
+//     the first of each point 1..kPoint in turn, from the tracked seeds.
 // max_time_ms = 1e3 so that the iteration budget, not the clock, ends a
 // solve. Counters: joints, converged (share of timed solves), solver_iterations
 // (of the last one), seeds_converged (of the kPoint tracked points before),
@@ -20,6 +21,7 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "rcmik/solvers/registry.h"
 #include "tests/support/synthetic_chain.h"
@@ -54,6 +56,7 @@ const testing::SyntheticChain& Chain(int n) {
 // The seed of point kPoint for one solver: its own track of points 0..kPoint-1 from q_ref.
 struct Seed {
   VectorX q;
+  std::vector<VectorX> track;  // track[i]: the seed of point i + 1 (track.back() = q)
   int converged = 0;
   int at_limits = 0;  // joints within 1e-6 of a limit at q
 };
@@ -65,7 +68,7 @@ const Seed& TrackedSeed(const std::string& solver_name, int n, bool manipulabili
   const testing::SyntheticChain& chain = Chain(n);
   std::unique_ptr<IkSolver> seeder = CreateSolver(solver_name);
   seeder->Setup(chain.model, chain.rcm, Settings(manipulability));
-  Seed seed{chain.q_ref, 0};
+  Seed seed{chain.q_ref, {}, 0};
   SolveResult r;
   for (int i = 0; i < kPoint; ++i) {
     seeder->Solve(chain.path[i], seed.q, r);
@@ -73,6 +76,7 @@ const Seed& TrackedSeed(const std::string& solver_name, int n, bool manipulabili
       seed.q = r.q;
       ++seed.converged;
     }
+    seed.track.push_back(seed.q);
   }
   const VectorX& lower = chain.model.lower_limits();
   const VectorX& upper = chain.model.upper_limits();
@@ -108,11 +112,16 @@ void BM_Step(benchmark::State& state, const std::string& solver_name, int n, boo
   const Seed& seed = TrackedSeed(solver_name, n, manipulability);
   std::unique_ptr<IkSolver> solver = CreateSolver(solver_name);
   solver->Setup(chain.model, chain.rcm, Settings(manipulability));
+  // The first Step of each point 1..kPoint in turn (its seed, its target):
+  // repeating one (q, target) would time the QP backend's reuse of an
+  // unchanged factorisation instead of a control cycle.
   VectorX qdot(n);
   bool ok = true;
+  std::size_t i = 0;
   for (auto _ : state) {
-    ok = solver->Step(chain.path[kPoint], seed.q, qdot) == StepStatus::kOk && ok;
+    ok = solver->Step(chain.path[i + 1], seed.track[i], qdot) == StepStatus::kOk && ok;
     benchmark::DoNotOptimize(qdot.data());
+    i = i + 1 == seed.track.size() ? 0 : i + 1;
   }
   if (!ok) state.SkipWithError("Step did not return kOk");
   state.counters["joints"] = n;
