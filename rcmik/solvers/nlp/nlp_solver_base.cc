@@ -91,9 +91,11 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
         }
       } else {
         result.status = SolveStatus::kInfeasible;
+        // Most likely a pose the constraints do not allow; a local solve
+        // of the least squares cannot prove it.
         result.message =
-            "the constraints keep the pose from being reached: the pose in least "
-            "squares with the RCM and the constraints held";
+            "the pose NLP failed and the relaxed NLP (the pose in least squares, the RCM and "
+            "the constraints held) ended short of the pose";
       }
       return;
     }
