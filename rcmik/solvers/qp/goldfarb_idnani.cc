@@ -62,14 +62,19 @@ struct DownwardChainBlock {
   }
 };
 
-// Applies a chain to all rows of M in blocks of 8, 4, 2 and 1 rows.
+// Applies a chain to all rows of M in blocks of 16, 8, 4, 2 and 1 rows (16
+// rows are four independent carries per rotation, which hides the latency).
 template <template <int> class Kernel>
 void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
   const int rows = static_cast<int>(M.rows());
   double* data = M.data();
   int row = 0;
-  for (; row + 8 <= rows; row += 8) {
+  for (; row + 16 <= rows; row += 16) {
+    Kernel<16>::Run(data, rows, row, first, last, c.data(), s.data());
+  }
+  if (row + 8 <= rows) {
     Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
+    row += 8;
   }
   if (row + 4 <= rows) {
     Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
@@ -237,7 +242,10 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
   }
   solution.status = status;
   solution.iterations = iterations;
-  if (status != QpStatus::kInfeasible) FillSolution(problem, solution);
+  if (status != QpStatus::kInfeasible) {
+    if (stale_leading_ > 0) RefreshLeadingMultipliers(stale_leading_);
+    FillSolution(problem, solution);
+  }
 
   // Remember the active inequality sides for the next warm start.
   if (status == QpStatus::kOptimal) {
@@ -408,21 +416,41 @@ bool GoldfarbIdnaniSolver::IsDependent() const {
   return d2 <= tol * tol * d_.squaredNorm();
 }
 
-void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out) const {
-  // out = R^-1 rhs on the leading q entries (column-oriented back substitution).
+void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out, int first) const {
+  // out = R^-1 rhs on entries first..q-1 (column-oriented back substitution;
+  // R is upper triangular, so they do not depend on the entries before first).
   const int q = q_;
   double* __restrict__ o = out.data();
   const double* __restrict__ b = rhs.data();
   const double* __restrict__ inv_diagonal = inv_r_diagonal_.data();
-  for (int k = 0; k < q; ++k) o[k] = b[k];
-  for (int k = q - 1; k >= 0; --k) {
+  for (int k = first; k < q; ++k) o[k] = b[k];
+  for (int k = q - 1; k >= first; --k) {
     const double* __restrict__ rk = R_.col(k).data();
     const double v = (o[k] *= inv_diagonal[k]);
-    if (k >= 8) {
-      Eigen::Map<VectorX>(o, k) -= v * Eigen::Map<const VectorX>(rk, k);
+    if (k - first >= 8) {
+      Eigen::Map<VectorX>(o + first, k - first) -=
+          v * Eigen::Map<const VectorX>(rk + first, k - first);
     } else {
-      for (int i = 0; i < k; ++i) o[i] -= v * rk[i];
+      for (int i = first; i < k; ++i) o[i] -= v * rk[i];
     }
+  }
+}
+
+void GoldfarbIdnaniSolver::RefreshLeadingMultipliers(int count) {
+  // u(0:count) from stationarity H x + g = N u, i.e. R u = J1^T (H x + g),
+  // with u(count:q) known: back substitution on the leading block.
+  const int q = q_;
+  w_.noalias() = problem_->H.selfadjointView<Eigen::Lower>() * x_;
+  w_ += problem_->g;
+  for (int k = 0; k < count; ++k) {
+    double value = J_.col(k).dot(w_);
+    for (int j = count; j < q; ++j) value -= R_(k, j) * u_(j);
+    z_(k) = value;
+  }
+  for (int k = count - 1; k >= 0; --k) {
+    double value = z_(k);
+    for (int j = k + 1; j < count; ++j) value -= R_(k, j) * u_(j);
+    u_(k) = value * inv_r_diagonal_(k);
   }
 }
 
@@ -522,12 +550,17 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
     const int q = q_;
     const int free = n - q;
     const bool dependent = IsDependent();
-    BackSolveR(d_, r_);
+    // Adding an inequality, r is only computed after the leading equalities
+    // (never dropped); their multipliers are refreshed once at the end.
+    int first = 0;
+    while (!is_equality && first < q && is_equality_active_[first]) ++first;
+    BackSolveR(d_, r_, first);
+    stale_leading_ = std::max(stale_leading_, first);
 
     // Partial step: largest dual step keeping active inequality multipliers >= 0.
     double t1 = kInf;
     int drop = -1;
-    for (int j = 0; j < q; ++j) {
+    for (int j = first; j < q; ++j) {
       if (is_equality_active_[j] || !(r_(j) > 0.0)) continue;
       const double t = u_(j) / r_(j);
       if (t < t1) {
@@ -539,9 +572,12 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
       if (is_equality && std::abs(slack) <= options_.feasibility_tolerance * norm) {
         return AddResult::kRedundant;
       }
-      if (drop < 0) return AddResult::kInfeasible;
+      if (drop < 0) {
+        if (first > 0) BackSolveR(d_, r_, 0);  // the whole certificate
+        return AddResult::kInfeasible;
+      }
       // Dual-only step, then drop the blocking side.
-      u_.head(q) -= t1 * r_.head(q);
+      u_.segment(first, q - first) -= t1 * r_.segment(first, q - first);
       multiplier += t1;
       statistics_.drops += !is_equality;
       DropActive(drop);
@@ -555,7 +591,7 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
     z_.noalias() = J_.rightCols(free) * d_.tail(free);
     x_ += t * z_;
     slack += t * d2_norm2;
-    u_.head(q) -= t * r_.head(q);
+    u_.segment(first, q - first) -= t * r_.segment(first, q - first);
     multiplier += t;
     if (t2 <= t1) {
       AppendToFactorization(id, side, is_equality, multiplier);
@@ -630,6 +666,7 @@ bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
 QpStatus GoldfarbIdnaniSolver::SolveOnce(QpSolution& solution, Start start, bool& warm_failed,
                                          int& iterations) {
   warm_failed = false;
+  stale_leading_ = 0;
   const int n = n_;
 
   auto finish = [&](AddResult result, int id, int side) {

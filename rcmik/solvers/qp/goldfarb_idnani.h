@@ -146,8 +146,11 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   void SetState(int id, std::int8_t state);  // state_ and penalty_
   void ComputeJtn(int id, int side);         // d = J^T n
   bool IsDependent() const;                  // d has (almost) no part outside the active span
-  void BackSolveR(const VectorX& rhs, VectorX& out) const;  // out = R^-1 rhs (q entries)
-  void UpdateAx();                                          // Ax = A x
+  // out = R^-1 rhs on entries first..q-1.
+  void BackSolveR(const VectorX& rhs, VectorX& out, int first = 0) const;
+  // u(0:count) from stationarity (R u = J1^T (H x + g)) given u(count:q).
+  void RefreshLeadingMultipliers(int count);
+  void UpdateAx();  // Ax = A x
   AddResult AddConstraint(int id, int side, bool is_equality, int& iterations);
   // Appends the side whose J^T n is in d: rotates J, writes R column q.
   void AppendToFactorization(int id, int side, bool is_equality, double multiplier);
@@ -178,6 +181,7 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   bool equalities_solved_ = false;    // x_, u_ minimise on the equalities (StartWithEqualities)
   int failed_id_ = -1;                // side that ended StartWithEqualities early
   int failed_side_ = 0;
+  int stale_leading_ = 0;              // leading multipliers not updated by the dual steps
   MatrixX J_;                          // n x n, J = L^-T Q
   MatrixX R_;                          // n x n, upper-left q x q block used
   VectorX inv_r_diagonal_;             // n, 1 / R_jj for the active block

@@ -49,6 +49,20 @@ TEST(QpAllocationTest, SolveDoesNotAllocateAfterSetup) {
   cases[0].problems.push_back(infeasible);
   cases[0].problems.push_back(indefinite);
   cases[0].problems.push_back(cases[0].problems[2]);  // warm re-solve after failures
+  // A control loop with H and A fixed (the factorisation is kept; warm solves
+  // reuse the previous active set), the IK shape of the benchmark.
+  cases.push_back({24, 48, {MakeIkQp(12, 12, 3, 33, rng)}});
+  std::normal_distribution<double> normal(0.0, 1e-3);
+  for (int k = 0; k < 8; ++k) {
+    QpProblem next = cases.back().problems.back();
+    for (int i = 0; i < next.g.size(); ++i) next.g(i) += normal(rng);
+    for (int i = 0; i < next.num_constraints(); ++i) {
+      const double shift = normal(rng);
+      next.lbA(i) += shift;
+      next.ubA(i) += shift;
+    }
+    cases.back().problems.push_back(next);
+  }
 
   for (const Case& c : cases) {
     for (bool warm : {false, true}) {
