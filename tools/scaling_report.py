@@ -206,7 +206,9 @@ def main():
       "sqrt(det(J J^T)) with 2n `JntToJac`).")
     w("- Solvers (`bench/scaling_benchmark.cc`, rcmik's default settings with the manipulability "
       "optimisation on (m on, the default) and off (m off), each solver's default task layout "
-      "with the RCM): one Step of hqp and nsp, and one path point (Solve of point 10 from the "
+      "with the RCM): one Step of hqp and nsp (the first Step of each of points 1-10 in turn, "
+      "from their tracked seeds: one repeated (q, target) would time the QP backend's reuse of "
+      "an unchanged factorisation), and one path point (Solve of point 10 from the "
       "solver's own converged point 9, tracked from q_ref) of hqp, nsp, nlopt and ipopt, "
       "through the solver registry; max_time_ms = 1e3 so that iterations, not the clock, end "
       "a solve. A path point counts the solver's iterations, which change with n (the "
