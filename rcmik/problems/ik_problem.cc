@@ -143,9 +143,16 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
   qdot_upper_ = ((model.upper_limits() - q) * inv_dt).cwiseMin(model.velocity_limits());
 }
 
-double IkEvaluation::error_ratio() const {
+double IkEvaluation::error_ratio() const { return ErrorRatio(/*inequalities_only=*/false); }
+
+double IkEvaluation::inequality_error_ratio() const {
+  return ErrorRatio(/*inequalities_only=*/true);
+}
+
+double IkEvaluation::ErrorRatio(bool inequalities_only) const {
   double ratio = 0.0;
   auto add = [&](const StackTask& t, const TaskRows& rows) {
+    if (inequalities_only && t.task->kind() != TaskKind::kInequality) return;
     if (!std::isinf(t.tolerance)) ratio = std::max(ratio, rows.error / t.tolerance);
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {

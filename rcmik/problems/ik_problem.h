@@ -129,6 +129,9 @@ class IkEvaluation {
   double top_level_error_ratio() const;
   // The same over every task and constraint of the stack.
   double error_ratio() const;
+  // The same over the inequality tasks and constraints alone (0 without
+  // any): how far the hard constraints are violated, in tolerances.
+  double inequality_error_ratio() const;
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max;
   // after an Evaluate with tasks.
@@ -137,6 +140,7 @@ class IkEvaluation {
 
  private:
   void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian);
+  double ErrorRatio(bool inequalities_only) const;
   TaskRows MakeRows(const StackTask& t) const;
 
   const IkProblem& problem_;

@@ -275,6 +275,9 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     evaluation_->Evaluate(result.q, X_BEd);
     const double m_before = evaluation_->manipulability();
     const double limit = std::max(evaluation_->error_ratio(), kOptimisationBand);
+    // The band is for the tasks: a hard inequality (a distance constraint)
+    // may not be violated further than it is, or than its tolerance.
+    const double inequality_limit = std::max(evaluation_->inequality_error_ratio(), 1.0);
     bool has_top = false;
     double max_alpha = 1.0;
     if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
@@ -286,7 +289,9 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
       clamped = TrialPoint(result.q, alpha);
       evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
       if ((!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
-          evaluation_->error_ratio() <= limit && evaluation_->manipulability() > m_before) {
+          evaluation_->error_ratio() <= limit &&
+          evaluation_->inequality_error_ratio() <= inequality_limit &&
+          evaluation_->manipulability() > m_before) {
         accepted = true;
         break;
       }

@@ -15,9 +15,10 @@
 //   1. correct: steps with the optimisation off until the pose and RCM
 //      errors are under tolerance (the "without optimization" solver);
 //   2. optimise: at most manipulability_steps steps with it on, each scaled
-//      back (halving) until m rises and no task error leaves a band of
-//      kOptimisationBand tolerances; it ends when no such step exists or m
-//      stalls;
+//      back (halving) until m rises, no task error leaves a band of
+//      kOptimisationBand tolerances and no inequality (a distance
+//      constraint) is violated by more than it was or than its tolerance;
+//      it ends when no such step exists or m stalls;
 //   3. correct again; if that fails, the converged q of phase 1 is returned.
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/start_search.h"
 
@@ -32,6 +34,46 @@ TimingSummary SummariseTimes(std::vector<double> t) {
   return s;
 }
 
+namespace {
+
+// A start found without the scenario's inequalities (the restoration and the
+// start search hold the equalities only) may lie on the wrong side of one:
+// e.g. the first helix point of kc2_helix_tissue_plane is below the plane.
+// Seeded from there, the unconverged points that follow (each seeded with the
+// start) begin in violation. Such a start is moved back by the strict hqp on
+// the scenario's stack (the inequalities hard at every level, the RCM above
+// the pose), manipulability off, the iteration budget deciding; it then holds
+// the constraints with the first pose as close as they allow.
+VectorX HoldConstraints(const ScenarioInstance& instance, const VectorX& q, const char* mode) {
+  const Scenario& scenario = instance.scenario;
+  const std::optional<Stack> stack = ScenarioStack(instance, StackLayout::kTwoLevel);
+  if (!stack || !stack->HasInequalities()) return q;
+  SolverSettings settings = scenario.solver;
+  settings.manipulability = false;
+  settings.max_time_ms = kStartBudgetMs;
+  const IkProblem definition(instance.model, instance.rcm, settings, *stack);
+  IkEvaluation evaluation(definition);
+  evaluation.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
+  if (evaluation.inequality_error_ratio() <= 1.0) return q;
+  std::unique_ptr<IkSolver> hqp = HierarchicalQpSolver::TwoLevel();
+  hqp->Setup(instance.model, instance.rcm, settings, stack);
+  SolveResult result;
+  hqp->Solve(instance.path.front(), q, result);
+  evaluation.Evaluate(result.q, instance.path.front(), /*with_tasks=*/false);
+  const bool rcm_held = !instance.rcm || result.rcm_error <= settings.rcm_error_max;
+  if (evaluation.inequality_error_ratio() > 1.0 || !rcm_held) {
+    std::ostringstream message;
+    message << scenario.file << ": start: " << mode
+            << ": the start configuration crosses a constraint (clearance " << result.min_clearance
+            << " m once moved back by hqp: " << ToString(result.status) << ", RCM error "
+            << result.rcm_error << " m)";
+    throw InputError(message.str());
+  }
+  return result.q;
+}
+
+}  // namespace
+
 VectorX StartConfiguration(const ScenarioInstance& instance) {
   const Scenario& scenario = instance.scenario;
   if (scenario.start == StartMode::kAuto) {
@@ -39,7 +81,7 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
     const StartSearchOptions options;
     const StartSearchResult search =
         SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
-    if (search.found()) return search.attempts[search.chosen].q;
+    if (search.found()) return HoldConstraints(instance, search.attempts[search.chosen].q, "auto");
     const StartAttempt& best = search.attempts[search.best];
     std::ostringstream message;
     message << scenario.file << ": start: auto: no start configuration found: the first path point"
@@ -74,7 +116,7 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
                      " iterations (pose error " + std::to_string(problem.pose_error()) +
                      ", RCM error " + std::to_string(problem.rcm_error()) + " m)");
   }
-  return q;
+  return HoldConstraints(instance, q, "first_point");
 }
 
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {

@@ -60,10 +60,16 @@ struct TrackResult {
 // `start: auto` (the default without q0) the first path point solved from the
 // joint-range midpoints and seeded restarts, the converged attempt of highest
 // manipulability among the first 4 chosen (SearchStart, rcmik/solvers/start_search.h,
-// default options). Deterministic, so the same for every solver. Throws
+// default options). A start so found that crosses one of the scenario's
+// inequalities (a distance constraint) is then moved back by the strict hqp
+// on the scenario's stack (manipulability off, kStartBudgetMs), so that it
+// holds them. Deterministic, so the same for every solver. Throws
 // InputError "<file>: start: first_point: ..." / "<file>: start: auto: ..."
 // (with the pose and RCM errors of the closest attempt) if no solve converges.
 VectorX StartConfiguration(const ScenarioInstance& instance);
+// The wall-clock budget of that hqp solve (ms): large, so that its iteration
+// budget decides; the start is computed outside every solver's timing.
+inline constexpr double kStartBudgetMs = 1e5;
 
 // Solves every path point in order: each is seeded with the last converged
 // or fallback solution (both meet the tolerances; the first with

@@ -17,6 +17,7 @@
 #include "rcmik/problems/joint_sampler.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/start_search.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/input_error_message.h"
@@ -47,6 +48,38 @@ Errors FirstPointErrors(const ScenarioInstance& instance, const VectorX& q) {
   RcmState state(instance.model);
   EXPECT_TRUE(ComputeRcm(instance.model, data, *instance.rcm, state));
   return {pose, state.error};
+}
+
+// kc2_helix_tissue_plane: the first helix point lies below the tissue plane
+// z = 0.279 m that link_ee may not cross. The restoration alone (the
+// equalities) reaches that point, below the plane; StartConfiguration moves it
+// back above with the RCM held, checked here by forward kinematics.
+TEST(FirstPointStart, HoldsTheScenarioConstraints) {
+  const ScenarioInstance instance = InstantiateScenario(
+      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc2_helix_tissue_plane.yaml"), 10);
+  ASSERT_EQ(instance.scenario.start, StartMode::kFirstPoint);
+  constexpr double kPlaneZ = 0.279;  // m, the scenario's constraint
+  const int tip = instance.model.tip_frame();
+  Data data(instance.model);
+
+  // The negative control: the first point from q0 by the restoration alone.
+  const IkProblem definition(instance.model, instance.rcm, instance.scenario.solver);
+  IkEvaluation evaluation(definition);
+  Restoration restoration;
+  restoration.Setup(evaluation);
+  VectorX q = instance.scenario.q0;
+  int iterations = 0;
+  ASSERT_TRUE(restoration.Run(instance.path.front(), q, iterations, [] { return false; }));
+  ForwardKinematics(instance.model, data, q);
+  EXPECT_LT(data.X_BF[tip].translation().z(), kPlaneZ - 1e-3);  // below the plane
+
+  const VectorX start = StartConfiguration(instance);
+  EXPECT_TRUE(WithinLimits(instance.model, start));
+  ForwardKinematics(instance.model, data, start);
+  EXPECT_GE(data.X_BF[tip].translation().z(), kPlaneZ - instance.scenario.solver.max_error);
+  const Errors errors = FirstPointErrors(instance, start);
+  EXPECT_LE(errors.rcm, instance.scenario.solver.rcm_error_max);
+  EXPECT_LT(errors.pose, 0.05);  // as close as the plane allows (measured 0.015)
 }
 
 TEST(AutoStart, AScenarioWithoutQ0StartsOnTheFirstPointThroughTheTrocar) {
