@@ -18,6 +18,6 @@ target_compile_definitions(start_configuration_test
 find_package(orocos_kdl REQUIRED)
 if(RCMIK_WITH_IPOPT AND RCMIK_WITH_NLOPT AND RCMIK_WITH_CERES)
   rcmik_add_test(distance_constraint_test SOURCES distance_constraint_test.cc
-                 LIBS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+                 LIBS rcmik_kdl_chain urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
   target_include_directories(distance_constraint_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 endif()

@@ -18,8 +18,6 @@
 //   kc2_helix_breathing: every converged or fallback point has the RCM within
 //   rcm_error_max of that point's trocar (RcmSpec::TrocarAt).
 #include <gtest/gtest.h>
-#include <urdf_model/model.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +33,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/kdl_chain.h"
 
 namespace rcmik {
 namespace {
@@ -48,51 +47,14 @@ std::string ScenarioFile(const std::string& name) {
   return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
 }
 
-// ---- A KDL chain from urdfdom, and link origins from it ----
-
-KDL::Frame ToKdl(const urdf::Pose& pose) {
-  const urdf::Rotation& r = pose.rotation;
-  return KDL::Frame(KDL::Rotation::Quaternion(r.x, r.y, r.z, r.w),
-                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
-}
-
-KDL::Segment ToKdlSegment(const urdf::Joint& joint) {
-  const KDL::Frame F = ToKdl(joint.parent_to_joint_origin_transform);
-  KDL::Vector axis(joint.axis.x, joint.axis.y, joint.axis.z);
-  switch (joint.type) {
-    case urdf::Joint::FIXED:
-      return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::Fixed), F);
-    case urdf::Joint::REVOLUTE:
-    case urdf::Joint::CONTINUOUS:
-      axis.Normalize();
-      return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, F.p, F.M * axis, KDL::Joint::RotAxis), F);
-    case urdf::Joint::PRISMATIC:
-      axis.Normalize();
-      return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, F.p, F.M * axis, KDL::Joint::TransAxis), F);
-    default:
-      throw std::runtime_error("test URDF has an unsupported joint type: " + joint.name);
-  }
-}
+// ---- Link origins from the KDL chain (tests/support/kdl_chain.h) ----
 
 class KdlLinks {
  public:
   KdlLinks(const std::string& urdf_file, const std::string& base, const std::string& tip) {
-    const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_file);
-    if (!urdf) throw std::runtime_error("urdfdom could not parse " + urdf_file);
-    std::vector<urdf::JointConstSharedPtr> joints;  // tip -> base
-    for (urdf::LinkConstSharedPtr link = urdf->getLink(tip); link && link->name != base;
-         link = link->getParent()) {
-      if (!link->parent_joint) throw std::runtime_error(tip + " is not below " + base);
-      joints.push_back(link->parent_joint);
-    }
-    std::reverse(joints.begin(), joints.end());
-    links_.push_back(base);
-    for (const auto& joint : joints) {
-      chain_.addSegment(ToKdlSegment(*joint));
-      links_.push_back(joint->child_link_name);
-    }
+    rcmik::testing::KdlChain kdl = rcmik::testing::KdlChainFromUrdfFile(urdf_file, base, tip);
+    chain_ = std::move(kdl.chain);
+    links_ = std::move(kdl.links);
   }
 
   int num_joints() const { return static_cast<int>(chain_.getNrOfJoints()); }
