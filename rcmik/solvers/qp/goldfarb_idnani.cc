@@ -832,7 +832,14 @@ void GoldfarbIdnaniSolver::FillCertificate(int id, int side, QpSolution& solutio
     }
   };
   set(id, -side * 1.0);
-  for (int j = 0; j < q_; ++j) set(active_id_[j], active_side_[j] * r_(j));
+  // Entries at rounding level (|r_j| <= 1e-14 max(1, |r|_inf)) are left
+  // zero: such dust on a side whose bound is infinite made the certificate
+  // "use an open side" (b^T mu = -inf) in the sanitizer build's arithmetic,
+  // while N mu = 0 holds to the same rounding without them.
+  const double dust = 1e-14 * std::max(1.0, q_ > 0 ? r_.head(q_).lpNorm<Eigen::Infinity>() : 0.0);
+  for (int j = 0; j < q_; ++j) {
+    if (std::abs(r_(j)) > dust) set(active_id_[j], active_side_[j] * r_(j));
+  }
   solution.x = x_;
   solution.has_certificate = true;
   solution.objective = 0.0;
