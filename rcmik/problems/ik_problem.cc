@@ -83,12 +83,15 @@ void IkEvaluation::SetTrocar(const Vector3& p_trocar_B) {
 }
 
 void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
-                                 bool with_jacobian) {
+                                 bool with_jacobian, bool with_objectives) {
   const Vector3 trocar = rcm_ ? rcm_->p_trocar_B : Vector3::Zero();
   const TaskContext context{model(), data_, q, X_BEd, trocar, with_jacobian};
+  const TaskContext value_context{model(), data_, q, X_BEd, trocar, false};
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
-    rows.valid = t.task->Evaluate(context, *rows.workspace, rows.value, rows.jacobian);
+    const bool objective = t.task->kind() == TaskKind::kObjective;
+    rows.valid = t.task->Evaluate(objective && !with_objectives ? value_context : context,
+                                  *rows.workspace, rows.value, rows.jacobian);
     rows.error = rows.valid ? t.task->Error(*rows.workspace, rows.value)
                             : std::numeric_limits<double>::infinity();
     if (t.task->type() == "distance" && rows.valid) {
@@ -116,12 +119,12 @@ double IkEvaluation::top_level_error_ratio() const {
   return ratio;
 }
 
-void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
-                            bool with_tasks) {
+void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks,
+                            bool with_objectives) {
   const Model& model = problem_.model();
   const int tip = model.tip_frame();
   ForwardKinematics(model, data_, q);
-  EvaluateStack(q, X_BEd, with_tasks);
+  EvaluateStack(q, X_BEd, with_tasks, with_objectives);
   pose_error_ = pose_rows_ ? pose_rows_->value.norm() : PoseError(data_.X_BF[tip], X_BEd).norm();
   if (rcm_rows_) {
     rcm_valid_ = rcm_rows_->valid;
@@ -132,7 +135,7 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
     manipulability_ = ManipulabilityTask::Manipulability(*manipulability_rows_->workspace);
   } else {
     FrameJacobian(model, data_, tip, J_ee_);
-    manipulability_ = with_tasks
+    manipulability_ = with_tasks && with_objectives
                           ? ManipulabilityAndGradient(J_ee_, ManipulabilityKind::kFull,
                                                       manipulability_workspace_, own_gradient_)
                           : Manipulability(J_ee_);

@@ -93,8 +93,12 @@ class IkEvaluation {
   // has them: each is computed once). With `with_tasks` false every task runs
   // in its value-only mode (TaskContext::with_jacobian): values, errors and m
   // but no Jacobians, no gradient, no velocity bounds; the cheap check of a
-  // trial or a returned configuration. Does not allocate.
-  void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true);
+  // trial or a returned configuration. With `with_tasks` but not
+  // `with_objectives`, the objective tasks (manipulability) alone stay
+  // value-only: m but no gradient, for the steps that do not optimise it.
+  // Does not allocate.
+  void Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks = true,
+                bool with_objectives = true);
 
   // Results of the last Evaluate.
   const Data& data() const { return data_; }
@@ -103,7 +107,7 @@ class IkEvaluation {
   // J_rcm only after an Evaluate with tasks.
   const RcmState& rcm_state() const { return *rcm_state_; }
   double manipulability() const { return manipulability_; }  // m of the 6 x n tip Jacobian
-  // grad(m) (n), after an Evaluate with tasks.
+  // grad(m) (n), after an Evaluate with tasks and objectives.
   const VectorX& manipulability_gradient() const { return *gradient_; }
   bool rcm_valid() const { return rcm_valid_; }  // false if the shaft frames coincide
   // Every task and constraint of the stack under its tolerance (objectives
@@ -139,7 +143,8 @@ class IkEvaluation {
   const VectorX& velocity_upper() const { return qdot_upper_; }
 
  private:
-  void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian);
+  void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian,
+                     bool with_objectives);
   double ErrorRatio(bool inequalities_only) const;
   TaskRows MakeRows(const StackTask& t) const;
 

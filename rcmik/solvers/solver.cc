@@ -193,7 +193,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
   double best_merit = std::numeric_limits<double>::infinity();
   int steps_since_best = 0;
   for (;;) {
-    evaluation_->Evaluate(result.q, X_BEd);
+    evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     if (evaluation_->Converged()) {
       result.status = SolveStatus::kConverged;
       return;
@@ -221,6 +221,9 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
       break;
     }
     const double top_limit = std::max(evaluation_->top_level_error_ratio(), kPriorityBand);
+    // A step that cuts the largest error ratio to kNewtonProgress of it is
+    // converging: its top-level excursion (under that ratio) is transient.
+    const double progress_limit = kNewtonProgress * merit;
     bool has_top = false;
     double alpha = 1.0;
     const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha);
@@ -234,11 +237,13 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
     bool clamped = TrialPoint(result.q, alpha, has_top);
     if (has_top) {
       // Scale the lower levels' share back until the top level's error stays
-      // under top_limit; at worst only the top level's step is taken.
+      // under top_limit or the step converges; at worst only the top level's
+      // step is taken.
       for (;;) {
         evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
         if (alpha == 0.0 ||
-            (evaluation_->rcm_valid() && evaluation_->top_level_error_ratio() <= top_limit))
+            (evaluation_->rcm_valid() && (evaluation_->top_level_error_ratio() <= top_limit ||
+                                          evaluation_->error_ratio() <= progress_limit)))
           break;
         alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
         clamped = TrialPoint(result.q, alpha, true);
@@ -252,7 +257,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
 
 void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
   for (int k = 0; k < kHoldSteps; ++k) {
-    evaluation_->Evaluate(result.q, X_BEd);
+    evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     if ((evaluation_->has_rcm() && !evaluation_->rcm_valid()) ||
         evaluation_->top_level_error_ratio() < 0.5) {
       return;
@@ -332,7 +337,7 @@ void IkSolver::SetTrocar(const Vector3& p_trocar_B) {
 StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
                           Eigen::Ref<VectorX> qdot) {
   optimising_ = settings().manipulability;
-  evaluation_->Evaluate(q, X_BEd);
+  evaluation_->Evaluate(q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/optimising_);
   return DoStep(qdot);
 }
 

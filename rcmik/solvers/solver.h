@@ -23,9 +23,10 @@
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back
 // (halving, down to none of it) until the RCM error stays under
-// max(its current value, kPriorityBand tolerances): a lower-priority task that
-// cannot be met (a pose the RCM does not allow) can then not drag the RCM
-// with it, and the point ends `stalled` once the errors stop falling. A point
+// max(its current value, kPriorityBand tolerances) or the step converges (the
+// largest error ratio falls to kNewtonProgress of its value): a lower-priority
+// task that cannot be met (a pose the RCM does not allow) can then not drag
+// the RCM with it, and the point ends `stalled` once the errors stop falling. A point
 // that ends unconverged then takes up to kHoldSteps steps of the top level
 // alone, so that its RCM error is back under tolerance where the RCM can be
 // met (such a Solve may overrun max_time_ms by those steps).
@@ -142,6 +143,11 @@ class IkSolver {
   // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
   // normal tracking step), never further.
   static constexpr double kPriorityBand = 10.0;
+  // ... unless the step converges: the largest error ratio over the stack
+  // falls to kNewtonProgress of its value (a Newton step's second-order RCM
+  // excursion, 50-100 tolerances for a 9 mm path step on KC-2, is then
+  // corrected by the next step; an unmet pose cannot keep halving it).
+  static constexpr double kNewtonProgress = 0.5;
   static constexpr int kHoldSteps = 10;
   // A step is halved at most until this fraction of its length remains.
   static constexpr double kMinStepFraction = 1.0 / 1024.0;
