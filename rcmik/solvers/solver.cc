@@ -286,6 +286,9 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     bool has_top = false;
     double max_alpha = 1.0;
     if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
+    // A step along which m falls to first order (its correction of the
+    // other tasks outweighs the optimisation) cannot raise it: phase 2 ends.
+    if (!(evaluation_->manipulability_gradient().dot(step_) > 0.0)) break;
     // Trust region: start from twice the last accepted fraction, then halve.
     alpha = std::min(1.0, 2.0 * alpha);
     bool accepted = false;

@@ -18,7 +18,8 @@
 //      back (halving) until m rises, no task error leaves a band of
 //      kOptimisationBand tolerances and no inequality (a distance
 //      constraint) is violated by more than it was or than its tolerance;
-//      it ends when no such step exists or m stalls;
+//      it ends when a step does not raise m to first order, when no such
+//      step exists or when m stalls;
 //   3. correct again; if that fails, the converged q of phase 1 is returned.
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back
