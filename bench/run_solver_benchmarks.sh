@@ -33,7 +33,8 @@ print("Written by `bash bench/run_solver_benchmarks.sh` at commit %s, %s, on %s 
       "(%d CPUs at %.0f MHz, load average %s). Medians of 5 repetitions of "
       "`bench/solver_benchmark`, wall time in microseconds: one Solve of path point 10 "
       "from the solver's own converged point 9 (tracked from the scenario's start, as in "
-      "a control loop), and one Step (one control cycle; for the NLP solvers the linearised "
+      "a control loop), and one Step (one control cycle, cycling over the first Step of "
+      "points 1..10 from their tracked seeds; for the NLP solvers the linearised "
       "step of rcmik/solvers/nlp/point_nlp.h) there. `conv.` is the share of timed solves that "
       "converged (max_time_ms = 10). Machines are shared and noisy: compare rows of one "
       "file, not files.\n" % (

@@ -3,7 +3,8 @@
 // tracking conditions: the seed is the solver's own converged solution of the
 // previous point, tracked from the scenario's start (a common seed from
 // another solver would time the move onto this solver's self-motion optimum
-// instead: 5 instead of 2-3 iterations for hqp with manipulability on).
+// instead: 5 instead of 2-3 iterations for hqp with manipulability on). The
+// Step cycles over the first Step of points 1..10 (their tracked seeds).
 // Usage: bench/run_solver_benchmarks.sh (writes docs/solver_timings.md), or
 //   solver_benchmark --benchmark_format=json --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
@@ -11,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
@@ -21,7 +23,8 @@ constexpr int kPoint = 10;  // the timed path point; the seed solves 0..kPoint-1
 
 struct Fixture {
   rcmik::ScenarioInstance instance;
-  rcmik::VectorX seed;
+  rcmik::VectorX seed;                // the converged point kPoint - 1
+  std::vector<rcmik::VectorX> track;  // the seeds of points 1..kPoint (points 0..kPoint-1)
 };
 
 Fixture Prepare(const std::string& solver_name, const std::string& scenario_name,
@@ -30,7 +33,7 @@ Fixture Prepare(const std::string& solver_name, const std::string& scenario_name
       rcmik::LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
   scenario.solver.manipulability = manipulability;
   scenario.solver.max_time_ms = 1000.0;
-  Fixture f{rcmik::InstantiateScenario(scenario), {}};
+  Fixture f{rcmik::InstantiateScenario(scenario), {}, {}};
   f.seed = rcmik::StartConfiguration(f.instance);
   std::unique_ptr<rcmik::IkSolver> seeder = rcmik::CreateSolver(solver_name);
   seeder->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
@@ -38,6 +41,7 @@ Fixture Prepare(const std::string& solver_name, const std::string& scenario_name
   for (int i = 0; i < kPoint; ++i) {
     seeder->Solve(f.instance.path[i], f.seed, r);
     if (r.status == rcmik::SolveStatus::kConverged) f.seed = r.q;
+    f.track.push_back(f.seed);
   }
   return f;
 }
@@ -66,10 +70,15 @@ void BM_Step(benchmark::State& state, const std::string& solver_name,
   const Fixture f = Prepare(solver_name, scenario_name, manipulability);
   std::unique_ptr<rcmik::IkSolver> solver = rcmik::CreateSolver(solver_name);
   solver->Setup(f.instance.model, f.instance.rcm, f.instance.scenario.solver);
+  // The first Step of each point 1..kPoint in turn (its seed, its target):
+  // repeating one (q, target) would time the QP backend's reuse of an
+  // unchanged factorisation instead of a control cycle.
   rcmik::VectorX qdot(f.seed.size());
+  std::size_t i = 0;
   for (auto _ : state) {
-    solver->Step(f.instance.path[kPoint], f.seed, qdot);
+    solver->Step(f.instance.path[i + 1], f.track[i], qdot);
     benchmark::DoNotOptimize(qdot.data());
+    i = i + 1 == f.track.size() ? 0 : i + 1;
   }
 }
 

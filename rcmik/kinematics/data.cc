@@ -1,6 +1,7 @@
 #include "rcmik/kinematics/data.h"
 
 #include <cassert>
+#include <cmath>
 
 namespace rcmik {
 
@@ -11,6 +12,25 @@ Data::Data(const Model& model)
   axis_B.setZero();
   origin_B.setZero();
 }
+
+namespace {
+
+// R <- R Rot(axis, angle). A joint axis along +-x, +-y or +-z (most URDF
+// joints) rotates two columns of R; any other takes the Rodrigues matrix.
+void RotateAboutAxis(const Vector3& axis, double angle, Eigen::Ref<Matrix3> R) {
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    if (axis[b] != 0.0 || axis[c] != 0.0 || std::abs(axis[a]) != 1.0) continue;
+    const double s = std::sin(axis[a] * angle), co = std::cos(angle);
+    const Vector3 rb = R.col(b), rc = R.col(c);
+    R.col(b) = co * rb + s * rc;
+    R.col(c) = co * rc - s * rb;
+    return;
+  }
+  R = R * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+}  // namespace
 
 void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q) {
   assert(q.size() == model.num_joints());
@@ -27,7 +47,7 @@ void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ve
     if (model.joints()[j].type == JointType::kPrismatic) {
       X_BF.translation() += q[j] * data.axis_B.col(j);
     } else {
-      X_BF.linear() = X_BF.linear() * Eigen::AngleAxisd(q[j], frame.axis_J).toRotationMatrix();
+      RotateAboutAxis(frame.axis_J, q[j], X_BF.linear());
     }
   }
 }

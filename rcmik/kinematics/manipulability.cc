@@ -11,7 +11,10 @@ constexpr double kSingularDeterminant = 1e-300;
 template <int Rows>
 double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<VectorX>* gradient) {
   const auto Js = J.topRows<Rows>();
-  const Eigen::Matrix<double, Rows, Rows> A = Js * Js.transpose();
+  // A = J J^T as a sum of fixed-size outer products: Eigen's general product
+  // kernel (packing, blocking) costs more than the arithmetic at n ~ 10.
+  Eigen::Matrix<double, Rows, Rows> A = Eigen::Matrix<double, Rows, Rows>::Zero();
+  for (Eigen::Index i = 0; i < Js.cols(); ++i) A.noalias() += Js.col(i) * Js.col(i).transpose();
   const Eigen::LLT<Eigen::Matrix<double, Rows, Rows>> llt(A);
   double m = 0.0;
   if (llt.info() == Eigen::Success) {
@@ -26,8 +29,8 @@ double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<Vect
   // B = A^-1 J; dm/dq_i = m <dJ/dq_i, B>, with the suffix/prefix sums
   //   S_i = sum_{j>=i} v_j x Bv_j + w_j x Bw_j,  P_i = sum_{j<i} Bv_j x w_j,
   //   dm/dq_i = m (w_i . S_i + v_i . P_i)        (see manipulability.h).
-  B->topRows<Rows>() = llt.solve(Js);
   const int n = static_cast<int>(J.cols());
+  for (int i = 0; i < n; ++i) B->col(i).head<Rows>() = llt.solve(Js.col(i));
   Vector3 suffix = Vector3::Zero();
   for (int i = n - 1; i >= 0; --i) {
     suffix += J.col(i).head<3>().cross(B->col(i).head<3>());
