@@ -313,23 +313,29 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   double max_diagonal = 0.0;
   for (int j = 0; j < n; ++j) max_diagonal = std::max(max_diagonal, H(j, j));
   const double min_pivot = options_.positive_definite_tolerance * max_diagonal;
-  // Lower Cholesky H = L L^T, left-looking: one matrix-vector product per
-  // column (reads the lower triangle). Non-finite entries make a pivot NaN or
-  // -inf and fail the test.
+  // Lower Cholesky H = L L^T, right-looking (outer-product) on the lower
+  // triangle: each column update is an axpy on a contiguous column, skipped
+  // for a zero multiplier (the IK Hessians are block diagonal). Non-finite
+  // entries make a pivot NaN or -inf and fail the test.
+  for (int j = 0; j < n; ++j) L_.col(j).tail(n - j) = H.col(j).tail(n - j);
   bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal);
+  double* l = L_.data();
   for (int j = 0; j < n && ok; ++j) {
-    L_.col(j).tail(n - j) = H.col(j).tail(n - j);
-    if (j > 0) {
-      w_.head(j) = L_.row(j).head(j).transpose();
-      L_.col(j).tail(n - j).noalias() -= L_.block(j, 0, n - j, j) * w_.head(j);
-    }
-    const double pivot = L_(j, j);
+    double* __restrict__ lj = l + static_cast<std::ptrdiff_t>(j) * n;
+    const double pivot = lj[j];
     ok = pivot > min_pivot;
     if (!ok) break;
     const double diagonal = std::sqrt(pivot);
-    inv_l_diagonal_(j) = 1.0 / diagonal;
-    L_(j, j) = diagonal;
-    L_.col(j).tail(n - j - 1) *= inv_l_diagonal_(j);
+    const double inverse = 1.0 / diagonal;
+    inv_l_diagonal_(j) = inverse;
+    lj[j] = diagonal;
+    for (int i = j + 1; i < n; ++i) lj[i] *= inverse;
+    for (int k = j + 1; k < n; ++k) {
+      const double f = lj[k];
+      if (f == 0.0) continue;
+      double* __restrict__ lk = l + static_cast<std::ptrdiff_t>(k) * n;
+      for (int i = k; i < n; ++i) lk[i] -= f * lj[i];
+    }
   }
   if (!ok) {
     bool finite = true;
@@ -352,6 +358,7 @@ void GoldfarbIdnaniSolver::InvertFactor() {
     const double inverse = inv_l_diagonal_(k);
     for (int i = 0; i < k; ++i) {
       const double f = -inverse * L_(k, i);
+      if (f == 0.0) continue;  // block-diagonal H: L and J keep the zeros
       const double* __restrict__ ji = J_start_.col(i).data();
       for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
     }
