@@ -62,37 +62,40 @@ struct DownwardChainBlock {
   }
 };
 
-// Applies a chain to all rows of M in blocks of 16, 8, 4, 2 and 1 rows (16
-// rows are four independent carries per rotation, which hides the latency).
+// Runs Kernel<rows> for 1 <= rows <= R (one block: a chain over up to 24
+// rows is one pass with up to six independent carries per rotation).
+template <template <int> class Kernel, int R = 24>
+void RunBlock(int rows, double* M, int ld, int row, int first, int last, const double* c,
+              const double* s) {
+  if constexpr (R > 0) {
+    if (rows == R) {
+      Kernel<R>::Run(M, ld, row, first, last, c, s);
+    } else {
+      RunBlock<Kernel, R - 1>(rows, M, ld, row, first, last, c, s);
+    }
+  }
+}
+
+// Applies a chain to the first rows of M: blocks of 16 rows (four
+// independent carries per rotation hide the latency) while more than 24
+// remain, then the rest in one block.
 template <template <int> class Kernel>
-void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  const int rows = static_cast<int>(M.rows());
+void ApplyChain(MatrixX& M, int rows, int first, int last, const VectorX& c, const VectorX& s) {
+  const int ld = static_cast<int>(M.rows());
   double* data = M.data();
   int row = 0;
-  for (; row + 16 <= rows; row += 16) {
-    Kernel<16>::Run(data, rows, row, first, last, c.data(), s.data());
+  for (; rows - row > 24; row += 16) {
+    Kernel<16>::Run(data, ld, row, first, last, c.data(), s.data());
   }
-  if (row + 8 <= rows) {
-    Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 8;
-  }
-  if (row + 4 <= rows) {
-    Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 4;
-  }
-  if (row + 2 <= rows) {
-    Kernel<2>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 2;
-  }
-  if (row < rows) Kernel<1>::Run(data, rows, row, first, last, c.data(), s.data());
+  RunBlock<Kernel>(rows - row, data, ld, row, first, last, c.data(), s.data());
 }
 
 void UpwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<UpwardChainBlock>(M, first, last, c, s);
+  ApplyChain<UpwardChainBlock>(M, static_cast<int>(M.rows()), first, last, c, s);
 }
 
 void DownwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<DownwardChainBlock>(M, first, last, c, s);
+  ApplyChain<DownwardChainBlock>(M, static_cast<int>(M.rows()), first, last, c, s);
 }
 
 }  // namespace
@@ -177,17 +180,19 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
     a_valid_ = false;
     Az_.setZero();
     for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+    // Vectorised square roots and divisions; a zero row gets 1 below.
+    inv_row_norm_ = Az_.cwiseSqrt().cwiseInverse();
   }
   const double tol = options_.feasibility_tolerance;
   for (int i = 0; i < m; ++i) {
     if (!same_a) {
-      const double norm = std::sqrt(Az_(i));
-      if (!std::isfinite(norm)) {
+      const double norm2 = Az_(i);
+      if (!std::isfinite(norm2)) {
         message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
         return fail(QpStatus::kNumericalError);
       }
-      zero_row_[i] = norm == 0.0;
-      inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
+      zero_row_[i] = norm2 == 0.0;
+      if (norm2 == 0.0) inv_row_norm_(i) = 1.0;
     }
     if (zero_row_[i] && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
       solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
@@ -330,11 +335,13 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
     inv_l_diagonal_(j) = inverse;
     lj[j] = diagonal;
     for (int i = j + 1; i < n; ++i) lj[i] *= inverse;
-    for (int k = j + 1; k < n; ++k) {
+    int end = n;  // rows end.. of column j are zero
+    while (end > j + 1 && lj[end - 1] == 0.0) --end;
+    for (int k = j + 1; k < end; ++k) {
       const double f = lj[k];
       if (f == 0.0) continue;
       double* __restrict__ lk = l + static_cast<std::ptrdiff_t>(k) * n;
-      for (int i = k; i < n; ++i) lk[i] -= f * lj[i];
+      for (int i = k; i < end; ++i) lk[i] -= f * lj[i];
     }
   }
   if (!ok) {
@@ -420,7 +427,8 @@ bool GoldfarbIdnaniSolver::IsDependent() const {
   const int free = n_ - q_;
   const double tol = options_.linear_dependence_tolerance;
   const double d2 = free > 0 ? d_.tail(free).squaredNorm() : 0.0;
-  return d2 <= tol * tol * d_.squaredNorm();
+  const double d1 = q_ > 0 ? d_.head(q_).squaredNorm() : 0.0;
+  return d2 <= tol * tol * (d1 + d2);
 }
 
 void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out, int first) const {
@@ -649,10 +657,14 @@ bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
   // multipliers u_equality_):
   //   x = x_b + J1 R^-T (b - N^T x_b),  u = u_b + R^-1 R^-T (b - N^T x_b).
   const int q = q_;
+  // N^T x_b from one product A x_b (the rows of A are strided).
+  bool any_row = false;
+  for (int j = 0; j < q && !any_row; ++j) any_row = active_id_[j] >= n_;
+  if (any_row) Az_.noalias() = problem_->A * x_equality_;
   for (int j = 0; j < q; ++j) {
     const int id = active_id_[j];
     const int side = active_side_[j];
-    const double value = id < n_ ? x_equality_(id) : problem_->A.row(id - n_).dot(x_equality_);
+    const double value = id < n_ ? x_equality_(id) : Az_(id - n_);
     r_(j) = Bound(id, side) - side * value;
   }
   // w = R^-T r (forward substitution with the columns of R).
