@@ -394,6 +394,94 @@ TEST(GoldfarbIdnaniTest, ReusedFactorizationStaysExactOverALongSequence) {
   }
 }
 
+// H <- (I + B)^T H (I + B) with B ~ scale on the pattern of H (stays
+// positive definite, keeps its blocks), each entry of A scaled by 1 + ~scale,
+// g and the row bounds perturbed as in Perturbed: the IK solvers' case.
+QpProblem Drifted(const QpProblem& qp, double scale, std::mt19937& rng) {
+  std::normal_distribution<double> normal(0.0, scale);
+  QpProblem next = qp;
+  for (int i = 0; i < next.g.size(); ++i) next.g(i) += normal(rng) * (1 + std::abs(qp.g(i)));
+  for (int i = 0; i < next.num_constraints(); ++i) {
+    const double shift = normal(rng);
+    if (std::isfinite(next.lbA(i))) next.lbA(i) += shift;
+    if (std::isfinite(next.ubA(i))) next.ubA(i) += shift;
+  }
+  const int n = next.num_variables();
+  MatrixX B = MatrixX::Identity(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) B(i, j) += qp.H(i, j) != 0.0 ? normal(rng) : 0.0;
+  }
+  next.H = (B.transpose() * qp.H * B).eval();
+  next.H = (0.5 * (next.H + next.H.transpose())).eval();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < next.num_constraints(); ++i) next.A(i, j) *= 1.0 + normal(rng);
+  }
+  return next;
+}
+
+// The warm start with H and A moving every solve (nothing reused but the
+// active set) matches a cold solve at every step, for small drifts (the
+// active set barely changes) and larger ones (it changes often).
+TEST(GoldfarbIdnaniTest, WarmStartWithMovingHAndAMatchesColdOverALongSequence) {
+  std::mt19937 rng(31);
+  for (const double scale : {1e-3, 1e-2}) {
+    for (const bool ik : {true, false}) {
+      QpProblem qp = ik ? MakeIkQp(12, 12, 3, 33, rng) : MakeDenseQp(24, 48, rng);
+      const int num_equalities = static_cast<int>((qp.lbA.array() == qp.ubA.array()).count());
+      const std::string name = std::string(ik ? "IK" : "dense") + " drift " + std::to_string(scale);
+      GoldfarbIdnaniSolver solver;
+      GoldfarbIdnaniSolver::Options cold_options;
+      cold_options.warm_start = false;
+      GoldfarbIdnaniSolver cold(cold_options);
+      QpSolution solution;
+      QpSolution reference;
+      long warm_changes = 0;
+      long cold_changes = 0;
+      int num_warm = 0;
+      constexpr int kSolves = 300;
+      int restarts = 0;
+      bool previous_optimal = false;  // the solve is a warm start
+      for (int k = 0; k < kSolves; ++k) {
+        qp = Drifted(qp, scale, rng);
+        const QpStatus status = solver.Solve(qp, solution);
+        ASSERT_EQ(status, cold.Solve(qp, reference)) << name << " solve " << k;
+        if (status != QpStatus::kOptimal) {
+          // The random walk of the bounds made the rows infeasible (both
+          // solvers agree): the walk restarts from a new problem.
+          ASSERT_EQ(status, QpStatus::kInfeasible) << name << " solve " << k;
+          qp = ik ? MakeIkQp(12, 12, 3, 33, rng) : MakeDenseQp(24, 48, rng);
+          ++restarts;
+          previous_optimal = false;
+          continue;
+        }
+        ASSERT_TRUE(SatisfiesKkt(qp, solution, kKkt, name + " solve " + std::to_string(k)));
+        const double distance = (solution.x - reference.x).cwiseAbs().maxCoeff() /
+                                (1 + reference.x.cwiseAbs().maxCoeff());
+        ASSERT_LE(distance, kWarmColdTolerance) << name << " solve " << k;
+        EXPECT_FALSE(solver.statistics().reused_hessian);
+        EXPECT_FALSE(solver.statistics().reused_active_set);
+        EXPECT_FALSE(solver.statistics().retried_cold) << name << " solve " << k;
+        EXPECT_EQ(solver.statistics().equality_steps, num_equalities) << name << " solve " << k;
+        if (previous_optimal) {
+          EXPECT_GT(solver.statistics().warm_start_sides, 0) << name << " solve " << k;
+          warm_changes += solver.statistics().active_set_changes();
+          cold_changes += cold.statistics().active_set_changes();
+          ++num_warm;
+        }
+        previous_optimal = true;
+      }
+      EXPECT_LE(restarts, kSolves / 20) << name;
+      ASSERT_GT(num_warm, kSolves / 2) << name;
+      const double per_solve = static_cast<double>(warm_changes) / num_warm;
+      EXPECT_LE(per_solve, scale < 5e-3 ? 2.0 : 4.0) << name;
+      EXPECT_LT(4 * warm_changes, cold_changes) << name;
+      RecordProperty(
+          (ik ? "ik_changes_per_solve_" : "dense_changes_per_solve_") + std::to_string(scale),
+          std::to_string(per_solve));
+    }
+  }
+}
+
 // A kept factorisation from a wrong active set (an unrelated g and row
 // bounds, same H and A) still gives the exact optimum.
 TEST(GoldfarbIdnaniTest, ReusedFactorizationFromAStaleActiveSetIsExact) {
