@@ -128,6 +128,7 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   is_equality_active_.assign(n, 0);
   state_.assign(n + m, kFree);
   penalty_.setZero(n + m);
+  violation_.setZero(n + m);
   zero_row_.assign(m, 0);
   is_equality_.assign(n + m, 0);
   d_.setZero(n);
@@ -620,32 +621,24 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
 
 int GoldfarbIdnaniSolver::SelectViolated(int& side) const {
   // Largest violation over free sides; penalty_ is -inf for sides that are
-  // not free (and open sides give -inf), so the loops only branch on a new max.
+  // not free (and open sides give -inf). The violations are computed with
+  // array operations (vectorised), then the first largest one is found.
   const QpProblem& problem = *problem_;
-  double worst = options_.feasibility_tolerance;
-  int worst_id = -1;
-  const double* lb = problem.lb.data();
-  const double* ub = problem.ub.data();
-  const double* x = x_.data();
-  const double* penalty = penalty_.data();
-  for (int j = 0; j < n_; ++j) {
-    const double v = std::max(lb[j] - x[j], x[j] - ub[j]) + penalty[j];
-    if (v > worst) {
-      worst = v;
-      worst_id = j;
-    }
+  const int n = n_;
+  const int m = m_;
+  violation_.head(n) =
+      (problem.lb - x_).cwiseMax(x_ - problem.ub).array() + penalty_.head(n).array();
+  if (m > 0) {
+    violation_.tail(m) =
+        (problem.lbA - Ax_).cwiseMax(Ax_ - problem.ubA).cwiseProduct(inv_row_norm_) +
+        penalty_.tail(m);
   }
-  const double* lbA = problem.lbA.data();
-  const double* ubA = problem.ubA.data();
-  const double* Ax = Ax_.data();
-  const double* inv_norm = inv_row_norm_.data();
-  penalty += n_;
-  for (int i = 0; i < m_; ++i) {
-    const double v = std::max(lbA[i] - Ax[i], Ax[i] - ubA[i]) * inv_norm[i] + penalty[i];
-    if (v > worst) {
-      worst = v;
-      worst_id = n_ + i;
-    }
+  const double worst = violation_.maxCoeff();
+  int worst_id = -1;
+  if (worst > options_.feasibility_tolerance) {
+    const double* v = violation_.data();
+    worst_id = 0;
+    while (v[worst_id] != worst) ++worst_id;
   }
   if (worst_id >= 0) side = Slack(worst_id, 1) < 0.0 ? 1 : -1;
   return worst_id;

@@ -199,7 +199,8 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   std::vector<std::int8_t> is_equality_active_;  // n, per active position
   std::vector<std::int8_t> state_;        // n + m: 0 free, +-1 active side, 2 redundant, 3 deferred
   std::vector<std::int8_t> is_equality_;  // n + m
-  VectorX penalty_;  // n + m: 0 for free sides, -inf otherwise (SelectViolated)
+  VectorX penalty_;            // n + m: 0 for free sides, -inf otherwise (SelectViolated)
+  mutable VectorX violation_;  // n + m, scratch of SelectViolated
 
   // Step workspaces.
   VectorX d_;           // n, J^T n_p
