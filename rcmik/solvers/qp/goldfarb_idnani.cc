@@ -62,37 +62,40 @@ struct DownwardChainBlock {
   }
 };
 
-// Applies a chain to all rows of M in blocks of 16, 8, 4, 2 and 1 rows (16
-// rows are four independent carries per rotation, which hides the latency).
+// Runs Kernel<rows> for 1 <= rows <= R (one block: a chain over up to 24
+// rows is one pass with up to six independent carries per rotation).
+template <template <int> class Kernel, int R = 24>
+void RunBlock(int rows, double* M, int ld, int row, int first, int last, const double* c,
+              const double* s) {
+  if constexpr (R > 0) {
+    if (rows == R) {
+      Kernel<R>::Run(M, ld, row, first, last, c, s);
+    } else {
+      RunBlock<Kernel, R - 1>(rows, M, ld, row, first, last, c, s);
+    }
+  }
+}
+
+// Applies a chain to the first rows of M: blocks of 16 rows (four
+// independent carries per rotation hide the latency) while more than 24
+// remain, then the rest in one block.
 template <template <int> class Kernel>
-void ApplyChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  const int rows = static_cast<int>(M.rows());
+void ApplyChain(MatrixX& M, int rows, int first, int last, const VectorX& c, const VectorX& s) {
+  const int ld = static_cast<int>(M.rows());
   double* data = M.data();
   int row = 0;
-  for (; row + 16 <= rows; row += 16) {
-    Kernel<16>::Run(data, rows, row, first, last, c.data(), s.data());
+  for (; rows - row > 24; row += 16) {
+    Kernel<16>::Run(data, ld, row, first, last, c.data(), s.data());
   }
-  if (row + 8 <= rows) {
-    Kernel<8>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 8;
-  }
-  if (row + 4 <= rows) {
-    Kernel<4>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 4;
-  }
-  if (row + 2 <= rows) {
-    Kernel<2>::Run(data, rows, row, first, last, c.data(), s.data());
-    row += 2;
-  }
-  if (row < rows) Kernel<1>::Run(data, rows, row, first, last, c.data(), s.data());
+  RunBlock<Kernel>(rows - row, data, ld, row, first, last, c.data(), s.data());
 }
 
 void UpwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<UpwardChainBlock>(M, first, last, c, s);
+  ApplyChain<UpwardChainBlock>(M, static_cast<int>(M.rows()), first, last, c, s);
 }
 
 void DownwardChain(MatrixX& M, int first, int last, const VectorX& c, const VectorX& s) {
-  ApplyChain<DownwardChainBlock>(M, first, last, c, s);
+  ApplyChain<DownwardChainBlock>(M, static_cast<int>(M.rows()), first, last, c, s);
 }
 
 }  // namespace
@@ -125,6 +128,7 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   is_equality_active_.assign(n, 0);
   state_.assign(n + m, kFree);
   penalty_.setZero(n + m);
+  violation_.setZero(n + m);
   zero_row_.assign(m, 0);
   is_equality_.assign(n + m, 0);
   d_.setZero(n);
@@ -177,17 +181,19 @@ QpStatus GoldfarbIdnaniSolver::Solve(const QpProblem& problem, QpSolution& solut
     a_valid_ = false;
     Az_.setZero();
     for (int j = 0; j < n; ++j) Az_ += problem.A.col(j).cwiseAbs2();
+    // Vectorised square roots and divisions; a zero row gets 1 below.
+    inv_row_norm_ = Az_.cwiseSqrt().cwiseInverse();
   }
   const double tol = options_.feasibility_tolerance;
   for (int i = 0; i < m; ++i) {
     if (!same_a) {
-      const double norm = std::sqrt(Az_(i));
-      if (!std::isfinite(norm)) {
+      const double norm2 = Az_(i);
+      if (!std::isfinite(norm2)) {
         message_ = "bad input: A has a non-finite entry (or a row norm overflows)";
         return fail(QpStatus::kNumericalError);
       }
-      zero_row_[i] = norm == 0.0;
-      inv_row_norm_(i) = norm > 0.0 ? 1.0 / norm : 1.0;
+      zero_row_[i] = norm2 == 0.0;
+      if (norm2 == 0.0) inv_row_norm_(i) = 1.0;
     }
     if (zero_row_[i] && (problem.lbA(i) > tol || problem.ubA(i) < -tol)) {
       solution.constraint_multipliers(i) = problem.lbA(i) > tol ? -1.0 : 1.0;
@@ -313,23 +319,31 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   double max_diagonal = 0.0;
   for (int j = 0; j < n; ++j) max_diagonal = std::max(max_diagonal, H(j, j));
   const double min_pivot = options_.positive_definite_tolerance * max_diagonal;
-  // Lower Cholesky H = L L^T, left-looking: one matrix-vector product per
-  // column (reads the lower triangle). Non-finite entries make a pivot NaN or
-  // -inf and fail the test.
+  // Lower Cholesky H = L L^T, right-looking (outer-product) on the lower
+  // triangle: each column update is an axpy on a contiguous column, skipped
+  // for a zero multiplier (the IK Hessians are block diagonal). Non-finite
+  // entries make a pivot NaN or -inf and fail the test.
+  for (int j = 0; j < n; ++j) L_.col(j).tail(n - j) = H.col(j).tail(n - j);
   bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal);
+  double* l = L_.data();
   for (int j = 0; j < n && ok; ++j) {
-    L_.col(j).tail(n - j) = H.col(j).tail(n - j);
-    if (j > 0) {
-      w_.head(j) = L_.row(j).head(j).transpose();
-      L_.col(j).tail(n - j).noalias() -= L_.block(j, 0, n - j, j) * w_.head(j);
-    }
-    const double pivot = L_(j, j);
+    double* __restrict__ lj = l + static_cast<std::ptrdiff_t>(j) * n;
+    const double pivot = lj[j];
     ok = pivot > min_pivot;
     if (!ok) break;
     const double diagonal = std::sqrt(pivot);
-    inv_l_diagonal_(j) = 1.0 / diagonal;
-    L_(j, j) = diagonal;
-    L_.col(j).tail(n - j - 1) *= inv_l_diagonal_(j);
+    const double inverse = 1.0 / diagonal;
+    inv_l_diagonal_(j) = inverse;
+    lj[j] = diagonal;
+    for (int i = j + 1; i < n; ++i) lj[i] *= inverse;
+    int end = n;  // rows end.. of column j are zero
+    while (end > j + 1 && lj[end - 1] == 0.0) --end;
+    for (int k = j + 1; k < end; ++k) {
+      const double f = lj[k];
+      if (f == 0.0) continue;
+      double* __restrict__ lk = l + static_cast<std::ptrdiff_t>(k) * n;
+      for (int i = k; i < end; ++i) lk[i] -= f * lj[i];
+    }
   }
   if (!ok) {
     bool finite = true;
@@ -352,6 +366,7 @@ void GoldfarbIdnaniSolver::InvertFactor() {
     const double inverse = inv_l_diagonal_(k);
     for (int i = 0; i < k; ++i) {
       const double f = -inverse * L_(k, i);
+      if (f == 0.0) continue;  // block-diagonal H: L and J keep the zeros
       const double* __restrict__ ji = J_start_.col(i).data();
       for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
     }
@@ -413,7 +428,8 @@ bool GoldfarbIdnaniSolver::IsDependent() const {
   const int free = n_ - q_;
   const double tol = options_.linear_dependence_tolerance;
   const double d2 = free > 0 ? d_.tail(free).squaredNorm() : 0.0;
-  return d2 <= tol * tol * d_.squaredNorm();
+  const double d1 = q_ > 0 ? d_.head(q_).squaredNorm() : 0.0;
+  return d2 <= tol * tol * (d1 + d2);
 }
 
 void GoldfarbIdnaniSolver::BackSolveR(const VectorX& rhs, VectorX& out, int first) const {
@@ -605,32 +621,24 @@ GoldfarbIdnaniSolver::AddResult GoldfarbIdnaniSolver::AddConstraint(int id, int 
 
 int GoldfarbIdnaniSolver::SelectViolated(int& side) const {
   // Largest violation over free sides; penalty_ is -inf for sides that are
-  // not free (and open sides give -inf), so the loops only branch on a new max.
+  // not free (and open sides give -inf). The violations are computed with
+  // array operations (vectorised), then the first largest one is found.
   const QpProblem& problem = *problem_;
-  double worst = options_.feasibility_tolerance;
-  int worst_id = -1;
-  const double* lb = problem.lb.data();
-  const double* ub = problem.ub.data();
-  const double* x = x_.data();
-  const double* penalty = penalty_.data();
-  for (int j = 0; j < n_; ++j) {
-    const double v = std::max(lb[j] - x[j], x[j] - ub[j]) + penalty[j];
-    if (v > worst) {
-      worst = v;
-      worst_id = j;
-    }
+  const int n = n_;
+  const int m = m_;
+  violation_.head(n) =
+      (problem.lb - x_).cwiseMax(x_ - problem.ub).array() + penalty_.head(n).array();
+  if (m > 0) {
+    violation_.tail(m) =
+        (problem.lbA - Ax_).cwiseMax(Ax_ - problem.ubA).cwiseProduct(inv_row_norm_) +
+        penalty_.tail(m);
   }
-  const double* lbA = problem.lbA.data();
-  const double* ubA = problem.ubA.data();
-  const double* Ax = Ax_.data();
-  const double* inv_norm = inv_row_norm_.data();
-  penalty += n_;
-  for (int i = 0; i < m_; ++i) {
-    const double v = std::max(lbA[i] - Ax[i], Ax[i] - ubA[i]) * inv_norm[i] + penalty[i];
-    if (v > worst) {
-      worst = v;
-      worst_id = n_ + i;
-    }
+  const double worst = violation_.maxCoeff();
+  int worst_id = -1;
+  if (worst > options_.feasibility_tolerance) {
+    const double* v = violation_.data();
+    worst_id = 0;
+    while (v[worst_id] != worst) ++worst_id;
   }
   if (worst_id >= 0) side = Slack(worst_id, 1) < 0.0 ? 1 : -1;
   return worst_id;
@@ -642,10 +650,14 @@ bool GoldfarbIdnaniSolver::SolveOnActiveSet(int num_base) {
   // multipliers u_equality_):
   //   x = x_b + J1 R^-T (b - N^T x_b),  u = u_b + R^-1 R^-T (b - N^T x_b).
   const int q = q_;
+  // N^T x_b from one product A x_b (the rows of A are strided).
+  bool any_row = false;
+  for (int j = 0; j < q && !any_row; ++j) any_row = active_id_[j] >= n_;
+  if (any_row) Az_.noalias() = problem_->A * x_equality_;
   for (int j = 0; j < q; ++j) {
     const int id = active_id_[j];
     const int side = active_side_[j];
-    const double value = id < n_ ? x_equality_(id) : problem_->A.row(id - n_).dot(x_equality_);
+    const double value = id < n_ ? x_equality_(id) : Az_(id - n_);
     r_(j) = Bound(id, side) - side * value;
   }
   // w = R^-T r (forward substitution with the columns of R).
