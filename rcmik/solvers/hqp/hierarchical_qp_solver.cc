@@ -47,6 +47,7 @@ void HierarchicalQpSolver::DoSetup() {
   problem_.assign(levels, QpProblem());
   solution_.assign(levels, QpSolution());
   reduced_qp_.assign(levels, GoldfarbIdnaniSolver());
+  shortcut_.assign(levels, EqualityQpShortcut());
   reduced_problem_.assign(levels, QpProblem());
   reduced_solution_.assign(levels, QpSolution());
   level_qdot_.assign(levels, VectorX::Zero(n));
@@ -77,6 +78,7 @@ void HierarchicalQpSolver::DoSetup() {
     reduced_problem_[k].Resize(n, rows);
     reduced_solution_[k].Resize(n, rows);
     reduced_qp_[k].Setup(n, rows);
+    shortcut_[k].Setup(n, rows);
     for (const StackTask& t : stack.levels[k]) {
       if (LeastSquares(t)) equality_rows += t.task->rows();
     }
@@ -181,7 +183,9 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // bound, e.g. a point that cannot converge) goes to [u; s] directly.
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
     if (slack_free_above && !(k == 0 && slack_level_one_last_)) {
-      const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
+      const QpStatus status = shortcut_[k].Solve(reduced, reduced_solution_[k])
+                                  ? QpStatus::kOptimal
+                                  : reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
       const bool exact = k > 0 || (status == QpStatus::kOptimal &&
                                    reduced_solution_[k].bound_multipliers.isZero(0.0));
       if (exact) {

@@ -35,10 +35,16 @@
 // otherwise (a step that presses a joint bound) is the level solved again in
 // [u; s]: tracking steps away from the limits solve n-variable QPs. After a
 // step whose level 1 had slack, the next step's level 1 starts in [u; s].
+// The n-variable problem is tried first with its inequalities dropped
+// (EqualityQpShortcut, rcmik/solvers/qp/equality_qp.h: one Cholesky
+// factorisation and the Schur complement of the equality rows); where that
+// point meets every bound and inequality it is the QP's optimum, and the
+// Goldfarb-Idnani solver runs only where a side is active.
 #pragma once
 
 #include <vector>
 
+#include "rcmik/solvers/qp/equality_qp.h"
 #include "rcmik/solvers/qp/goldfarb_idnani.h"
 #include "rcmik/solvers/solver.h"
 
@@ -89,6 +95,7 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<QpProblem> problem_;
   std::vector<QpSolution> solution_;
   std::vector<GoldfarbIdnaniSolver> reduced_qp_;  // one per level, in qdot
+  std::vector<EqualityQpShortcut> shortcut_;      // one per level, in qdot
   std::vector<QpProblem> reduced_problem_;
   std::vector<QpSolution> reduced_solution_;
   std::vector<VectorX> level_qdot_;

@@ -9,5 +9,6 @@ if(RCMIK_WITH_IPOPT)
   rcmik_add_test(goldfarb_idnani_test SOURCES goldfarb_idnani_test.cc ${QP_TEST_SUPPORT}
                  LIBS GTest::gmock rcmik_ipopt_qp)
 endif()
+rcmik_add_test(equality_qp_test SOURCES equality_qp_test.cc ${QP_TEST_SUPPORT})
 rcmik_add_test(qp_allocation_test SOURCES qp_allocation_test.cc ${QP_TEST_SUPPORT}
                LIBS rcmik_allocation_counter)
