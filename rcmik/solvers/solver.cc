@@ -276,6 +276,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   optimising_ = true;
   double alpha = 1.0;
+  objective_scale_ = 1.0;
   for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
     evaluation_->Evaluate(result.q, X_BEd);
     const double m_before = evaluation_->manipulability();
@@ -289,8 +290,10 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     // A step along which m falls to first order (its correction of the
     // other tasks outweighs the optimisation) cannot raise it: phase 2 ends.
     if (!(evaluation_->manipulability_gradient().dot(step_) > 0.0)) break;
-    // Trust region: start from twice the last accepted fraction, then halve.
-    alpha = std::min(1.0, 2.0 * alpha);
+    // Each step is tried whole, then halved; the trust region is on the
+    // objective's target (objective_scale_): twice the part of it the last
+    // step took. So the step's correction of the other tasks is taken whole.
+    alpha = 1.0;
     bool accepted = false;
     bool clamped = false;
     for (; alpha >= kMinStepFraction; alpha *= 0.5) {
@@ -307,9 +310,11 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     if (!accepted) break;
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
+    objective_scale_ = std::min(1.0, 2.0 * alpha * objective_scale_);
     if (std::log(evaluation_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
   }
   optimising_ = false;
+  objective_scale_ = 1.0;
 }
 
 void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {

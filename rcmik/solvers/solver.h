@@ -14,8 +14,10 @@
 // from converging:
 //   1. correct: steps with the optimisation off until the pose and RCM
 //      errors are under tolerance (the "without optimization" solver);
-//   2. optimise: at most manipulability_steps steps with it on, each scaled
-//      back (halving) until m rises, no task error leaves a band of
+//   2. optimise: at most manipulability_steps steps with it on, whose
+//      objective target is scaled by a trust region (objective_scale()),
+//      each tried whole, then scaled back (halving) until m rises, no task
+//      error leaves a band of
 //      kOptimisationBand tolerances and no inequality (a distance
 //      constraint) is violated by more than it was or than its tolerance;
 //      it ends when a step does not raise m to first order, when no such
@@ -182,6 +184,9 @@ class IkSolver {
   // Whether DoStep is to include the manipulability task in this step: the
   // optimisation phase of Solve, or Step with manipulability on.
   bool optimising() const { return optimising_; }
+  // The fraction of each objective task's target (its gain K_r, eq. 13)
+  // that DoStep asks for: phase 2's trust region; 1 outside it.
+  double objective_scale() const { return objective_scale_; }
   // After DoStep, a strict solver writes the qdot of its top priority level
   // alone (the RCM level; the rest of DoStep's qdot lies in its null space)
   // and returns true; false if it has none (one level, no RCM).
@@ -214,6 +219,7 @@ class IkSolver {
   std::optional<Stack> given_stack_;
   VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
   bool optimising_ = false;
+  double objective_scale_ = 1.0;
   std::chrono::steady_clock::time_point start_;
   const IkSolver* outer_ = nullptr;          // ShareBudget
   const std::atomic<bool>* stop_ = nullptr;  // ShareBudget

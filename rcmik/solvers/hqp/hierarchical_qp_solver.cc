@@ -97,7 +97,7 @@ void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
   if (t.task->kind() == TaskKind::kObjective) {
     // eq. 13: the row dt grad(log m)^T qdot = K_r3.
     task_A_.topRows(task_rows_) = (w * settings().dt) * rows.jacobian;
-    task_b_.head(task_rows_).setConstant(w * t.gain);
+    task_b_.head(task_rows_).setConstant(w * t.gain * objective_scale());
   } else {
     task_A_.topRows(task_rows_) = w * rows.jacobian;
     task_b_.head(task_rows_) = (-w * t.gain) * rows.value;

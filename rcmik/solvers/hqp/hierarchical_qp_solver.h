@@ -12,8 +12,9 @@
 //        J_i qdot >= -K_i c_i            every inequality task of levels <= k and
 //                                        every constraint (velocity damper)
 //        min(0, s*_{k-1}) <= s <= max(0, s*_{k-1})   (k > 1)
-// with b_t = -K_r c_t for an equality task (c = 0 wanted) and b_t = K_r for
-// an objective (eq. 13 on log m). So a lower level can never change what a
+// with b_t = -K_r c_t for an equality task (c = 0 wanted) and b_t = tau K_r for
+// an objective (eq. 13 on log m; tau = IkSolver::objective_scale(), phase
+// 2's trust region). So a lower level can never change what a
 // higher level achieved, slacks and inequalities included: each level's
 // optimum is kept as equality rows (eq. 5's null-space constraint, written on
 // the task values) and its slack as a bound. An inequality task is hard from

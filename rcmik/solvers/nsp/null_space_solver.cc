@@ -130,7 +130,7 @@ void NullSpaceSolver::Cascade() {
       Pg_.noalias() = P_ * a_;
       // Damped like the pose level, as in hqp where the row shares that level.
       const double denominator = a_.dot(Pg_) + p.pose_damping() / t.weight;
-      const double step = (t.gain - a_.dot(x_)) / denominator;
+      const double step = (objective_scale() * t.gain - a_.dot(x_)) / denominator;
       x_.noalias() += step * Pg_;
     }
   }
