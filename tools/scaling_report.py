@@ -177,15 +177,28 @@ def main():
     o = []
     w = o.append
     w("# Cost against chain length (generated)\n")
+    def one_minute(load):
+        try:
+            return float(load.split()[0])
+        except (ValueError, IndexError):
+            return float("inf")
+    cpus = ctx.get("num_cpus", 0)
+    # The 1-minute load before the runs (after them it includes the benchmark's own core).
+    if one_minute(args.load[0]) >= 0.5 * max(cpus, 1):
+        sharing = ("**The machine was shared**: other jobs ran on the same cores (the load "
+                   "averages above), so absolute times are pessimistic and noisy")
+    else:
+        sharing = ("The 1-minute load before the runs shows no other job on these cores; the "
+                   "virtual machine's host still varies from run to run, so absolute times are "
+                   "noisy")
     w("Written by `bash bench/run_scaling_benchmarks.sh` (issue 14 item 4) at commit %s, %s, on %s "
       "(%d CPUs at %.0f MHz; 1/5/15-minute load average %s before the runs, %s after). "
-      "**The machine was shared**: other sessions compiled and ran tests on the same cores, so "
-      "absolute times are pessimistic and noisy; all numbers here come from this one run. Tables "
+      "%s; all numbers here come from this one run. Tables "
       "and fits use the median CPU time of 5 repetitions (less affected by the load than wall "
       "time, which is in the JSON: `BUILD_DIR/scaling_kinematics.json`, "
       "`BUILD_DIR/scaling_solvers.json`).\n" % (
-          args.commit, ctx.get("date", "?"), ctx.get("host_name", "?"), ctx.get("num_cpus", 0),
-          ctx.get("mhz_per_cpu", 0), args.load[0], args.load[1]))
+          args.commit, ctx.get("date", "?"), ctx.get("host_name", "?"), cpus,
+          ctx.get("mhz_per_cpu", 0), args.load[0], args.load[1], sharing))
     w("## The chains\n")
     w("`tests/support/synthetic_chain.h`: the Kinova Gen3 arm and the 0.28 m tool shaft of KC-1 "
       "(`data/urdf/kc1.urdf` up to `interface_link`) carrying a generated tool of k = n - 7 revolute "
