@@ -275,7 +275,6 @@ void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
 void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   optimising_ = true;
-  double alpha = 1.0;
   objective_scale_ = 1.0;
   for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
     evaluation_->Evaluate(result.q, X_BEd);
@@ -293,7 +292,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     // Each step is tried whole, then halved; the trust region is on the
     // objective's target (objective_scale_): twice the part of it the last
     // step took. So the step's correction of the other tasks is taken whole.
-    alpha = 1.0;
+    double alpha = 1.0;
     bool accepted = false;
     bool clamped = false;
     for (; alpha >= kMinStepFraction; alpha *= 0.5) {

@@ -2,55 +2,9 @@
 
 #include <cmath>
 
+#include "rcmik/solvers/qp/dense_cholesky.h"
+
 namespace rcmik {
-namespace {
-
-// Small dense kernels as plain column loops: at n ~ 10-40, Eigen's
-// dynamic-size factorisation and triangular solvers spend more on dispatch
-// and blocking than on the arithmetic.
-
-// In place: the lower triangle of the leading k x k block of M becomes L with
-// L L^T = M (left-looking, column-oriented). False if a pivot L_jj^2 is not
-// above min_pivot2.
-bool CholeskyInPlace(MatrixX& M, int k, double min_pivot2) {
-  for (int j = 0; j < k; ++j) {
-    double* column = &M(0, j);
-    for (int p = 0; p < j; ++p) {
-      const double a = M(j, p);
-      const double* previous = &M(0, p);
-      for (int i = j; i < k; ++i) column[i] -= a * previous[i];
-    }
-    if (!(column[j] > min_pivot2)) return false;
-    const double d = std::sqrt(column[j]);
-    column[j] = d;
-    const double inv = 1.0 / d;
-    for (int i = j + 1; i < k; ++i) column[i] *= inv;
-  }
-  return true;
-}
-
-// v <- L^-1 v for the k x k lower factor in M.
-void ForwardSolve(const MatrixX& M, int k, double* v) {
-  for (int j = 0; j < k; ++j) {
-    const double* column = &M(0, j);
-    const double x = v[j] / column[j];
-    v[j] = x;
-    for (int i = j + 1; i < k; ++i) v[i] -= column[i] * x;
-  }
-}
-
-// v <- L^-T v for the k x k lower factor in M.
-void BackwardSolve(const MatrixX& M, int k, double* v) {
-  for (int j = k - 1; j >= 0; --j) {
-    const double* column = &M(0, j);
-    double x = v[j];
-    for (int i = j + 1; i < k; ++i) x -= column[i] * v[i];
-    v[j] = x / column[j];
-  }
-}
-
-}  // namespace
-
 void EqualityQpShortcut::Setup(int num_variables, int num_constraints) {
   const int n = num_variables;
   const int m = num_constraints;
@@ -82,10 +36,10 @@ bool EqualityQpShortcut::Solve(const QpProblem& problem, QpSolution& solution) {
 
   for (int j = 0; j < m_eq; ++j) {
     Y_.col(j) = problem.A.row(rows_[j]).transpose();
-    ForwardSolve(L_, n, &Y_(0, j));
+    ForwardSubstitute(L_, n, &Y_(0, j));
   }
   z_ = problem.g;
-  ForwardSolve(L_, n, z_.data());
+  ForwardSubstitute(L_, n, z_.data());
 
   if (m_eq > 0) {
     // S = Y^T Y (lower triangle) and its Cholesky factor in place: the
@@ -101,14 +55,14 @@ bool EqualityQpShortcut::Solve(const QpProblem& problem, QpSolution& solution) {
     }
     // (Y^T Y) y = -(d + Y^T z)
     for (int j = 0; j < m_eq; ++j) y_[j] = -problem.lbA[rows_[j]] - Y_.col(j).dot(z_);
-    ForwardSolve(S_, m_eq, y_.data());
-    BackwardSolve(S_, m_eq, y_.data());
+    ForwardSubstitute(S_, m_eq, y_.data());
+    BackSubstitute(S_, m_eq, y_.data());
     for (int j = 0; j < m_eq; ++j) z_ += y_[j] * Y_.col(j);
   }
   // x = -L^-T (z + Y y)
   solution.Resize(n, m);
   solution.x = -z_;
-  BackwardSolve(L_, n, solution.x.data());
+  BackSubstitute(L_, n, solution.x.data());
   const VectorX& x = solution.x;
   if (!x.allFinite()) return false;
 

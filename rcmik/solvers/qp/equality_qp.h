@@ -15,13 +15,14 @@
 //
 // Why: in differential IK most control cycles have no joint bound or
 // inequality active, and this is one Cholesky factorisation and a few
-// triangular solves, where the dual active-set method also forms L^-T and
+// triangular solves (dense_cholesky.h), where the dual active-set method also forms L^-T and
 // adds the equalities one Givens sequence at a time.
 //
 // Memory: after Setup(n, m), Solve on a problem of those sizes does not
 // allocate.
 #pragma once
 
+#include "rcmik/solvers/qp/goldfarb_idnani.h"
 #include "rcmik/solvers/qp/qp_problem.h"
 
 namespace rcmik {
@@ -29,16 +30,18 @@ namespace rcmik {
 class EqualityQpShortcut {
  public:
   // A side counts as satisfied when violated by at most this distance
-  // (violation / ||row||, the units of x; GoldfarbIdnaniSolver's default).
-  static constexpr double kFeasibilityTolerance = 1e-9;
+  // (violation / ||row||, the units of x), as in GoldfarbIdnaniSolver.
+  static constexpr double kFeasibilityTolerance =
+      GoldfarbIdnaniSolver::Options{}.feasibility_tolerance;
   // Equality rows are used only while each one's part outside the span of
   // the previous ones (in the metric of H^-1) is at least this fraction of
   // its length; nearer dependence is left to the full solver, which detects
   // redundant and inconsistent equalities.
   static constexpr double kIndependenceTolerance = 1e-6;
   // H is left to the full solver when a Cholesky pivot L_jj^2 is <= this
-  // times its largest diagonal entry (GoldfarbIdnaniSolver's default).
-  static constexpr double kPositiveDefiniteTolerance = 1e-14;
+  // times its largest diagonal entry, as in GoldfarbIdnaniSolver.
+  static constexpr double kPositiveDefiniteTolerance =
+      GoldfarbIdnaniSolver::Options{}.positive_definite_tolerance;
 
   void Setup(int num_variables, int num_constraints);
   // true: `solution` holds the optimum (status kOptimal, iterations 0, the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rcmik/solvers/qp/dense_cholesky.h"
+
 namespace rcmik {
 namespace {
 
@@ -319,32 +321,13 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   double max_diagonal = 0.0;
   for (int j = 0; j < n; ++j) max_diagonal = std::max(max_diagonal, H(j, j));
   const double min_pivot = options_.positive_definite_tolerance * max_diagonal;
-  // Lower Cholesky H = L L^T, right-looking (outer-product) on the lower
-  // triangle: each column update is an axpy on a contiguous column, skipped
-  // for a zero multiplier (the IK Hessians are block diagonal). Non-finite
-  // entries make a pivot NaN or -inf and fail the test.
+  // Lower Cholesky H = L L^T (dense_cholesky.h; block-diagonal IK Hessians
+  // cost their joint block only). Non-finite entries make a pivot NaN or -inf
+  // and fail the test.
   for (int j = 0; j < n; ++j) L_.col(j).tail(n - j) = H.col(j).tail(n - j);
-  bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal);
-  double* l = L_.data();
-  for (int j = 0; j < n && ok; ++j) {
-    double* __restrict__ lj = l + static_cast<std::ptrdiff_t>(j) * n;
-    const double pivot = lj[j];
-    ok = pivot > min_pivot;
-    if (!ok) break;
-    const double diagonal = std::sqrt(pivot);
-    const double inverse = 1.0 / diagonal;
-    inv_l_diagonal_(j) = inverse;
-    lj[j] = diagonal;
-    for (int i = j + 1; i < n; ++i) lj[i] *= inverse;
-    int end = n;  // rows end.. of column j are zero
-    while (end > j + 1 && lj[end - 1] == 0.0) --end;
-    for (int k = j + 1; k < end; ++k) {
-      const double f = lj[k];
-      if (f == 0.0) continue;
-      double* __restrict__ lk = l + static_cast<std::ptrdiff_t>(k) * n;
-      for (int i = k; i < end; ++i) lk[i] -= f * lj[i];
-    }
-  }
+  const bool ok =
+      max_diagonal > 0.0 && std::isfinite(max_diagonal) && CholeskyInPlace(L_, n, min_pivot);
+  if (ok) inv_l_diagonal_ = L_.diagonal().cwiseInverse();
   if (!ok) {
     bool finite = true;
     for (int j = 0; j < n; ++j) finite = finite && H.col(j).tail(n - j).allFinite();
