@@ -1,16 +1,21 @@
-// hqp solves each level in qdot alone and only falls back to the slack
-// formulation x = [u; s] (hierarchical_qp_solver.h) when a joint bound is
-// active. Its steps must equal those of the slack formulation at every level,
-// built here from the solver's own evaluation as the header states it and
-// solved cold by a second Goldfarb-Idnani instance: on the paper's stack,
-// with a distance constraint, and at configurations pressed against the joint
-// limits, where the slack is non-zero (counted, so that the fallback is
+// hqp solves each level in qdot alone: with the slack eliminated (a
+// piecewise quadratic in qdot), or with qdot within the joint bounds, and only
+// falls back to the slack formulation x = [u; s] (hierarchical_qp_solver.h)
+// where those do not apply. Its steps must equal those of the slack
+// formulation at every level, built here from the solver's own evaluation as
+// the header states it and solved cold by a second Goldfarb-Idnani instance:
+// on the paper's stack, hqp3's, a free path, a distance constraint, and at
+// configurations pressed against the joint limits, where the slack is
+// non-zero (counted, as are the ways the solver took, so that each is
 // exercised: the test can fail).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
@@ -26,8 +31,9 @@ std::string ScenarioFile(const std::string& name) {
 }
 
 // The cascade of the header in [u; s] at the solver's last evaluation;
-// returns qdot and the largest |s_i| over the levels.
-VectorX SlackCascade(const HierarchicalQpSolver& solver, double& max_slack) {
+// returns each level's qdot and the largest |s_i| over the levels.
+std::vector<VectorX> SlackCascade(const HierarchicalQpSolver& solver, double& max_slack) {
+  std::vector<VectorX> levels;
   const IkEvaluation& p = solver.evaluation();
   const Stack& stack = p.stack();
   const TaskGains& gains = p.settings().gains;
@@ -96,21 +102,27 @@ VectorX SlackCascade(const HierarchicalQpSolver& solver, double& max_slack) {
     qdot_prev = solution.x.head(n) + solution.x.tail(n);
     s_prev = solution.x.tail(n);
     max_slack = std::max(max_slack, s_prev.lpNorm<Eigen::Infinity>());
+    levels.push_back(qdot_prev);
   }
-  return qdot_prev;
+  return levels;
 }
 
 TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
   int slack_cases = 0, free_cases = 0;
-  double largest_slack = 0.0;
-  for (const char* name : {"kc2_helix_rcm", "iiwa_insertion_helix_rcm", "kc1_helix_sphere"}) {
+  double largest_slack = 0.0, largest_difference = 0.0;
+  HierarchicalQpSolver::LevelCounts counts;
+  for (const auto& [name, layout] : {std::pair{"kc2_helix_rcm", StackLayout::kTwoLevel},
+                                     std::pair{"iiwa_insertion_helix_rcm", StackLayout::kTwoLevel},
+                                     std::pair{"kc1_helix_sphere", StackLayout::kTwoLevel},
+                                     std::pair{"kc2_helix_rcm", StackLayout::kThreeLevel},
+                                     std::pair{"kc2_lissajous", StackLayout::kThreeLevel},
+                                     std::pair{"ur5e_wrist_lissajous", StackLayout::kTwoLevel}}) {
     Scenario scenario = LoadScenario(ScenarioFile(name));
     scenario.solver.manipulability = true;
     const ScenarioInstance instance = InstantiateScenario(scenario, 10);
     const Model& model = instance.model;
     const int n = model.num_joints();
-    HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict,
-                             StackLayout::kTwoLevel);
+    HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict, layout);
     SetupForScenario(hqp, instance, instance.scenario.solver);
     VectorX qdot(n);
     for (int k = 0; k < 20; ++k) {
@@ -124,23 +136,48 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
       const Pose& target = instance.path[k % instance.path.size()];
       ASSERT_EQ(hqp.Step(target, q, qdot), StepStatus::kOk) << name << " q#" << k;
       double max_slack = 0.0;
-      const VectorX reference = SlackCascade(hqp, max_slack);
+      const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
+      ASSERT_EQ(hqp.num_solved_levels(), static_cast<int>(reference.size()));
       // s != 0 only where u is at its bound, so qdot leaves the bounds by |s|:
       // a step solved without slack there would differ by that much.
       const bool slack_used = max_slack > 1e-9;
       ++(slack_used ? slack_cases : free_cases);
       largest_slack = std::max(largest_slack, max_slack);
-      EXPECT_LT((qdot - reference).lpNorm<Eigen::Infinity>(),
-                1e-7 * std::max(1.0, reference.lpNorm<Eigen::Infinity>()))
-          << name << " q#" << k << (slack_used ? " (slack)" : " (no slack)") << "\nhqp "
-          << qdot.transpose() << "\nref " << reference.transpose();
+      // Every level, not only the last: a lower level's equality rows fix the
+      // higher levels' task values but not their null-space motion.
+      // Tolerance: the eliminated and the [u; s] forms round differently in
+      // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
+      // largest difference 1.9e-7 relative.
+      for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
+        const double difference =
+            (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
+            std::max(1.0, reference[level].lpNorm<Eigen::Infinity>());
+        largest_difference = std::max(largest_difference, difference);
+        EXPECT_LT(difference, 1e-6)
+            << name << " q#" << k << " level " << level << (slack_used ? " (slack)" : " (no slack)")
+            << "\nhqp " << hqp.level_solution(level).transpose() << "\nref "
+            << reference[level].transpose();
+      }
+      EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1));
     }
+    counts.eliminated += hqp.level_counts().eliminated;
+    counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
+    counts.dual += hqp.level_counts().dual;
   }
-  // Both branches ran.
+  std::printf(
+      "largest relative difference to the [u; s] cascade: %.3g; levels eliminated %ld "
+      "(%ld with slack), dual %ld\n",
+      largest_difference, counts.eliminated, counts.eliminated_with_slack, counts.dual);
+  // Both kinds of step ran.
   EXPECT_GT(slack_cases, 5);
-  // Measured: 2.1e-5, 200 times the comparison tolerance.
+  // Measured: 2.1e-5 or more, well above the comparison tolerance.
   EXPECT_GT(largest_slack, 1e-5);
   EXPECT_GT(free_cases, 5);
+  // Every way a level is solved ran: the slack eliminated, with and without a
+  // joint beyond its bound, and the dual method.
+  EXPECT_GT(counts.eliminated_with_slack, 5);
+  EXPECT_GT(counts.eliminated - counts.eliminated_with_slack, 5);
+  EXPECT_GT(counts.dual, 5);
 }
 
 }  // namespace

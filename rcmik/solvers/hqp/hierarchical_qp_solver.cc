@@ -52,7 +52,11 @@ void HierarchicalQpSolver::DoSetup() {
   reduced_solution_.assign(levels, QpSolution());
   level_qdot_.assign(levels, VectorX::Zero(n));
   slack_.assign(levels, VectorX::Zero(n));
+  eliminated_problem_.assign(levels, QpProblem());
+  eliminated_solution_.assign(levels, QpSolution());
+  piece_.assign(levels, Eigen::VectorXi::Zero(n));
   slack_level_one_last_ = false;
+  level_counts_ = LevelCounts();
   level_damping_.assign(levels, p.pose_damping());
   int equality_rows = 0;    // least-squares rows of the levels above
   int inequality_rows = 0;  // constraints and inequality tasks down to this level
@@ -78,6 +82,8 @@ void HierarchicalQpSolver::DoSetup() {
     reduced_problem_[k].Resize(n, rows);
     reduced_solution_[k].Resize(n, rows);
     reduced_qp_[k].Setup(n, rows);
+    eliminated_problem_[k].Resize(n, rows);
+    eliminated_solution_[k].Resize(n, rows);
     shortcut_[k].Setup(n, rows);
     for (const StackTask& t : stack.levels[k]) {
       if (LeastSquares(t)) equality_rows += t.task->rows();
@@ -102,6 +108,60 @@ void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
     task_A_.topRows(task_rows_) = w * rows.jacobian;
     task_b_.head(task_rows_) = (-w * t.gain) * rows.value;
   }
+}
+
+bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
+  const QpProblem& reduced = reduced_problem_[k];
+  QpProblem& qp = eliminated_problem_[k];
+  const VectorX& x = eliminated_solution_[k].x;
+  Eigen::VectorXi& piece = piece_[k];
+  const int n = static_cast<int>(h_.size());
+  // qdot = u + s: the joint bounds widened by the slack range of the level
+  // above (s is free at level 1).
+  if (k == 0) {
+    qp.lb.setConstant(-kQpInfinity);
+    qp.ub.setConstant(kQpInfinity);
+  } else {
+    qp.lb = reduced.lb + slack_[k - 1].cwiseMin(0.0);
+    qp.ub = reduced.ub + slack_[k - 1].cwiseMax(0.0);
+  }
+  qp.A = reduced.A;
+  qp.lbA = reduced.lbA;
+  qp.ubA = reduced.ubA;
+  // Start from no joint beyond its bound at level 1, below from the piece of
+  // the level above in this step: a step never depends on the steps before it.
+  for (int j = 0; j < n; ++j) {
+    const double s = k == 0 ? 0.0 : slack_[k - 1][j];
+    piece[j] = s > 0.0 ? 1 : (s < 0.0 ? -1 : 0);
+  }
+  for (int pass = 0; pass < kMaxPieces; ++pass) {
+    // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
+    qp.H = M_;
+    qp.g = h_;
+    for (int j = 0; j < n; ++j) {
+      if (piece[j] == 0) continue;
+      qp.H(j, j) += K_w;
+      qp.g[j] -= K_w * (piece[j] > 0 ? reduced.ub[j] : reduced.lb[j]);
+    }
+    if (!shortcut_[k].Solve(qp, eliminated_solution_[k])) return false;
+    // The piece is decided without a tolerance: a joint a distance e on the
+    // wrong side of its bound would change the gradient by K_w e, and K_w
+    // (1e4) is many orders above the damping that fixes the null-space step.
+    bool settled = true;
+    for (int j = 0; j < n; ++j) {
+      const int side = x[j] > reduced.ub[j] ? 1 : (x[j] < reduced.lb[j] ? -1 : 0);
+      settled &= side == piece[j];
+      piece[j] = side;
+    }
+    if (!settled) continue;
+    level_qdot_[k] = x;
+    for (int j = 0; j < n; ++j) {
+      slack_[k][j] =
+          piece[j] > 0 ? x[j] - reduced.ub[j] : (piece[j] < 0 ? x[j] - reduced.lb[j] : 0.0);
+    }
+    return true;
+  }
+  return false;
 }
 
 StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
@@ -181,11 +241,15 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // the bounds' multipliers).
     // A level that needed the slack in the last step (a joint held at its
     // bound, e.g. a point that cannot converge) goes to [u; s] directly.
+    if (SolveEliminated(k, K_w)) {
+      ++level_counts_.eliminated;
+      level_counts_.eliminated_with_slack += slack_[k].isZero(0.0) ? 0 : 1;
+      continue;
+    }
+    ++level_counts_.dual;
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
     if (slack_free_above && !(k == 0 && slack_level_one_last_)) {
-      const QpStatus status = shortcut_[k].Solve(reduced, reduced_solution_[k])
-                                  ? QpStatus::kOptimal
-                                  : reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
+      const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
       const bool exact = k > 0 || (status == QpStatus::kOptimal &&
                                    reduced_solution_[k].bound_multipliers.isZero(0.0));
       if (exact) {

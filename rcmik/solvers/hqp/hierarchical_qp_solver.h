@@ -36,11 +36,25 @@
 // otherwise (a step that presses a joint bound) is the level solved again in
 // [u; s]: tracking steps away from the limits solve n-variable QPs. After a
 // step whose level 1 had slack, the next step's level 1 starts in [u; s].
-// The n-variable problem is tried first with its inequalities dropped
-// (EqualityQpShortcut, rcmik/solvers/qp/equality_qp.h: one Cholesky
-// factorisation and the Schur complement of the equality rows); where that
-// point meets every bound and inequality it is the QP's optimum, and the
-// Goldfarb-Idnani solver runs only where a side is active.
+//
+// Before either, the level is solved with the slack eliminated. For a fixed
+// qdot the best split is u = clamp(qdot) to the joint bounds [lb, ub], so the
+// level is
+//   min 1/2 qdot^T M qdot + h^T qdot + K_wk/2 dist(qdot, [lb, ub])^2
+// over qdot within the bounds widened by the slack range above (none at
+// level 1), with the same rows: a convex, piecewise quadratic problem in n
+// variables. Its pieces are the sets of joints beyond a bound; on a piece,
+// +K_wk on those joints' diagonal (and -K_wk times the bound in h) make it a
+// QP, solved with its inequalities dropped (EqualityQpShortcut,
+// rcmik/solvers/qp/equality_qp.h: one Cholesky factorisation and the Schur
+// complement of the equality rows). A solution that lies on its own piece
+// is the level's optimum (the penalty is C^1, so the piece's KKT conditions
+// are the level's); otherwise the piece is updated to where the solution lies
+// and solved again (at most kMaxPieces times), starting at level 1 from no
+// joint beyond its bound and below from the piece of the level above. Where the shortcut declines
+// (an inequality, or a widened bound, is active) or the pieces do not settle, the Goldfarb-Idnani
+// solver runs as above. So steps with joints at their limits (free paths with the manipulability
+// optimisation) also solve n-variable problems.
 #pragma once
 
 #include <vector>
@@ -72,6 +86,12 @@ class HierarchicalQpSolver : public IkSolver {
   // After a Step: the number of levels solved, and the qdot of each level
   // (the strictness test compares task residuals across levels).
   int num_solved_levels() const { return solved_levels_; }
+  // How the levels have been solved since Setup: with the slack eliminated
+  // (of which with a joint beyond its bound), and by the dual method.
+  struct LevelCounts {
+    long eliminated = 0, eliminated_with_slack = 0, dual = 0;
+  };
+  const LevelCounts& level_counts() const { return level_counts_; }
   const VectorX& level_solution(int level) const { return level_qdot_[level]; }
 
  protected:
@@ -87,6 +107,11 @@ class HierarchicalQpSolver : public IkSolver {
   }
   // Rows of an equality or objective task weighted by sqrt(K_t): A, b.
   void LoadLeastSquares(int level, int index);
+  // Level k (reduced_problem_[k], M_, h_ loaded) with the slack eliminated
+  // (header); true: level_qdot_[k] and slack_[k] hold its optimum.
+  bool SolveEliminated(int k, double K_w);
+  // Pieces tried per level and step before the dual method takes over.
+  static constexpr int kMaxPieces = 6;
 
   std::string name_;
   Priorities priorities_;
@@ -100,11 +125,17 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<QpProblem> reduced_problem_;
   std::vector<QpSolution> reduced_solution_;
   std::vector<VectorX> level_qdot_;
-  std::vector<VectorX> slack_;         // s of each level's solution (0 from the reduced one)
+  std::vector<VectorX> slack_;  // s of each level's solution (0 from the reduced one)
+  std::vector<QpProblem> eliminated_problem_;  // one per level, in qdot (SolveEliminated)
+  std::vector<QpSolution> eliminated_solution_;
+  // SolveEliminated's piece per level: +1 / -1 for a joint beyond its upper /
+  // lower bound, else 0.
+  std::vector<Eigen::VectorXi> piece_;
   bool slack_level_one_last_ = false;  // the last step's level 1 had s != 0
   std::vector<double> level_damping_;  // K_d per level
   int solved_levels_ = 0;              // levels solved in the last DoStep
-  MatrixX task_A_;                     // rows of the task being loaded, up to max rows x n
+  LevelCounts level_counts_;
+  MatrixX task_A_;  // rows of the task being loaded, up to max rows x n
   VectorX task_b_;
   int task_rows_ = 0;
   MatrixX M_;  // n x n normal matrix of the level
