@@ -31,6 +31,7 @@ IkEvaluation::IkEvaluation(const IkProblem& problem)
     : problem_(problem),
       rcm_(problem.rcm()),
       data_(problem.model()),
+      fk_q_(problem.num_joints()),
       manipulability_workspace_(problem.num_joints()),
       own_rcm_state_(problem.model()),
       J_ee_(6, problem.num_joints()),
@@ -123,7 +124,11 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
                             bool with_objectives) {
   const Model& model = problem_.model();
   const int tip = model.tip_frame();
-  ForwardKinematics(model, data_, q);
+  if (!fk_valid_ || (fk_q_.array() != q.array()).any()) {
+    ForwardKinematics(model, data_, q);
+    fk_q_ = q;
+    fk_valid_ = true;
+  }
   EvaluateStack(q, X_BEd, with_tasks, with_objectives);
   pose_error_ = pose_rows_ ? pose_rows_->value.norm() : PoseError(data_.X_BF[tip], X_BEd).norm();
   if (rcm_rows_) {

@@ -160,6 +160,10 @@ class IkEvaluation {
   const TaskRows* manipulability_rows_ = nullptr;
   double min_clearance_ = 0.0;
   Data data_;
+  // The q data_ holds the kinematics of (fk_valid_): an Evaluate at the same
+  // q (a trial accepted, then stepped from) does not repeat them.
+  VectorX fk_q_;
+  bool fk_valid_ = false;
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState own_rcm_state_;
   const RcmState* rcm_state_ = &own_rcm_state_;

@@ -92,6 +92,7 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
   } else {
     // Start inside the limits: a seed outside them is clamped first.
     result.q = seed.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+    OnSolveStart();
     DoSolve(X_BEd, result);
     // Checked on the solver's own q, before the final clamp below.
     result.limit_violation =
@@ -185,7 +186,7 @@ bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
   return clamped;
 }
 
-void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
+bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_ratio) {
   const SolverSettings& s = settings();
   // The top level is guarded when it is a strict solver's and lower levels exist.
   const bool guard_top = strict_priorities() && problem_->stack().num_levels() > 1;
@@ -196,12 +197,17 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
     evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     if (evaluation_->Converged()) {
       result.status = SolveStatus::kConverged;
-      return;
+      return false;
+    }
+    if (evaluation_->error_ratio() <= handover_ratio &&
+        evaluation_->inequality_error_ratio() <= 1.0 &&
+        (!evaluation_->has_rcm() || evaluation_->rcm_valid())) {
+      return true;
     }
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) {
       result.status = SolveStatus::kNumericalError;
       result.message = "the shaft frames coincide: the RCM is undefined";
-      return;
+      return false;
     }
     if (result.iterations >= s.max_iterations) {
       result.status = SolveStatus::kMaxIterations;
@@ -232,7 +238,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
                                                              : SolveStatus::kNumericalError;
       result.message = step_status == StepStatus::kInfeasible ? "the step problem is infeasible"
                                                               : "the step failed numerically";
-      return;
+      return false;
     }
     bool clamped = TrialPoint(result.q, alpha, has_top);
     if (has_top) {
@@ -253,6 +259,7 @@ void IkSolver::Correct(const Pose& X_BEd, SolveResult& result) {
     result.limit_clamps += clamped ? 1 : 0;
   }
   if (guard_top) HoldTopLevel(X_BEd, result);
+  return false;
 }
 
 void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
@@ -272,6 +279,19 @@ void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
   }
 }
 
+double IkSolver::NextStepFraction(double alpha, bool valid, double gain, double slope,
+                                  double band_ratio) {
+  double next = 0.5 * alpha;
+  if (valid) {
+    // m along the step as the parabola m0 + slope a + c a^2 through the trial.
+    const double c = (gain - slope * alpha) / (alpha * alpha);
+    if (gain <= 0.0 && c < 0.0) next = std::min(next, -slope / (2.0 * c));
+    // The task errors the step leaves grow as a^2 (its second-order drift).
+    if (band_ratio > 1.0) next = std::min(next, alpha / std::sqrt(band_ratio));
+  }
+  return std::max(next, kMinShrink * alpha);
+}
+
 void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   optimising_ = true;
@@ -288,23 +308,27 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
     // A step along which m falls to first order (its correction of the
     // other tasks outweighs the optimisation) cannot raise it: phase 2 ends.
-    if (!(evaluation_->manipulability_gradient().dot(step_) > 0.0)) break;
-    // Each step is tried whole, then halved; the trust region is on the
+    const double slope = evaluation_->manipulability_gradient().dot(step_);
+    if (!(slope > 0.0)) break;
+    // Each step is tried whole, then scaled back; the trust region is on the
     // objective's target (objective_scale_): twice the part of it the last
     // step took. So the step's correction of the other tasks is taken whole.
     double alpha = 1.0;
     bool accepted = false;
     bool clamped = false;
-    for (; alpha >= kMinStepFraction; alpha *= 0.5) {
+    for (;;) {
       clamped = TrialPoint(result.q, alpha);
       evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
-      if ((!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
-          evaluation_->error_ratio() <= limit &&
-          evaluation_->inequality_error_ratio() <= inequality_limit &&
-          evaluation_->manipulability() > m_before) {
+      const bool valid = !evaluation_->has_rcm() || evaluation_->rcm_valid();
+      const double m = evaluation_->manipulability();
+      const double ratio = evaluation_->error_ratio();
+      if (valid && ratio <= limit && evaluation_->inequality_error_ratio() <= inequality_limit &&
+          m > m_before) {
         accepted = true;
         break;
       }
+      alpha = NextStepFraction(alpha, valid, m - m_before, slope, ratio / limit);
+      if (alpha < kMinStepFraction) break;
     }
     if (!accepted) break;
     result.q = q_trial_;
@@ -317,23 +341,24 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
 }
 
 void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
-  Correct(X_BEd, result);
   const SolverSettings& s = settings();
-  if (result.status != SolveStatus::kConverged || !s.manipulability ||
-      s.manipulability_steps == 0 || s.gains.K_t3 <= 0.0) {
-    return;
-  }
+  const bool optimise = s.manipulability && s.manipulability_steps > 0 && s.gains.K_t3 > 0.0;
+  // With the optimisation, phase 1 hands over once the errors are within
+  // kHandoverBand: phase 2's steps go on correcting them as they optimise.
+  const bool handed_over = Correct(X_BEd, result, optimise ? kHandoverBand : 0.0);
+  if (!handed_over && (result.status != SolveStatus::kConverged || !optimise)) return;
   q_converged_ = result.q;
   Optimise(X_BEd, result);
   Correct(X_BEd, result);
-  if (result.status != SolveStatus::kConverged) {
-    // The optimisation may never cost the point its convergence.
-    result.q = q_converged_;
-    result.status = SolveStatus::kConverged;
-    result.message =
-        "the optimised configuration did not converge again; returned the "
-        "converged one from before the optimisation";
-  }
+  if (result.status == SolveStatus::kConverged) return;
+  // The optimisation may never cost the point its convergence: back to
+  // phase 1's end, corrected on if it was handed over before converging.
+  result.q = q_converged_;
+  if (handed_over && (Correct(X_BEd, result), result.status != SolveStatus::kConverged)) return;
+  result.status = SolveStatus::kConverged;
+  result.message =
+      "the optimised configuration did not converge again; returned the "
+      "converged one from before the optimisation";
 }
 
 void IkSolver::SetTrocar(const Vector3& p_trocar_B) {

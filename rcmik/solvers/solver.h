@@ -16,7 +16,7 @@
 //      errors are under tolerance (the "without optimization" solver);
 //   2. optimise: at most manipulability_steps steps with it on, whose
 //      objective target is scaled by a trust region (objective_scale()),
-//      each tried whole, then scaled back (halving) until m rises, no task
+//      each tried whole, then scaled back (NextStepFraction) until m rises, no task
 //      error leaves a band of
 //      kOptimisationBand tolerances and no inequality (a distance
 //      constraint) is violated by more than it was or than its tolerance;
@@ -142,6 +142,10 @@ class IkSolver {
   // 3's Gauss-Newton steps take such errors under tolerance in one or two
   // iterations (docs/manipulability.md).
   static constexpr double kOptimisationBand = 100.0;
+  // Phase 1 hands over to phase 2 once every task error is within this many
+  // tolerances (after one Newton step of a normal tracking point): phase 2's
+  // steps correct the rest as they optimise, and phase 3 converges.
+  static constexpr double kHandoverBand = kOptimisationBand;
   // Phases 1 and 3, strict solvers: the RCM error may grow within a step to
   // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
   // normal tracking step), never further.
@@ -152,8 +156,10 @@ class IkSolver {
   // corrected by the next step; an unmet pose cannot keep halving it).
   static constexpr double kNewtonProgress = 0.5;
   static constexpr int kHoldSteps = 10;
-  // A step is halved at most until this fraction of its length remains.
+  // A step is scaled back at most until this fraction of its length remains.
   static constexpr double kMinStepFraction = 1.0 / 1024.0;
+  // Phase 2 scales a rejected trial back by a factor in [kMinShrink, 1/2].
+  static constexpr double kMinShrink = 0.1;
   // Phases 1 and 3 end `stalled` after kStallWindow steps whose best error
   // (max of pose and RCM errors over their tolerances) fell by less than
   // the fraction kStallProgress.
@@ -170,6 +176,10 @@ class IkSolver {
   // Called by SetTrocar after the evaluation's trocar moved (solvers that run
   // other solvers forward it).
   virtual void OnTrocar(const Vector3& /*p_trocar_B*/) {}
+  // Called by Solve before DoSolve: a solver that warm-starts its steps from
+  // the ones before forgets them here, so that a Solve does not depend on
+  // the solves before it.
+  virtual void OnSolveStart() {}
   // The stack given to Setup (nullopt: the solver's default arrangement).
   const std::optional<Stack>& given_stack() const { return given_stack_; }
   // qdot for the problem as evaluated at the current q (evaluation() is fresh).
@@ -194,13 +204,24 @@ class IkSolver {
 
  private:
   // Phases 1 and 3: steps with the optimisation off until converged or a
-  // budget, error or stall; sets result.status.
-  void Correct(const Pose& X_BEd, SolveResult& result);
+  // budget, error or stall; sets result.status and returns false. Returns
+  // true instead (status not set) at a q whose largest error ratio is at
+  // most handover_ratio (> 0), with the inequalities met and the RCM defined.
+  bool Correct(const Pose& X_BEd, SolveResult& result, double handover_ratio = 0.0);
   // Steps of the top level alone until the RCM error is under half its
   // tolerance (at most kHoldSteps).
   void HoldTopLevel(const Pose& X_BEd, SolveResult& result);
   // The stack the solver runs: a given one as the solver arranges it.
   virtual Stack Arrange(Stack stack) const { return stack; }
+  // Phase 2's next trial fraction after the trial at `alpha` was rejected
+  // (safeguarded interpolation, Nocedal & Wright sec. 3.5): within
+  // [kMinShrink, 1/2] alpha, at most the maximiser of the parabola of m
+  // through m0 with `slope` (grad(m) . step) and the trial's `gain`
+  // m - m0, and at most the fraction that brings the error ratio to the
+  // band, given the trial's ratio over the band and errors growing as
+  // alpha^2. `valid`: the trial's errors and m are defined.
+  static double NextStepFraction(double alpha, bool valid, double gain, double slope,
+                                 double band_ratio);
   // Phase 2: the optimisation steps; leaves result.q at the last accepted one.
   void Optimise(const Pose& X_BEd, SolveResult& result);
   // Runs DoStep at the problem's current evaluation and writes the step

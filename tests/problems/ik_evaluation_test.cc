@@ -94,5 +94,50 @@ TEST(IkEvaluation, ReportsWhatTheKinematicsLayerComputes) {
   }
 }
 
+// An Evaluate at the q of the last one reuses its forward kinematics: every
+// result must equal a fresh evaluation's, whatever the last call's target,
+// trocar and flags were.
+TEST(IkEvaluation, AtTheSameConfigurationEqualsAFreshEvaluation) {
+  const Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
+  const ScenarioInstance instance = InstantiateScenario(scenario, 4);
+  const Model& model = instance.model;
+  const IkProblem problem(model, instance.rcm, scenario.solver);
+  IkEvaluation reused(problem);
+  const Vector3 moved_trocar = instance.rcm->p_trocar_B + Vector3(0.002, -0.001, 0.0);
+  for (int k = 0; k < 6; ++k) {
+    const VectorX q =
+        testing::RandomConfiguration(model.lower_limits(), model.upper_limits(), 60 + k);
+    const VectorX other =
+        testing::RandomConfiguration(model.lower_limits(), model.upper_limits(), 160 + k);
+    const Pose& first = instance.path[k % 4];
+    const Pose& second = instance.path[(k + 1) % 4];
+    const Vector3& trocar = k % 2 == 1 ? moved_trocar : instance.rcm->p_trocar_B;
+    // At `other`, then at q value-only, then at q again with another target
+    // (and trocar), tasks and objectives.
+    reused.Evaluate(other, first);
+    reused.Evaluate(q, first, /*with_tasks=*/false);
+    reused.SetTrocar(trocar);
+    reused.Evaluate(q, second);
+    IkEvaluation fresh(problem);
+    fresh.SetTrocar(trocar);
+    fresh.Evaluate(q, second);
+    const std::string where = "q#" + std::to_string(k);
+    EXPECT_EQ(reused.pose_error(), fresh.pose_error()) << where;
+    EXPECT_EQ(reused.rcm_error(), fresh.rcm_error()) << where;
+    EXPECT_EQ(reused.manipulability(), fresh.manipulability()) << where;
+    EXPECT_EQ(reused.manipulability_gradient(), fresh.manipulability_gradient()) << where;
+    EXPECT_EQ(reused.velocity_lower(), fresh.velocity_lower()) << where;
+    for (int l = 0; l < problem.stack().num_levels(); ++l) {
+      for (int i = 0; i < static_cast<int>(problem.stack().levels[l].size()); ++i) {
+        EXPECT_EQ(reused.level_rows(l, i).value, fresh.level_rows(l, i).value) << where;
+        EXPECT_EQ(reused.level_rows(l, i).jacobian, fresh.level_rows(l, i).jacobian) << where;
+      }
+    }
+    for (std::size_t f = 0; f < fresh.data().X_BF.size(); ++f) {
+      EXPECT_EQ(reused.data().X_BF[f].matrix(), fresh.data().X_BF[f].matrix()) << where;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rcmik

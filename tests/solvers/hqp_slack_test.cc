@@ -123,9 +123,10 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     const Model& model = instance.model;
     const int n = model.num_joints();
     HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict, layout);
-    SetupForScenario(hqp, instance, instance.scenario.solver);
     VectorX qdot(n);
     for (int k = 0; k < 20; ++k) {
+      // Set up afresh: no step skips the elimination after an earlier failure.
+      SetupForScenario(hqp, instance, instance.scenario.solver);
       VectorX q = testing::RandomConfiguration(model.lower_limits(), model.upper_limits(), 70 + k);
       if (k % 2 == 1) {
         // Half the joints at a limit, so that their bound on qdot is 0.
@@ -159,10 +160,10 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
             << reference[level].transpose();
       }
       EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1));
+      counts.eliminated += hqp.level_counts().eliminated;
+      counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
+      counts.dual += hqp.level_counts().dual;
     }
-    counts.eliminated += hqp.level_counts().eliminated;
-    counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
-    counts.dual += hqp.level_counts().dual;
   }
   std::printf(
       "largest relative difference to the [u; s] cascade: %.3g; levels eliminated %ld "

@@ -55,6 +55,8 @@ void HierarchicalQpSolver::DoSetup() {
   eliminated_problem_.assign(levels, QpProblem());
   eliminated_solution_.assign(levels, QpSolution());
   piece_.assign(levels, Eigen::VectorXi::Zero(n));
+  skip_eliminated_.assign(levels, 0);
+  skip_backoff_.assign(levels, 0);
   slack_level_one_last_ = false;
   level_counts_ = LevelCounts();
   level_damping_.assign(levels, p.pose_damping());
@@ -110,6 +112,19 @@ void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
   }
 }
 
+void HierarchicalQpSolver::OnSolveStart() {
+  // Each Solve starts cold: its result does not depend on the solves before.
+  for (std::size_t k = 0; k < piece_.size(); ++k) {
+    piece_[k].setZero();
+    slack_[k].setZero();
+    qp_[k].ResetWarmStart();
+    reduced_qp_[k].ResetWarmStart();
+    skip_eliminated_[k] = 0;
+    skip_backoff_[k] = 0;
+  }
+  slack_level_one_last_ = false;
+}
+
 bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   const QpProblem& reduced = reduced_problem_[k];
   QpProblem& qp = eliminated_problem_[k];
@@ -128,11 +143,12 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   qp.A = reduced.A;
   qp.lbA = reduced.lbA;
   qp.ubA = reduced.ubA;
-  // Start from no joint beyond its bound at level 1, below from the piece of
-  // the level above in this step: a step never depends on the steps before it.
-  for (int j = 0; j < n; ++j) {
-    const double s = k == 0 ? 0.0 : slack_[k - 1][j];
-    piece[j] = s > 0.0 ? 1 : (s < 0.0 ? -1 : 0);
+  // Level 1 starts from its last piece (OnSolveStart clears it), a level
+  // below from the piece of the level above in this step.
+  if (k > 0) {
+    for (int j = 0; j < n; ++j) {
+      piece[j] = slack_[k - 1][j] > 0.0 ? 1 : (slack_[k - 1][j] < 0.0 ? -1 : 0);
+    }
   }
   for (int pass = 0; pass < kMaxPieces; ++pass) {
     // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
@@ -241,10 +257,16 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // the bounds' multipliers).
     // A level that needed the slack in the last step (a joint held at its
     // bound, e.g. a point that cannot converge) goes to [u; s] directly.
-    if (SolveEliminated(k, K_w)) {
+    if (skip_eliminated_[k] > 0) {
+      --skip_eliminated_[k];
+    } else if (SolveEliminated(k, K_w)) {
+      skip_backoff_[k] = 0;
       ++level_counts_.eliminated;
       level_counts_.eliminated_with_slack += slack_[k].isZero(0.0) ? 0 : 1;
       continue;
+    } else {
+      skip_backoff_[k] = std::min(std::max(1, 2 * skip_backoff_[k]), kMaxSkippedSteps);
+      skip_eliminated_[k] = skip_backoff_[k];
     }
     ++level_counts_.dual;
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
@@ -305,6 +327,11 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     slack_[k] = solution_[k].x.tail(n);
   }
   slack_level_one_last_ = solved_levels_ > 0 && !slack_[0].isZero(0.0);
+  // The next step's level 1 starts from this one's piece, however solved.
+  if (solved_levels_ > 0) {
+    for (int j = 0; j < n; ++j)
+      piece_[0][j] = slack_[0][j] > 0.0 ? 1 : (slack_[0][j] < 0.0 ? -1 : 0);
+  }
   if (solved_levels_ == 0) {
     qdot.setZero();
     return StepStatus::kOk;

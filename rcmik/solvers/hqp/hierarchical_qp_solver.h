@@ -50,8 +50,9 @@
 // complement of the equality rows). A solution that lies on its own piece
 // is the level's optimum (the penalty is C^1, so the piece's KKT conditions
 // are the level's); otherwise the piece is updated to where the solution lies
-// and solved again (at most kMaxPieces times), starting at level 1 from no
-// joint beyond its bound and below from the piece of the level above. Where the shortcut declines
+// and solved again (at most kMaxPieces times), starting at level 1 from the
+// last step's piece (none at the first step of a Solve) and below from the
+// piece of the level above. Where the shortcut declines
 // (an inequality, or a widened bound, is active) or the pieces do not settle, the Goldfarb-Idnani
 // solver runs as above. So steps with joints at their limits (free paths with the manipulability
 // optimisation) also solve n-variable problems.
@@ -98,6 +99,7 @@ class HierarchicalQpSolver : public IkSolver {
   void DoSetup() override;
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
   bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
+  void OnSolveStart() override;
   Stack Arrange(Stack stack) const override;
 
  private:
@@ -111,7 +113,12 @@ class HierarchicalQpSolver : public IkSolver {
   // (header); true: level_qdot_[k] and slack_[k] hold its optimum.
   bool SolveEliminated(int k, double K_w);
   // Pieces tried per level and step before the dual method takes over.
-  static constexpr int kMaxPieces = 6;
+  static constexpr int kMaxPieces = 3;
+  // After a level's pieces did not settle, its next 1, 2, 4, ... (at most
+  // kMaxSkippedSteps) steps go to the dual method directly (a point pressed
+  // against its limits, e.g. a pose it cannot reach, would otherwise try
+  // them in vain at every step); one that settles resets this.
+  static constexpr int kMaxSkippedSteps = 16;
 
   std::string name_;
   Priorities priorities_;
@@ -131,6 +138,8 @@ class HierarchicalQpSolver : public IkSolver {
   // SolveEliminated's piece per level: +1 / -1 for a joint beyond its upper /
   // lower bound, else 0.
   std::vector<Eigen::VectorXi> piece_;
+  std::vector<int> skip_eliminated_;   // per level: steps left to go to the dual method directly
+  std::vector<int> skip_backoff_;      // per level: the skip after its next failure, / 2
   bool slack_level_one_last_ = false;  // the last step's level 1 had s != 0
   std::vector<double> level_damping_;  // K_d per level
   int solved_levels_ = 0;              // levels solved in the last DoStep
