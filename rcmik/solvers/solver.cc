@@ -201,7 +201,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     }
     if (evaluation_->error_ratio() <= handover_ratio &&
         evaluation_->inequality_error_ratio() <= 1.0 &&
-        (!evaluation_->has_rcm() || evaluation_->rcm_valid())) {
+        (!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
+        BudgetLeft(result, kHandoverBudget)) {
       return true;
     }
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) {

@@ -13,16 +13,18 @@
 // in three phases so that the manipulability optimisation never keeps a point
 // from converging:
 //   1. correct: steps with the optimisation off until the pose and RCM
-//      errors are under tolerance (the "without optimization" solver);
+//      errors are under tolerance (the "without optimization" solver) or,
+//      with the optimisation on, until they are within kHandoverBand
+//      tolerances (early in the budgets: kHandoverBudget);
 //   2. optimise: at most manipulability_steps steps with it on, whose
 //      objective target is scaled by a trust region (objective_scale()),
-//      each tried whole, then scaled back (NextStepFraction) until m rises, no task
-//      error leaves a band of
-//      kOptimisationBand tolerances and no inequality (a distance
-//      constraint) is violated by more than it was or than its tolerance;
-//      it ends when a step does not raise m to first order, when no such
-//      step exists or when m stalls;
-//   3. correct again; if that fails, the converged q of phase 1 is returned.
+//      each tried whole, then scaled back (NextStepFraction) until m rises,
+//      no task error leaves a band of kOptimisationBand tolerances and no
+//      inequality (a distance constraint) is violated by more than it was or
+//      than its tolerance; it ends when a step does not raise m to first
+//      order, when no such step exists or when m stalls;
+//   3. correct again; if that fails, phase 1's q is returned (corrected on
+//      first if phase 1 handed over before converging).
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back
 // (halving, down to none of it) until the RCM error stays under
@@ -146,6 +148,10 @@ class IkSolver {
   // tolerances (after one Newton step of a normal tracking point): phase 2's
   // steps correct the rest as they optimise, and phase 3 converges.
   static constexpr double kHandoverBand = kOptimisationBand;
+  // ... while at most this fraction of the iteration and time budgets is
+  // spent (phase 2 stops at half of them): a point that then fails phase 3 is
+  // corrected on from the handover, within the budgets' rest.
+  static constexpr double kHandoverBudget = 0.25;
   // Phases 1 and 3, strict solvers: the RCM error may grow within a step to
   // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
   // normal tracking step), never further.
