@@ -8,6 +8,13 @@ namespace {
 
 bool LeastSquares(const StackTask& t) { return t.task->kind() != TaskKind::kInequality; }
 
+// The piece of a level's solution (SolveEliminated): the sign of its slack.
+void PieceOf(const VectorX& slack, Eigen::VectorXi& piece) {
+  for (Eigen::Index j = 0; j < slack.size(); ++j) {
+    piece[j] = slack[j] > 0.0 ? 1 : (slack[j] < 0.0 ? -1 : 0);
+  }
+}
+
 }  // namespace
 
 HierarchicalQpSolver::HierarchicalQpSolver(std::string_view name, Priorities priorities,
@@ -145,11 +152,7 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   qp.ubA = reduced.ubA;
   // Level 1 starts from its last piece (OnSolveStart clears it), a level
   // below from the piece of the level above in this step.
-  if (k > 0) {
-    for (int j = 0; j < n; ++j) {
-      piece[j] = slack_[k - 1][j] > 0.0 ? 1 : (slack_[k - 1][j] < 0.0 ? -1 : 0);
-    }
-  }
+  if (k > 0) PieceOf(slack_[k - 1], piece);
   for (int pass = 0; pass < kMaxPieces; ++pass) {
     // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
     qp.H = M_;
@@ -251,12 +254,8 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       }
     }
 
-    // Below a slack-free level, s is bounded to 0 and the level is the
-    // reduced problem exactly; at level 1 it is the level's solution when no
-    // joint bound is active (then s = 0 is optimal: the slack's gradient is
-    // the bounds' multipliers).
-    // A level that needed the slack in the last step (a joint held at its
-    // bound, e.g. a point that cannot converge) goes to [u; s] directly.
+    // First with the slack eliminated (the header), unless that failed at
+    // this level in the steps just before.
     if (skip_eliminated_[k] > 0) {
       --skip_eliminated_[k];
     } else if (SolveEliminated(k, K_w)) {
@@ -269,6 +268,12 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       skip_eliminated_[k] = skip_backoff_[k];
     }
     ++level_counts_.dual;
+    // Below a slack-free level, s is bounded to 0 and the level is the
+    // reduced problem exactly; at level 1 it is the level's solution when no
+    // joint bound is active (then s = 0 is optimal: the slack's gradient is
+    // the bounds' multipliers).
+    // A level that needed the slack in the last step (a joint held at its
+    // bound, e.g. a point that cannot converge) goes to [u; s] directly.
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
     if (slack_free_above && !(k == 0 && slack_level_one_last_)) {
       const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
@@ -328,10 +333,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   }
   slack_level_one_last_ = solved_levels_ > 0 && !slack_[0].isZero(0.0);
   // The next step's level 1 starts from this one's piece, however solved.
-  if (solved_levels_ > 0) {
-    for (int j = 0; j < n; ++j)
-      piece_[0][j] = slack_[0][j] > 0.0 ? 1 : (slack_[0][j] < 0.0 ? -1 : 0);
-  }
+  if (solved_levels_ > 0) PieceOf(slack_[0], piece_[0]);
   if (solved_levels_ == 0) {
     qdot.setZero();
     return StepStatus::kOk;
