@@ -199,7 +199,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       result.status = SolveStatus::kConverged;
       return false;
     }
-    if (evaluation_->error_ratio() <= handover_ratio &&
+    if (handover_ratio > 0.0 && evaluation_->error_ratio() <= handover_ratio &&
         evaluation_->inequality_error_ratio() <= 1.0 &&
         (!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
         BudgetLeft(result, kHandoverBudget)) {
@@ -355,7 +355,10 @@ void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   // The optimisation may never cost the point its convergence: back to
   // phase 1's end, corrected on if it was handed over before converging.
   result.q = q_converged_;
-  if (handed_over && (Correct(X_BEd, result), result.status != SolveStatus::kConverged)) return;
+  if (handed_over) {
+    Correct(X_BEd, result);
+    if (result.status != SolveStatus::kConverged) return;
+  }
   result.status = SolveStatus::kConverged;
   result.message =
       "the optimised configuration did not converge again; returned the "
