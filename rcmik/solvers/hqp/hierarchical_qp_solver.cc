@@ -120,10 +120,10 @@ void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
 }
 
 void HierarchicalQpSolver::OnSolveStart() {
-  // Each Solve starts cold: its result does not depend on the solves before.
+  // Each Solve starts cold: its result does not depend on the solves before
+  // (slack_ needs no reset: a step writes each level's before reading it).
   for (std::size_t k = 0; k < piece_.size(); ++k) {
     piece_[k].setZero();
-    slack_[k].setZero();
     qp_[k].ResetWarmStart();
     reduced_qp_[k].ResetWarmStart();
     skip_eliminated_[k] = 0;

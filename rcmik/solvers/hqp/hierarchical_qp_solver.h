@@ -28,17 +28,8 @@
 // in the last levels. The QP backend is the in-house Goldfarb-Idnani solver
 // (rcmik/solvers/qp/), warm-started per level.
 //
-// Each level is first solved in qdot alone (n variables, lb <= qdot <= ub,
-// s = 0). That is the level's solution exactly when every level above had
-// s = 0 (the bounds then fix s = 0) or, at level 1, when no joint bound is
-// active there (the gradient in s equals the one in u, which is zero, so
-// s = 0 satisfies the KKT conditions of the strictly convex level). Only
-// otherwise (a step that presses a joint bound) is the level solved again in
-// [u; s]: tracking steps away from the limits solve n-variable QPs. After a
-// step whose level 1 had slack, the next step's level 1 starts in [u; s].
-//
-// Before either, the level is solved with the slack eliminated. For a fixed
-// qdot the best split is u = clamp(qdot) to the joint bounds [lb, ub], so the
+// Each level is first solved with the slack eliminated. For a fixed qdot
+// the best split is u = clamp(qdot) to the joint bounds [lb, ub], so the
 // level is
 //   min 1/2 qdot^T M qdot + h^T qdot + K_wk/2 dist(qdot, [lb, ub])^2
 // over qdot within the bounds widened by the slack range above (none at
@@ -49,13 +40,22 @@
 // rcmik/solvers/qp/equality_qp.h: one Cholesky factorisation and the Schur
 // complement of the equality rows). A solution that lies on its own piece
 // is the level's optimum (the penalty is C^1, so the piece's KKT conditions
-// are the level's); otherwise the piece is updated to where the solution lies
-// and solved again (at most kMaxPieces times), starting at level 1 from the
-// last step's piece (none at the first step of a Solve) and below from the
-// piece of the level above. Where the shortcut declines
-// (an inequality, or a widened bound, is active) or the pieces do not settle, the Goldfarb-Idnani
-// solver runs as above. So steps with joints at their limits (free paths with the manipulability
-// optimisation) also solve n-variable problems.
+// are the level's); otherwise the piece is updated to where the solution
+// lies and solved again (at most kMaxPieces times), starting at level 1 from
+// the last step's piece (none at the first step of a Solve) and below from
+// the piece of the level above. So steps with joints at their limits (free
+// paths with the manipulability optimisation) solve n-variable problems.
+//
+// Where the shortcut declines (an inequality, or a widened bound, is active)
+// or the pieces do not settle, the level goes to the Goldfarb-Idnani solver,
+// and after such a failure its next 1, 2, 4, ... kMaxSkippedSteps steps go
+// there directly. It solves the level in qdot alone (lb <= qdot <= ub,
+// s = 0) where that is the level's solution exactly: when every level above
+// had s = 0 (the bounds then fix s = 0) or, at level 1, when no joint bound
+// is active there (the gradient in s equals the one in u, which is zero, so
+// s = 0 satisfies the KKT conditions of the strictly convex level); otherwise
+// in [u; s]. After a step whose level 1 had slack, the next step's level 1
+// goes to [u; s] directly.
 #pragma once
 
 #include <vector>
