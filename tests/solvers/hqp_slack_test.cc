@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,8 +62,7 @@ std::vector<VectorX> SlackCascade(const HierarchicalQpSolver& solver, double& ma
       const StackTask& t = stack.levels[k][i];
       if (t.task->kind() == TaskKind::kInequality) continue;
       least_squares(t, p.level_rows(k, i), A, b);
-      M += A.transpose() * A;
-      h -= A.transpose() * b;
+      HierarchicalQpSolver::AddNormalEquations(A, static_cast<int>(A.rows()), b, M, h);
     }
     int rows = 0;
     for (const StackTask& t : stack.constraints) rows += t.task->rows();
@@ -179,6 +179,27 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
   EXPECT_GT(counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.eliminated - counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.dual, 5);
+}
+
+// The kernel that builds every level's M and h equals Eigen's products (to
+// rounding), leaves M exactly symmetric, and reads only the first `rows` rows.
+TEST(HierarchicalQpSlack, NormalEquationsEqualEigensProducts) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int n : {1, 7, 12, 13}) {
+    for (int rows : {1, 3, 6}) {
+      MatrixX A = MatrixX::NullaryExpr(8, n, [&] { return uniform(rng); });
+      VectorX b = VectorX::NullaryExpr(8, [&] { return uniform(rng); });
+      MatrixX M = MatrixX::Identity(n, n) * 0.5;
+      VectorX h = VectorX::NullaryExpr(n, [&] { return uniform(rng); });
+      const MatrixX M_expected = M + A.topRows(rows).transpose() * A.topRows(rows);
+      const VectorX h_expected = h - A.topRows(rows).transpose() * b.head(rows);
+      HierarchicalQpSolver::AddNormalEquations(A, rows, b, M, h);
+      EXPECT_LT((M - M_expected).lpNorm<Eigen::Infinity>(), 1e-14) << n << " x " << rows;
+      EXPECT_LT((h - h_expected).lpNorm<Eigen::Infinity>(), 1e-14) << n << " x " << rows;
+      EXPECT_TRUE(M.isApprox(M.transpose(), 0.0)) << n << " x " << rows;
+    }
+  }
 }
 
 }  // namespace

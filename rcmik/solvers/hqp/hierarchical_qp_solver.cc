@@ -104,6 +104,29 @@ void HierarchicalQpSolver::DoSetup() {
   h_.setZero(n);
 }
 
+// Plain loops over the lower triangle, mirrored: at n ~ 10 and at most 6
+// rows, Eigen's dynamic product packs its operands for its blocked kernel,
+// which cost 2.5 times the arithmetic (callgrind).
+void HierarchicalQpSolver::AddNormalEquations(const MatrixX& A, int rows, const VectorX& b,
+                                              MatrixX& M, VectorX& h) {
+  const Eigen::Index n = M.cols();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* aj = &A(0, j);
+    double hj = 0.0;
+    for (int r = 0; r < rows; ++r) hj += aj[r] * b[r];
+    h[j] -= hj;
+    for (Eigen::Index i = j; i < n; ++i) {
+      const double* ai = &A(0, i);
+      double sum = 0.0;
+      for (int r = 0; r < rows; ++r) sum += ai[r] * aj[r];
+      M(i, j) += sum;
+    }
+  }
+  for (Eigen::Index j = 1; j < n; ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) M(i, j) = M(j, i);
+  }
+}
+
 void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
   const StackTask& t = problem().stack().levels[level][index];
   const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
@@ -208,9 +231,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       const StackTask& t = stack.levels[k][i];
       if (!Active(t) || !LeastSquares(t)) continue;
       LoadLeastSquares(k, i);
-      const auto A = task_A_.topRows(task_rows_);
-      M_.noalias() += A.transpose() * A;
-      h_.noalias() -= A.transpose() * task_b_.head(task_rows_);
+      AddNormalEquations(task_A_, task_rows_, task_b_, M_, h_);
     }
     // The level in qdot alone, qdot within the joint bounds (the slack-free
     // problem: see the header for when it is the level's exact solution).

@@ -95,6 +95,14 @@ class HierarchicalQpSolver : public IkSolver {
   const LevelCounts& level_counts() const { return level_counts_; }
   const VectorX& level_solution(int level) const { return level_qdot_[level]; }
 
+  // M += A^T A and h -= A^T b over the first `rows` rows of A (column-major,
+  // n columns): eq. 1's normal equations of one task, as every level builds
+  // them. A reference built with them has the solver's M bit for bit: the
+  // null-space step of an RCM-only level is fixed by K_d1 alone, so another
+  // rounding of M moves it by up to 1e-5 relative (hqp_slack_test).
+  static void AddNormalEquations(const MatrixX& A, int rows, const VectorX& b, MatrixX& M,
+                                 VectorX& h);
+
  protected:
   void DoSetup() override;
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
