@@ -659,8 +659,11 @@ Scenario ScenarioFromYaml(const std::string& text, const std::string& file,
       scenario.seeding = SeedingMode::kPrevious;
     } else if (mode == "common") {
       scenario.seeding = SeedingMode::kCommon;
+    } else if (mode == "predicted") {
+      scenario.seeding = SeedingMode::kPredicted;
     } else {
-      r.Fail(seeding, "seeding", "unknown seeding '" + mode + "' (expected previous or common)");
+      r.Fail(seeding, "seeding",
+             "unknown seeding '" + mode + "' (expected previous, common or predicted)");
     }
   }
   scenario.path = ReadPath(r, r.Require(root, "", "path"));

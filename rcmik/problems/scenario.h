@@ -51,9 +51,12 @@ enum class StartMode {
 
 // How TrackPath seeds each path point after the first (key `seeding`).
 enum class SeedingMode {
-  kPrevious,  // `previous` (the default): the last converged or fallback solution
-  kCommon,    // `common`: every point from the start configuration (independent
-              // targets, e.g. TRAC-IK-style random poses)
+  kPrevious,   // `previous` (the default): the last converged or fallback solution
+  kCommon,     // `common`: every point from the start configuration (independent
+               // targets, e.g. TRAC-IK-style random poses)
+  kPredicted,  // `predicted`: from the last solution plus the task-space part of
+               // the last motion (rcmik/solvers/seed_predictor.h), after two
+               // consecutive points met the tolerances; else as `previous`
 };
 
 struct Scenario {

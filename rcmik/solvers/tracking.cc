@@ -1,16 +1,19 @@
 #include "rcmik/solvers/tracking.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/restoration.h"
+#include "rcmik/solvers/seed_predictor.h"
 #include "rcmik/solvers/start_search.h"
 
 namespace rcmik {
@@ -139,9 +142,27 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   const std::optional<RcmSpec>& rcm = instance.scenario.rcm;
   const bool moving_trocar = rcm && rcm->motion;
   result.moving_trocar = moving_trocar;
+  // `seeding: predicted`: the seed is predicted from the last two points when
+  // both met the tolerances; the prediction's time counts in the point's.
+  const bool predicted = instance.scenario.seeding == SeedingMode::kPredicted;
+  std::optional<SeedPredictor> predictor;
+  if (predicted) predictor.emplace(solver.problem());
+  VectorX last = seed, predicted_seed = seed;
+  int met_in_a_row = 0;  // points up to i - 1 that met the tolerances: seed, last
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
-    solver.Solve(instance.path[i], seed, solve);
+    double predict_us = 0.0;
+    const bool predict = predicted && met_in_a_row >= 2;
+    if (predict) {
+      const auto start = std::chrono::steady_clock::now();
+      if (moving_trocar) predictor->SetTrocar(rcm->TrocarAt(static_cast<int>(i - 1)));
+      predictor->Predict(instance.path[i - 1], last, seed, predicted_seed);
+      predict_us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count();
+    }
+    solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve);
+    solve.solve_time_us += predict_us;
     PointRecord p;
     p.index = static_cast<int>(i);
     p.status = solve.status;
@@ -156,8 +177,14 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
     if (solve.status == SolveStatus::kConverged || solve.status == SolveStatus::kFallback) {
-      if (!common_seed) seed = solve.q;  // both meet the tolerances (re-checked by Solve)
+      if (!common_seed) {
+        last = seed;
+        seed = solve.q;  // both meet the tolerances (re-checked by Solve)
+      }
+      ++met_in_a_row;
       ++(solve.status == SolveStatus::kConverged ? s.converged : s.fallback);
+    } else {
+      met_in_a_row = 0;
     }
     s.joint_limit_violations += p.limit_violation ? 1 : 0;
     s.limit_clamps += p.limit_clamps;

@@ -75,8 +75,11 @@ inline constexpr double kStartBudgetMs = 1e5;
 // or fallback solution (both meet the tolerances; the first with
 // StartConfiguration), so a failed point does not poison the next; with
 // `seeding: common` (SeedingMode::kCommon) every point is seeded with
-// StartConfiguration (independent targets). `solver` must be set up for
-// instance.model.
+// StartConfiguration (independent targets); with `seeding: predicted`, once
+// the last two points met the tolerances, with the last solution moved by the
+// task-space part of the last motion (SeedPredictor,
+// rcmik/solvers/seed_predictor.h; its time counts in the point's solve_us).
+// `solver` must be set up for instance.model.
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
 
 // Sets `solver` up for the scenario: its chain, RCM, `settings` and the

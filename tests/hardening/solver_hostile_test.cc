@@ -302,5 +302,40 @@ TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
   EXPECT_EQ(result.summary.joint_limit_violations, 0);
 }
 
+// `seeding: predicted` predicts only from two consecutive points that met
+// the tolerances; after a failed point it seeds as `previous` until two more
+// have.
+TEST(TrackPathSeeding, APredictionUsesTwoConsecutiveConvergedPoints) {
+  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"));
+  scenario.rcm.reset();
+  scenario.seeding = SeedingMode::kPredicted;
+  const Model model =
+      Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip);
+  const int n = model.num_joints();
+  std::vector<VectorX> answers;
+  std::vector<Pose> path;
+  Data data(model);
+  for (int i = 0; i < 7; ++i) {
+    answers.push_back(scenario.q0 + 0.01 * (i + 1) * VectorX::Ones(n));
+    ForwardKinematics(model, data, answers.back());
+    path.push_back(data.X_BF[model.tip_frame()]);
+  }
+  const ScenarioInstance instance{scenario, model, std::nullopt, path};
+  ScriptedSolver solver(answers, /*failing=*/{0, 3, 4});
+  solver.Setup(instance.model, instance.rcm, scenario.solver);
+  TrackPath(solver, instance);
+  ASSERT_EQ(solver.seeds.size(), 7u);
+  // Points 1 and 2 met: point 3 starts from q_2 moved by the pose part of
+  // q_2 - q_1 (10 joints, 6 pose rows: shorter than the motion, not zero).
+  const VectorX predicted_motion = solver.seeds[3] - answers[2];
+  const VectorX motion = answers[2] - answers[1];
+  EXPECT_GT(predicted_motion.norm(), 0.1 * motion.norm());
+  EXPECT_LT(predicted_motion.norm(), motion.norm() * (1.0 - 1e-3));
+  // The failures at 3 and 4 reset it: 4, 5 from q_2, 6 from q_5 unpredicted.
+  const std::vector<VectorX> unpredicted = {scenario.q0, scenario.q0, answers[1], answers[2],
+                                            answers[2],  answers[2],  answers[5]};
+  for (int i : {0, 1, 2, 4, 5, 6}) EXPECT_EQ(solver.seeds[i], unpredicted[i]) << "point " << i;
+}
+
 }  // namespace
 }  // namespace rcmik

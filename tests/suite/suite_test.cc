@@ -134,12 +134,14 @@ TEST(Seeding, CommonAndPreviousAreParsedAndAnUnknownValueIsAnError) {
   EXPECT_EQ(LoadScenario(WriteText(dir + "/a.yaml", text)).seeding, SeedingMode::kPrevious);
   EXPECT_EQ(LoadScenario(WriteText(dir + "/b.yaml", text + "seeding: common\n")).seeding,
             SeedingMode::kCommon);
+  EXPECT_EQ(LoadScenario(WriteText(dir + "/p.yaml", text + "seeding: predicted\n")).seeding,
+            SeedingMode::kPredicted);
   try {
     LoadScenario(WriteText(dir + "/c.yaml", text + "seeding: random\n"));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("c.yaml: seeding: unknown seeding 'random' (expected previous "
-                                    "or common)"));
+    EXPECT_THAT(e.what(), HasSubstr("c.yaml: seeding: unknown seeding 'random' (expected previous, "
+                                    "common or predicted)"));
   }
 }
 
