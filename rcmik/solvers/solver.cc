@@ -69,9 +69,12 @@ bool IkSolver::TimeBudgetExceeded() const {
   return elapsed_ms > settings().max_time_ms;
 }
 
-void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed,
-                     SolveResult& result) {
+void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
+                     double objective_scale) {
   start_ = std::chrono::steady_clock::now();
+  initial_objective_scale_ =
+      objective_scale > 0.0 && objective_scale <= 1.0 ? objective_scale : 1.0;
+  result.objective_scale = initial_objective_scale_;
   const Model& model = problem_->model();
   result.q.resize(model.num_joints());
   result.iterations = 0;
@@ -296,7 +299,7 @@ double IkSolver::NextStepFraction(double alpha, bool valid, double gain, double 
 void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   optimising_ = true;
-  objective_scale_ = 1.0;
+  objective_scale_ = initial_objective_scale_;
   for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
     evaluation_->Evaluate(result.q, X_BEd);
     const double m_before = evaluation_->manipulability();
@@ -337,6 +340,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     objective_scale_ = std::min(1.0, 2.0 * alpha * objective_scale_);
     if (std::log(evaluation_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
   }
+  result.objective_scale = objective_scale_;
   optimising_ = false;
   objective_scale_ = 1.0;
 }

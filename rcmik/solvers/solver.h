@@ -17,7 +17,8 @@
 //      with the optimisation on, until they are within kHandoverBand
 //      tolerances (early in the budgets: kHandoverBudget);
 //   2. optimise: at most manipulability_steps steps with it on, whose
-//      objective target is scaled by a trust region (objective_scale()),
+//      objective target is scaled by a trust region (objective_scale(),
+//      starting where the last point of a path left it: Solve),
 //      each tried whole, then scaled back (NextStepFraction) until m rises,
 //      no task error leaves a band of kOptimisationBand tolerances and no
 //      inequality (a distance constraint) is violated by more than it was or
@@ -85,6 +86,10 @@ struct SolveResult {
   // The solver's own final q (before Solve's final clamp) was outside the
   // joint limits by more than 1e-9; q itself has been clamped back.
   bool limit_violation = false;
+  // Phase 2's trust region (IkSolver::objective_scale()) where this solve
+  // left it: the start for the next point of a path (Solve's
+  // objective_scale). The one it started from if phase 2 did not run.
+  double objective_scale = 1.0;
   const char* message = "";  // static text explaining a failure
 };
 
@@ -108,8 +113,12 @@ class IkSolver {
 
   // Solves one path point to tolerance from `seed` (n joint values). Never
   // throws on numerical failure: the status says what happened. Does not
-  // allocate once `result.q` has the right size.
-  void Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result);
+  // allocate once `result.q` has the right size. `objective_scale` is the
+  // trust region phase 2 starts from, in (0, 1] (anything else: 1): 1 asks
+  // for the objectives' whole gain K_r; a path passes the last point's
+  // SolveResult::objective_scale, as it passes its q as the seed (TrackPath).
+  void Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
+             double objective_scale = 1.0);
 
   // The trocar of the following solves (a moving trocar, RcmSpec::TrocarAt);
   // no effect without an RCM.
@@ -247,6 +256,7 @@ class IkSolver {
   VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
   bool optimising_ = false;
   double objective_scale_ = 1.0;
+  double initial_objective_scale_ = 1.0;  // Solve's objective_scale
   std::chrono::steady_clock::time_point start_;
   const IkSolver* outer_ = nullptr;          // ShareBudget
   const std::atomic<bool>* stop_ = nullptr;  // ShareBudget
