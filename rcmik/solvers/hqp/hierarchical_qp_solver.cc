@@ -15,6 +15,27 @@ void PieceOf(const VectorX& slack, Eigen::VectorXi& piece) {
   }
 }
 
+// The lower triangle of AddNormalEquations, for R rows known at compile time
+// (unrolled; R = 0: `rows`, at run time).
+template <int R>
+void NormalEquations(const MatrixX& A, int rows, const VectorX& b, MatrixX& M, VectorX& h) {
+  const int count = R > 0 ? R : rows;
+  const Eigen::Index n = M.cols();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* aj = &A(0, j);
+    double hj = 0.0;
+    for (int r = 0; r < count; ++r) hj += aj[r] * b[r];
+    h[j] -= hj;
+    double* mj = &M(0, j);
+    for (Eigen::Index i = j; i < n; ++i) {
+      const double* ai = &A(0, i);
+      double sum = 0.0;
+      for (int r = 0; r < count; ++r) sum += ai[r] * aj[r];
+      mj[i] += sum;
+    }
+  }
+}
+
 }  // namespace
 
 HierarchicalQpSolver::HierarchicalQpSolver(std::string_view name, Priorities priorities,
@@ -105,23 +126,25 @@ void HierarchicalQpSolver::DoSetup() {
 }
 
 // Plain loops over the lower triangle, mirrored: at n ~ 10 and at most 6
-// rows, Eigen's dynamic product packs its operands for its blocked kernel,
-// which cost 2.5 times the arithmetic (callgrind).
+// rows, Eigen's dynamic product packs its operands for its blocked kernel
+// (callgrind, KC-2 + RCM with hqp: 2.7k instructions per task and step with
+// it and a second pass for h, 2.5k with these loops, which also build h).
 void HierarchicalQpSolver::AddNormalEquations(const MatrixX& A, int rows, const VectorX& b,
                                               MatrixX& M, VectorX& h) {
-  const Eigen::Index n = M.cols();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double* aj = &A(0, j);
-    double hj = 0.0;
-    for (int r = 0; r < rows; ++r) hj += aj[r] * b[r];
-    h[j] -= hj;
-    for (Eigen::Index i = j; i < n; ++i) {
-      const double* ai = &A(0, i);
-      double sum = 0.0;
-      for (int r = 0; r < rows; ++r) sum += ai[r] * aj[r];
-      M(i, j) += sum;
-    }
+  switch (rows) {  // the row counts of the paper's tasks, unrolled
+    case 1:
+      NormalEquations<1>(A, rows, b, M, h);
+      break;
+    case 3:
+      NormalEquations<3>(A, rows, b, M, h);
+      break;
+    case 6:
+      NormalEquations<6>(A, rows, b, M, h);
+      break;
+    default:
+      NormalEquations<0>(A, rows, b, M, h);
   }
+  const Eigen::Index n = M.cols();
   for (Eigen::Index j = 1; j < n; ++j) {
     for (Eigen::Index i = 0; i < j; ++i) M(i, j) = M(j, i);
   }
