@@ -275,66 +275,68 @@ class ScriptedSolver : public IkSolver {
   std::set<int> failing_;
 };
 
-TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
-  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"));
-  scenario.rcm.reset();  // the scripted answers are exact for the pose alone
-  const Model model =
-      Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip);
-  const int n = model.num_joints();
+// kc1_lissajous without its RCM (the scripted answers are exact for the pose
+// alone), its path the tip poses of seven answers q_i = q0 + 0.01 (i + 1),
+// tracked by a scripted solver that fails at points 0, 3 and 4.
+struct ScriptedTrack {
+  Scenario scenario;
+  Model model;
   std::vector<VectorX> answers;
-  std::vector<Pose> path;
-  Data data(model);
-  for (int i = 0; i < 7; ++i) {
-    answers.push_back(scenario.q0 + 0.01 * (i + 1) * VectorX::Ones(n));
-    ForwardKinematics(model, data, answers.back());
-    path.push_back(data.X_BF[model.tip_frame()]);
+  std::vector<VectorX> seeds;
+  TrackResult result;
+
+  explicit ScriptedTrack(SeedingMode seeding)
+      : scenario(LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"))),
+        model(Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip)) {
+    scenario.rcm.reset();
+    scenario.seeding = seeding;
+    std::vector<Pose> path;
+    Data data(model);
+    for (int i = 0; i < 7; ++i) {
+      answers.push_back(scenario.q0 + 0.01 * (i + 1) * VectorX::Ones(model.num_joints()));
+      ForwardKinematics(model, data, answers.back());
+      path.push_back(data.X_BF[model.tip_frame()]);
+    }
+    const ScenarioInstance instance{scenario, model, std::nullopt, path};
+    ScriptedSolver solver(answers, /*failing=*/{0, 3, 4});
+    solver.Setup(instance.model, instance.rcm, scenario.solver);
+    result = TrackPath(solver, instance);
+    seeds = solver.seeds;
   }
-  const ScenarioInstance instance{scenario, model, std::nullopt, path};
-  ScriptedSolver solver(answers, /*failing=*/{0, 3, 4});
-  solver.Setup(instance.model, instance.rcm, scenario.solver);
-  const TrackResult result = TrackPath(solver, instance);
-  ASSERT_EQ(solver.seeds.size(), 7u);
+};
+
+TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
+  const ScriptedTrack track(SeedingMode::kPrevious);
+  const std::vector<VectorX>& answers = track.answers;
+  const VectorX& q0 = track.scenario.q0;
+  ASSERT_EQ(track.seeds.size(), 7u);
   // Point 0 fails: point 1 starts from q0 again; 3 and 4 fail: 4 and 5 start from q_2.
-  const std::vector<VectorX> expected = {scenario.q0, scenario.q0, answers[1], answers[2],
-                                         answers[2],  answers[2],  answers[5]};
-  for (int i = 0; i < 7; ++i) EXPECT_EQ(solver.seeds[i], expected[i]) << "point " << i;
-  EXPECT_EQ(result.summary.converged, 4);
-  EXPECT_EQ(result.summary.joint_limit_violations, 0);
+  const std::vector<VectorX> expected = {q0,         q0,         answers[1], answers[2],
+                                         answers[2], answers[2], answers[5]};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(track.seeds[i], expected[i]) << "point " << i;
+  EXPECT_EQ(track.result.summary.converged, 4);
+  EXPECT_EQ(track.result.summary.joint_limit_violations, 0);
 }
 
 // `seeding: predicted` predicts only from two consecutive points that met
 // the tolerances; after a failed point it seeds as `previous` until two more
 // have.
 TEST(TrackPathSeeding, APredictionUsesTwoConsecutiveConvergedPoints) {
-  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_lissajous.yaml"));
-  scenario.rcm.reset();
-  scenario.seeding = SeedingMode::kPredicted;
-  const Model model =
-      Model::FromUrdfFile(scenario.chain.urdf, scenario.chain.base, scenario.chain.tip);
-  const int n = model.num_joints();
-  std::vector<VectorX> answers;
-  std::vector<Pose> path;
-  Data data(model);
-  for (int i = 0; i < 7; ++i) {
-    answers.push_back(scenario.q0 + 0.01 * (i + 1) * VectorX::Ones(n));
-    ForwardKinematics(model, data, answers.back());
-    path.push_back(data.X_BF[model.tip_frame()]);
-  }
-  const ScenarioInstance instance{scenario, model, std::nullopt, path};
-  ScriptedSolver solver(answers, /*failing=*/{0, 3, 4});
-  solver.Setup(instance.model, instance.rcm, scenario.solver);
-  TrackPath(solver, instance);
-  ASSERT_EQ(solver.seeds.size(), 7u);
+  const ScriptedTrack track(SeedingMode::kPredicted);
+  const std::vector<VectorX>& answers = track.answers;
+  const VectorX& q0 = track.scenario.q0;
+  ASSERT_EQ(track.seeds.size(), 7u);
   // Points 1 and 2 met: point 3 starts from q_2 moved by the pose part of
   // q_2 - q_1 (10 joints, 6 pose rows: shorter than the motion, not zero).
-  const VectorX predicted_motion = solver.seeds[3] - answers[2];
+  const VectorX predicted_motion = track.seeds[3] - answers[2];
   const VectorX motion = answers[2] - answers[1];
   EXPECT_GT(predicted_motion.norm(), 0.1 * motion.norm());
   EXPECT_LT(predicted_motion.norm(), motion.norm() * (1.0 - 1e-3));
   // The failures at 3 and 4 reset it: 4, 5 from q_2, 6 from q_5 unpredicted.
-  const std::vector<VectorX> unpredicted = {scenario.q0, scenario.q0, answers[1], answers[2],
-                                            answers[2],  answers[2],  answers[5]};
-  for (int i : {0, 1, 2, 4, 5, 6}) EXPECT_EQ(solver.seeds[i], unpredicted[i]) << "point " << i;
+  const std::vector<VectorX> unpredicted = {q0,         q0,         answers[1], answers[2],
+                                            answers[2], answers[2], answers[5]};
+  for (int i : {0, 1, 2, 4, 5, 6}) EXPECT_EQ(track.seeds[i], unpredicted[i]) << "point " << i;
+  EXPECT_EQ(track.result.summary.converged, 4);
 }
 
 }  // namespace
