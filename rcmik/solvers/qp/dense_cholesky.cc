@@ -5,7 +5,7 @@
 
 namespace rcmik {
 
-bool CholeskyInPlace(MatrixX& M, int k, double min_pivot) {
+bool CholeskyInPlace(MatrixX& M, int k, double min_pivot, int* column_end) {
   const std::ptrdiff_t stride = M.outerStride();
   double* l = M.data();
   for (int j = 0; j < k; ++j) {
@@ -15,9 +15,10 @@ bool CholeskyInPlace(MatrixX& M, int k, double min_pivot) {
     const double diagonal = std::sqrt(pivot);
     const double inverse = 1.0 / diagonal;
     lj[j] = diagonal;
-    for (int i = j + 1; i < k; ++i) lj[i] *= inverse;
-    int end = k;  // rows end.. of column j are zero
+    int end = k;  // rows end.. of column j are zero (and stay zero when scaled)
     while (end > j + 1 && lj[end - 1] == 0.0) --end;
+    if (column_end != nullptr) column_end[j] = end;
+    for (int i = j + 1; i < end; ++i) lj[i] *= inverse;
     for (int c = j + 1; c < end; ++c) {
       const double f = lj[c];
       if (f == 0.0) continue;

@@ -13,8 +13,9 @@ namespace rcmik {
 // skipped for a zero multiplier and cut at the column's last nonzero, so a
 // block-diagonal M costs its blocks only). Reads only the lower triangle.
 // False if a pivot L_jj^2 is not above min_pivot (a non-finite entry makes a
-// pivot fail too); M is then partly overwritten.
-bool CholeskyInPlace(MatrixX& M, int k, double min_pivot);
+// pivot fail too); M is then partly overwritten. With column_end (k
+// entries), rows column_end[j].. of column j of L are zero on success.
+bool CholeskyInPlace(MatrixX& M, int k, double min_pivot, int* column_end = nullptr);
 
 // v <- L^-1 v and v <- L^-T v for the k x k lower factor L in M.
 void ForwardSubstitute(const MatrixX& L, int k, double* v);

@@ -111,6 +111,7 @@ void GoldfarbIdnaniSolver::Setup(int num_variables, int num_constraints) {
   m_ = m;
   L_.setZero(n, n);
   inv_l_diagonal_.setZero(n);
+  l_end_.assign(n, n);
   J_start_.setZero(n, n);
   H_previous_.setZero(n, n);
   A_previous_.setZero(m, n);
@@ -325,8 +326,8 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
   // cost their joint block only). Non-finite entries make a pivot NaN or -inf
   // and fail the test.
   for (int j = 0; j < n; ++j) L_.col(j).tail(n - j) = H.col(j).tail(n - j);
-  const bool ok =
-      max_diagonal > 0.0 && std::isfinite(max_diagonal) && CholeskyInPlace(L_, n, min_pivot);
+  const bool ok = max_diagonal > 0.0 && std::isfinite(max_diagonal) &&
+                  CholeskyInPlace(L_, n, min_pivot, l_end_.data());
   if (ok) inv_l_diagonal_ = L_.diagonal().cwiseInverse();
   if (!ok) {
     bool finite = true;
@@ -340,20 +341,23 @@ bool GoldfarbIdnaniSolver::FactorizeHessian(const QpProblem& problem) {
 
 void GoldfarbIdnaniSolver::InvertFactor() {
   const int n = n_;
-  // J = L^-T (upper triangular), column by column from L J^T = I:
-  //   J(0:k, k) = -sum_{i<k} L(k, i) J(0:i, i) / L(k, k),  J(k, k) = 1 / L(k, k).
-  // (The strict lower triangle is zero.)
-  for (int k = 0; k < n; ++k) {
-    double* __restrict__ jk = J_start_.col(k).data();
-    for (int r = 0; r < n; ++r) jk[r] = 0.0;
-    const double inverse = inv_l_diagonal_(k);
-    for (int i = 0; i < k; ++i) {
-      const double f = -inverse * L_(k, i);
-      if (f == 0.0) continue;  // block-diagonal H: L and J keep the zeros
-      const double* __restrict__ ji = J_start_.col(i).data();
+  // J = L^-T (upper triangular) from L J^T = I:
+  //   J(0:k, k) = -sum_{i<k} L(k, i) J(0:i, i) / L(k, k),  J(k, k) = 1 / L(k, k),
+  // right-looking: once column i is final it is added to the columns k with
+  // L(k, i) != 0, which can only be the rows below l_end_[i] (block-diagonal
+  // H: L and J keep the zeros, and their columns are not scanned). The
+  // strict lower triangle is zero.
+  J_start_.setZero();
+  for (int i = 0; i < n; ++i) {
+    double* __restrict__ ji = J_start_.col(i).data();
+    ji[i] = inv_l_diagonal_(i);
+    const double* __restrict__ li = L_.col(i).data();
+    for (int k = i + 1; k < l_end_[i]; ++k) {
+      const double f = -inv_l_diagonal_(k) * li[k];
+      if (f == 0.0) continue;
+      double* __restrict__ jk = J_start_.col(k).data();
       for (int r = 0; r <= i; ++r) jk[r] += f * ji[r];
     }
-    jk[k] = inverse;
   }
 }
 

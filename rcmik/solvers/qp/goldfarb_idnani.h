@@ -170,6 +170,7 @@ class GoldfarbIdnaniSolver final : public QpSolver {
   // Problem data copied or derived per Solve.
   MatrixX L_;                         // n x n lower Cholesky factor, H = L L^T
   VectorX inv_l_diagonal_;            // n, 1 / L_ii
+  std::vector<int> l_end_;            // n, rows l_end_[j].. of column j of L are zero
   MatrixX J_start_;                   // n x n, L^-T (upper triangular)
   MatrixX H_previous_;                // n x n, lower triangle of the factorised H
   MatrixX A_previous_;                // m x n, A of the previous Solve
