@@ -346,8 +346,11 @@ void GoldfarbIdnaniSolver::InvertFactor() {
   // right-looking: once column i is final it is added to the columns k with
   // L(k, i) != 0, which can only be the rows below l_end_[i] (block-diagonal
   // H: L and J keep the zeros, and their columns are not scanned). The
-  // strict lower triangle is zero.
-  J_start_.setZero();
+  // strict lower triangle is zero from Setup and never written.
+  for (int k = 1; k < n; ++k) {
+    double* __restrict__ jk = J_start_.col(k).data();
+    for (int r = 0; r < k; ++r) jk[r] = 0.0;
+  }
   for (int i = 0; i < n; ++i) {
     double* __restrict__ ji = J_start_.col(i).data();
     ji[i] = inv_l_diagonal_(i);
