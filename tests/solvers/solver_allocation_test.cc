@@ -1,9 +1,14 @@
 // The real-time path of the differential solvers: once Setup has run, Step
-// (one control cycle) and Solve (one path point) do not touch the heap.
+// (one control cycle) and Solve (one path point) do not touch the heap; nor
+// does the seed predictor of `seeding: predicted` once constructed.
 #include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
 
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/seed_predictor.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/allocation_counter.h"
 
@@ -65,6 +70,30 @@ TEST(StackedQp, StepAndSolveDoNotAllocateWithConstraintsAndAMovingTrocar) {
     }
     EXPECT_EQ(counter.Stop(), 0) << name;
     EXPECT_TRUE(result.q.allFinite());
+  }
+}
+
+// `seeding: predicted` runs the predictor between solves, on the same path.
+TEST(SeedPredictor, PredictDoesNotAllocate) {
+  for (const char* name : {"kc2_helix_rcm", "kc2_helix_breathing", "panda_wrist_lissajous"}) {
+    Scenario scenario =
+        LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + std::string(name) + ".yaml");
+    const ScenarioInstance instance = InstantiateScenario(scenario, 5);
+    auto solver = CreateSolver("hqp");
+    SetupForScenario(*solver, instance, instance.scenario.solver);
+    SeedPredictor predictor(solver->problem());
+    const VectorX start = StartConfiguration(instance);
+    const VectorX previous = start + VectorX::Constant(start.size(), 1e-3);
+    VectorX seed(start.size());
+    const std::optional<RcmSpec>& rcm = instance.scenario.rcm;
+    testing::AllocationCounter counter;
+    for (int i = 0; i < 5; ++i) {
+      if (rcm && rcm->motion) predictor.SetTrocar(rcm->TrocarAt(i));
+      predictor.Predict(instance.path[i], previous, start, seed);
+    }
+    EXPECT_EQ(counter.Stop(), 0) << name;
+    EXPECT_TRUE(seed.allFinite()) << name;
+    EXPECT_NE(seed, start) << name;
   }
 }
 
