@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace rcmik {
 namespace {
@@ -12,19 +13,25 @@ bool MustBeMet(const StackTask& t) {
   return t.task->kind() == TaskKind::kEquality && std::isfinite(t.tolerance);
 }
 
+// The rows of the tasks that must be met, over the stack's levels.
+int MustBeMetRows(const Stack& stack) {
+  int rows = 0;
+  for (const std::vector<StackTask>& level : stack.levels) {
+    for (const StackTask& t : level) rows += MustBeMet(t) ? t.task->rows() : 0;
+  }
+  return rows;
+}
+
 }  // namespace
 
-SeedPredictor::SeedPredictor(const IkProblem& problem) : evaluation_(problem) {
-  for (const std::vector<StackTask>& level : problem.stack().levels) {
-    for (const StackTask& t : level) rows_ += MustBeMet(t) ? t.task->rows() : 0;
-  }
-  const int n = problem.num_joints();
-  J_.setZero(rows_, n);
-  JJt_.setZero(rows_, rows_);
-  llt_ = Eigen::LLT<MatrixX>(rows_);
-  motion_.setZero(n);
-  task_motion_.setZero(rows_);
-}
+SeedPredictor::SeedPredictor(const IkProblem& problem)
+    : evaluation_(problem),
+      rows_(MustBeMetRows(problem.stack())),
+      J_(MatrixX::Zero(rows_, problem.num_joints())),
+      JJt_(MatrixX::Zero(rows_, rows_)),
+      llt_(rows_),
+      motion_(VectorX::Zero(problem.num_joints())),
+      task_motion_(VectorX::Zero(rows_)) {}
 
 void SeedPredictor::Predict(const Pose& X_BEd_k, const Eigen::Ref<const VectorX>& q_prev,
                             const Eigen::Ref<const VectorX>& q_k, Eigen::Ref<VectorX> seed) {
