@@ -144,9 +144,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   result.moving_trocar = moving_trocar;
   // `seeding: predicted`: the seed is predicted from the last two points when
   // both met the tolerances; the prediction's time counts in the point's.
-  const bool predicted = instance.scenario.seeding == SeedingMode::kPredicted;
   std::optional<SeedPredictor> predictor;
-  if (predicted) predictor.emplace(solver.problem());
+  if (instance.scenario.seeding == SeedingMode::kPredicted) predictor.emplace(solver.problem());
   VectorX last = seed, predicted_seed = seed;
   int met_in_a_row = 0;  // points up to i - 1 that met the tolerances: seed, last
   // Phase 2's trust region, carried like the seed (IkSolver::Solve).
@@ -154,7 +153,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
-    const bool predict = predicted && met_in_a_row >= 2;
+    const bool predict = predictor && met_in_a_row >= 2;
     if (predict) {
       const auto start = std::chrono::steady_clock::now();
       if (moving_trocar) predictor->SetTrocar(rcm->TrocarAt(static_cast<int>(i - 1)));
