@@ -372,7 +372,7 @@ SolverSettings ReadSolver(const Reader& r, const YAML::Node& node) {
   if (node.IsNull()) return s;
   r.CheckMap(node, "solver",
              {"gains", "dt", "max_error", "rcm_error_max", "max_iterations", "max_time_ms",
-              "manipulability", "max_step", "manipulability_steps"});
+              "manipulability", "max_step", "manipulability_steps", "objective_curvature"});
   if (const YAML::Node gains = node["gains"]; gains.IsDefined() && !gains.IsNull()) {
     std::vector<std::string> names;
     for (const GainField& f : kGainFields) names.emplace_back(f.name);
@@ -404,6 +404,9 @@ SolverSettings ReadSolver(const Reader& r, const YAML::Node& node) {
   }
   if (const YAML::Node v = node["manipulability"]; v.IsDefined()) {
     s.manipulability = r.Bool(v, "solver.manipulability");
+  }
+  if (const YAML::Node v = node["objective_curvature"]; v.IsDefined()) {
+    s.objective_curvature = r.Bool(v, "solver.objective_curvature");
   }
   return s;
 }

@@ -59,6 +59,11 @@ struct SolverSettings {
   // for the differential solvers (the optimisation phase of IkSolver::Solve,
   // docs/manipulability.md); 0 optimises nothing.
   int manipulability_steps = 20;
+  // rcmik addition: phase 2 of a solver whose objectives have a level of
+  // their own (hqp3) adds a secant (BFGS) model of their curvature to that
+  // level, carried along the path (SecantModel, rcmik/solvers/secant_model.h;
+  // docs/manipulability.md). false: the paper's linearised row alone.
+  bool objective_curvature = true;
 
   std::string Validate() const;  // empty if valid, else a message naming the field
 };

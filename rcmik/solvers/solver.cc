@@ -58,7 +58,10 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   top_step_.setZero(n);
   q_trial_.setZero(n);
   q_converged_.setZero(n);
+  curvature_.Resize(n);
+  objective_gradient_.setZero(n);
   DoSetup();
+  uses_curvature_ = settings.objective_curvature && UsesObjectiveCurvature();
 }
 
 bool IkSolver::TimeBudgetExceeded() const {
@@ -70,12 +73,18 @@ bool IkSolver::TimeBudgetExceeded() const {
 }
 
 void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
-                     double objective_scale) {
+                     const OptimisationState* start) {
   start_ = std::chrono::steady_clock::now();
-  initial_objective_scale_ =
-      objective_scale > 0.0 && objective_scale <= 1.0 ? objective_scale : 1.0;
-  result.objective_scale = initial_objective_scale_;
   const Model& model = problem_->model();
+  // Read before result is written: start may be &result.optimisation.
+  const double scale = start != nullptr ? start->objective_scale : 1.0;
+  initial_objective_scale_ = scale > 0.0 && scale <= 1.0 ? scale : 1.0;
+  if (uses_curvature_ && start != nullptr && start->curvature.size() == model.num_joints()) {
+    curvature_ = start->curvature;
+  } else {
+    curvature_.Clear();
+  }
+  SaveOptimisationState(initial_objective_scale_, result);
   result.q.resize(model.num_joints());
   result.iterations = 0;
   result.limit_clamps = 0;
@@ -296,12 +305,41 @@ double IkSolver::NextStepFraction(double alpha, bool valid, double gain, double 
   return std::max(next, kMinShrink * alpha);
 }
 
+void IkSolver::SaveOptimisationState(double objective_scale, SolveResult& result) const {
+  result.optimisation.objective_scale = objective_scale;
+  if (uses_curvature_) {
+    result.optimisation.curvature = curvature_;
+  } else {
+    result.optimisation.curvature.Clear();
+  }
+}
+
+void IkSolver::UpdateCurvature(const VectorX& q) {
+  objective_gradient_.setZero();
+  const Stack& stack = problem_->stack();
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      if (t.task->kind() != TaskKind::kObjective) continue;
+      const IkEvaluation::TaskRows& rows = evaluation_->level_rows(k, i);
+      if (!rows.valid) return;
+      for (Eigen::Index r = 0; r < rows.jacobian.rows(); ++r) {
+        objective_gradient_.noalias() += t.weight * rows.jacobian.row(r).transpose();
+      }
+    }
+  }
+  if (objective_gradient_.allFinite()) curvature_.Update(q, objective_gradient_);
+}
+
 void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   optimising_ = true;
   objective_scale_ = initial_objective_scale_;
+  // The model is carried along the path; its pairs are not (the target moved).
+  curvature_.ForgetLastPoint();
   for (int k = 0; k < s.manipulability_steps && BudgetLeft(result, 0.5); ++k) {
     evaluation_->Evaluate(result.q, X_BEd);
+    if (uses_curvature_) UpdateCurvature(result.q);
     const double m_before = evaluation_->manipulability();
     const double limit = std::max(evaluation_->error_ratio(), kOptimisationBand);
     // The band is for the tasks: a hard inequality (a distance constraint)
@@ -340,7 +378,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     objective_scale_ = std::min(1.0, 2.0 * alpha * objective_scale_);
     if (std::log(evaluation_->manipulability() / m_before) < kMinLogManipulabilityGain) break;
   }
-  result.objective_scale = objective_scale_;
+  SaveOptimisationState(objective_scale_, result);
   optimising_ = false;
   objective_scale_ = 1.0;
 }

@@ -46,6 +46,7 @@
 #include <string_view>
 
 #include "rcmik/problems/ik_problem.h"
+#include "rcmik/solvers/secant_model.h"
 
 namespace rcmik {
 
@@ -71,6 +72,16 @@ inline constexpr SolveStatus kAllSolveStatuses[] = {
 // Outcome of one control cycle.
 enum class StepStatus { kOk, kInfeasible, kNumericalError };
 
+// What phase 2 carries from one point of a path to the next, as the path
+// carries the seed (TrackPath; docs/manipulability.md).
+struct OptimisationState {
+  // The trust region (IkSolver::objective_scale()), in (0, 1].
+  double objective_scale = 1.0;
+  // The secant model of the objective's curvature (SecantModel), for a
+  // solver that uses one (IkSolver::objective_curvature()); empty otherwise.
+  SecantModel curvature;
+};
+
 struct SolveResult {
   SolveStatus status = SolveStatus::kNumericalError;
   VectorX q;                    // final configuration (always finite, within limits)
@@ -86,10 +97,10 @@ struct SolveResult {
   // The solver's own final q (before Solve's final clamp) was outside the
   // joint limits by more than 1e-9; q itself has been clamped back.
   bool limit_violation = false;
-  // Phase 2's trust region (IkSolver::objective_scale()) where this solve
-  // left it: the start for the next point of a path (Solve's
-  // objective_scale). The one it started from if phase 2 did not run.
-  double objective_scale = 1.0;
+  // Where phase 2 left its state (OptimisationState): the start for the
+  // next point of a path (Solve's `start`). The one it started from if
+  // phase 2 did not run.
+  OptimisationState optimisation;
   const char* message = "";  // static text explaining a failure
 };
 
@@ -113,12 +124,15 @@ class IkSolver {
 
   // Solves one path point to tolerance from `seed` (n joint values). Never
   // throws on numerical failure: the status says what happened. Does not
-  // allocate once `result.q` has the right size. `objective_scale` is the
-  // trust region phase 2 starts from, in (0, 1] (anything else: 1): 1 asks
-  // for the objectives' whole gain K_r; a path passes the last point's
-  // SolveResult::objective_scale, as it passes its q as the seed (TrackPath).
+  // allocate once `result` has been through a Solve of this solver.
+  // `start` is the state phase 2 starts from: a path passes the last
+  // point's SolveResult::optimisation, as it passes its q as the seed
+  // (TrackPath). Without it (or with a scale outside (0, 1], or a model of
+  // another size) phase 2 starts afresh: tau = 1, which asks for the
+  // objectives' whole gain K_r, and no curvature model. `start` may be
+  // &result.optimisation.
   void Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
-             double objective_scale = 1.0);
+             const OptimisationState* start = nullptr);
 
   // The trocar of the following solves (a moving trocar, RcmSpec::TrocarAt);
   // no effect without an RCM.
@@ -212,6 +226,15 @@ class IkSolver {
   // The fraction of each objective task's target (its gain K_r, eq. 13)
   // that DoStep asks for: phase 2's trust region; 1 outside it.
   double objective_scale() const { return objective_scale_; }
+  // While optimising, the secant model of -Hess of the objectives' weighted
+  // sum (SecantModel) if the solver uses one (UsesObjectiveCurvature) and
+  // it has learnt any curvature; else null.
+  const SecantModel* objective_curvature() const {
+    return optimising_ && uses_curvature_ && !curvature_.empty() ? &curvature_ : nullptr;
+  }
+  // Capability: the solver reads objective_curvature() (set at the end of
+  // Setup, after DoSetup); phase 2 keeps the model only then.
+  virtual bool UsesObjectiveCurvature() const { return false; }
   // After DoStep, a strict solver writes the qdot of its top priority level
   // alone (the RCM level; the rest of DoStep's qdot lies in its null space)
   // and returns true; false if it has none (one level, no RCM).
@@ -239,6 +262,10 @@ class IkSolver {
                                  double band_ratio);
   // Phase 2: the optimisation steps; leaves result.q at the last accepted one.
   void Optimise(const Pose& X_BEd, SolveResult& result);
+  // Phase 2's model from the objectives' gradients at q (the last Evaluate).
+  void UpdateCurvature(const VectorX& q);
+  // result.optimisation from the trust region and the model.
+  void SaveOptimisationState(double objective_scale, SolveResult& result) const;
   // Runs DoStep at the problem's current evaluation and writes the step
   // qdot dt (capped by max_step) into step_; counts the iteration. With
   // `split`, also the top level's part into top_step_ (step_ then holds the
@@ -256,7 +283,10 @@ class IkSolver {
   VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
   bool optimising_ = false;
   double objective_scale_ = 1.0;
-  double initial_objective_scale_ = 1.0;  // Solve's objective_scale
+  double initial_objective_scale_ = 1.0;  // from Solve's start
+  SecantModel curvature_;                 // phase 2's, from Solve's start
+  bool uses_curvature_ = false;           // UsesObjectiveCurvature(), after Setup
+  VectorX objective_gradient_;            // of the objectives' weighted sum
   std::chrono::steady_clock::time_point start_;
   const IkSolver* outer_ = nullptr;          // ShareBudget
   const std::atomic<bool>* stop_ = nullptr;  // ShareBudget

@@ -148,8 +148,9 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   if (instance.scenario.seeding == SeedingMode::kPredicted) predictor.emplace(solver.problem());
   VectorX last = seed, predicted_seed = seed;
   int met_in_a_row = 0;  // points up to i - 1 that met the tolerances: seed, last
-  // Phase 2's trust region, carried like the seed (IkSolver::Solve).
-  double objective_scale = 1.0;
+  // Phase 2's state, carried like the seed (IkSolver::Solve); none at first.
+  OptimisationState carried;
+  bool carry = false;
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -162,7 +163,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
               .count();
     }
-    solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, objective_scale);
+    solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve,
+                 carry ? &carried : nullptr);
     solve.solve_time_us += predict_us;
     PointRecord p;
     p.index = static_cast<int>(i);
@@ -181,7 +183,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
       if (!common_seed) {
         last = seed;
         seed = solve.q;  // both meet the tolerances (re-checked by Solve)
-        objective_scale = solve.objective_scale;
+        carried = solve.optimisation;
+        carry = true;
       }
       ++met_in_a_row;
       ++(solve.status == SolveStatus::kConverged ? s.converged : s.fallback);

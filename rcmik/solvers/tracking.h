@@ -74,8 +74,8 @@ inline constexpr double kStartBudgetMs = 1e5;
 // Solves every path point in order: each is seeded with the last converged
 // or fallback solution (both meet the tolerances; the first with
 // StartConfiguration), so a failed point does not poison the next, and
-// starts phase 2 from that solution's trust region (SolveResult::
-// objective_scale; 1 for the first); with
+// starts phase 2 from that solution's state (SolveResult::optimisation: its
+// trust region and curvature model; none for the first); with
 // `seeding: common` (SeedingMode::kCommon) every point is seeded with
 // StartConfiguration (independent targets); with `seeding: predicted`, once
 // the last two points met the tolerances, with the last solution moved by the

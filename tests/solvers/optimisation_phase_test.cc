@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "rcmik/problems/scenario.h"
@@ -74,32 +75,45 @@ TEST(OptimisationPhase, NeverCostsAPointItsConvergence) {
   EXPECT_GT(optimised_points, 20);
 }
 
-// Phase 2's trust region is carried along a path like the seed: TrackPath
+// Phase 2's state (trust region and, for hqp3, the secant model of the
+// objective's curvature) is carried along a path like the seed: TrackPath
 // equals, bit for bit, a loop that passes each point's
-// SolveResult::objective_scale to the next Solve, and differs from one that
-// restarts it at 1; a scale outside (0, 1] is taken as 1.
-TEST(OptimisationPhase, TrustRegionIsCarriedAlongAPath) {
+// SolveResult::optimisation to the next Solve, and differs from one that
+// starts every point afresh; a scale outside (0, 1] is taken as 1, and a
+// model of another size as none.
+TEST(OptimisationPhase, StateIsCarriedAlongAPath) {
   for (const char* scenario_name : {"iiwa_insertion_helix_rcm", "kc2_helix_rcm"}) {
     Scenario scenario =
         LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
     scenario.solver.max_time_ms = 1e4;
     scenario.solver.manipulability = true;
     const ScenarioInstance instance = InstantiateScenario(scenario, kPathPoints);
-    for (const char* solver_name : {"hqp", "wqp", "nsp"}) {
+    const int n = instance.model.num_joints();
+    for (const char* solver_name : {"hqp", "hqp3", "wqp", "nsp"}) {
       auto solver = CreateSolver(solver_name);
       SetupForScenario(*solver, instance, scenario.solver);
+      // Only hqp3 has a level of objectives alone (the manipulability level).
+      const bool models_curvature = std::string(solver_name) == "hqp3";
       const TrackResult tracked = TrackPath(*solver, instance);
       int differing = 0;
       for (bool carry : {true, false}) {
         VectorX seed = StartConfiguration(instance);
-        double scale = 1.0;
+        OptimisationState state;
+        bool has_state = false;
         SolveResult result;
         for (int i = 0; i < kPathPoints; ++i) {
-          solver->Solve(instance.path[i], seed, result, scale);
+          solver->Solve(instance.path[i], seed, result, has_state ? &state : nullptr);
           const std::string where = std::string(scenario_name) + " " + solver_name + " point " +
-                                    std::to_string(i) + (carry ? " carried" : " restarted");
-          EXPECT_GT(result.objective_scale, 0.0) << where;
-          EXPECT_LE(result.objective_scale, 1.0) << where;
+                                    std::to_string(i) + (carry ? " carried" : " afresh");
+          EXPECT_GT(result.optimisation.objective_scale, 0.0) << where;
+          EXPECT_LE(result.optimisation.objective_scale, 1.0) << where;
+          // A model is learnt within the first point's phase 2 (or not at all).
+          if (!models_curvature) {
+            EXPECT_TRUE(result.optimisation.curvature.empty()) << where;
+          }
+          if (models_curvature && i > 0) {
+            EXPECT_FALSE(result.optimisation.curvature.empty()) << where;
+          }
           if (carry) {
             EXPECT_EQ(result.q, tracked.points[i].q) << where;
           } else {
@@ -107,20 +121,73 @@ TEST(OptimisationPhase, TrustRegionIsCarriedAlongAPath) {
           }
           if (result.status == SolveStatus::kConverged) {
             seed = result.q;
-            if (carry) scale = result.objective_scale;
+            if (carry) {
+              state = result.optimisation;
+              has_state = true;
+            }
           }
+        }
+        // Passing the result's own state as the start is allowed (aliasing).
+        if (carry) {
+          SolveResult again = result;
+          solver->Solve(instance.path.back(), seed, again, &again.optimisation);
+          SolveResult copy = result;
+          const OptimisationState start = result.optimisation;
+          solver->Solve(instance.path.back(), seed, copy, &start);
+          EXPECT_EQ(again.q, copy.q) << scenario_name << " " << solver_name;
         }
       }
       EXPECT_GT(differing, 0) << scenario_name << " " << solver_name;
-      // Out of (0, 1]: the same solve as from 1.
-      SolveResult from_one, other;
+      // Out of (0, 1], or a model of another size: the same solve as afresh.
+      SolveResult afresh, other;
       const VectorX start = StartConfiguration(instance);
-      solver->Solve(instance.path[1], start, from_one, 1.0);
+      solver->Solve(instance.path[1], start, afresh);
       for (double bad : {0.0, -1.0, 2.0, std::nan("")}) {
-        solver->Solve(instance.path[1], start, other, bad);
-        EXPECT_EQ(other.q, from_one.q) << solver_name << " scale " << bad;
+        OptimisationState state;
+        state.objective_scale = bad;
+        state.curvature.Resize(n + 1);
+        solver->Solve(instance.path[1], start, other, &state);
+        EXPECT_EQ(other.q, afresh.q) << solver_name << " scale " << bad;
       }
     }
+  }
+}
+
+// The secant model of the objective's curvature (solver.objective_curvature)
+// acts where the objectives have a level of their own: with it, hqp3
+// converges where it did without, climbs m as high on kc2_helix_rcm (a
+// ridge of m, where the projected-gradient steps zig-zag) in fewer
+// iterations; hqp, whose manipulability row shares the pose's level, is
+// unchanged bit for bit.
+TEST(OptimisationPhase, CurvatureModelActsWhereObjectivesHaveALevelOfTheirOwn) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc2_helix_rcm.yaml");
+  scenario.solver.max_time_ms = 1e4;  // iterations, not the clock, decide
+  scenario.solver.manipulability = true;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 30);
+  for (const char* solver_name : {"hqp3", "hqp"}) {
+    TrackResult tracked[2];
+    for (bool model : {false, true}) {
+      SolverSettings settings = scenario.solver;
+      settings.objective_curvature = model;
+      auto solver = CreateSolver(solver_name);
+      SetupForScenario(*solver, instance, settings);
+      tracked[model ? 1 : 0] = TrackPath(*solver, instance);
+    }
+    const TrackSummary& off = tracked[0].summary;
+    const TrackSummary& on = tracked[1].summary;
+    EXPECT_EQ(on.converged, off.converged) << solver_name;
+    EXPECT_EQ(on.converged, on.points) << solver_name;
+    if (std::string(solver_name) == "hqp") {
+      for (std::size_t i = 0; i < tracked[0].points.size(); ++i) {
+        EXPECT_EQ(tracked[1].points[i].q, tracked[0].points[i].q) << "hqp point " << i;
+      }
+      continue;
+    }
+    EXPECT_GE(on.avg_manipulability, off.avg_manipulability - 1e-4);
+    EXPECT_LT(on.avg_iterations, off.avg_iterations);
+    std::printf("hqp3 kc2_helix_rcm, 30 points: %.2f -> %.2f iterations, avg m %.5f -> %.5f\n",
+                off.avg_iterations, on.avg_iterations, off.avg_manipulability,
+                on.avg_manipulability);
   }
 }
 

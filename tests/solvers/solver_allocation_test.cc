@@ -1,5 +1,6 @@
 // The real-time path of the differential solvers: once Setup has run, Step
-// (one control cycle) and Solve (one path point) do not touch the heap; nor
+// (one control cycle) and Solve (one path point, also from a carried
+// OptimisationState) do not touch the heap; nor
 // does the seed predictor of `seeding: predicted` once constructed.
 #include <gtest/gtest.h>
 
@@ -29,10 +30,17 @@ TEST_P(DifferentialSolver, StepAndSolveDoNotAllocate) {
     solver->Solve(instance.path[0], scenario.q0, result);  // sizes result.q, warms up
     const VectorX seed = result.q;
 
+    // Phase 2's state carried from point to point (TrackPath), its curvature
+    // model included (hqp3), from the result itself and from a copy.
+    OptimisationState carried = result.optimisation;
+
     testing::AllocationCounter counter;
     for (int i = 1; i < 5; ++i) {
       solver->Step(instance.path[i], seed, qdot);
       solver->Solve(instance.path[i], seed, result);
+      solver->Solve(instance.path[i], seed, result, &result.optimisation);
+      solver->Solve(instance.path[i], seed, result, &carried);
+      carried = result.optimisation;
     }
     EXPECT_EQ(counter.Stop(), 0) << name;
     EXPECT_TRUE(result.q.allFinite());

@@ -92,6 +92,17 @@ void HierarchicalQpSolver::DoSetup() {
   int inequality_rows = 0;  // constraints and inequality tasks down to this level
   for (const StackTask& t : stack.constraints) inequality_rows += t.task->rows();
   int max_rows = 1;
+  curvature_level_ = -1;
+  int objective_levels = 0;
+  for (int k = 0; k < levels; ++k) {
+    bool objectives = false, others = false;
+    for (const StackTask& t : stack.levels[k]) {
+      (t.task->kind() == TaskKind::kObjective ? objectives : others) = true;
+    }
+    objective_levels += objectives ? 1 : 0;
+    if (objectives && !others) curvature_level_ = k;
+  }
+  if (objective_levels != 1) curvature_level_ = -1;
   for (int k = 0; k < levels; ++k) {
     bool rcm_only = true;
     for (const StackTask& t : stack.levels[k]) {
@@ -255,6 +266,15 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       if (!Active(t) || !LeastSquares(t)) continue;
       LoadLeastSquares(k, i);
       AddNormalEquations(task_A_, task_rows_, task_b_, M_, h_);
+    }
+    // The objectives' level: + dt^2 B, B the secant model of -Hess of their
+    // weighted sum (eq. 13's row then asks for its gain along a
+    // quasi-Newton direction; docs/manipulability.md).
+    if (k == curvature_level_) {
+      if (const SecantModel* curvature = objective_curvature()) {
+        const double dt = settings().dt;
+        M_ += (dt * dt) * curvature->matrix();
+      }
     }
     // The level in qdot alone, qdot within the joint bounds (the slack-free
     // problem: see the header for when it is the level's exact solution).

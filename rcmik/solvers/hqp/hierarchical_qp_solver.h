@@ -109,6 +109,8 @@ class HierarchicalQpSolver : public IkSolver {
   bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
   void OnSolveStart() override;
   Stack Arrange(Stack stack) const override;
+  // A level of objectives alone (hqp3's last), the only one with objectives.
+  bool UsesObjectiveCurvature() const override { return curvature_level_ >= 0; }
 
  private:
   // In this step: objectives only while optimising.
@@ -150,7 +152,11 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<int> skip_backoff_;      // per level: the skip after its next failure, / 2
   bool slack_level_one_last_ = false;  // the last step's level 1 had s != 0
   std::vector<double> level_damping_;  // K_d per level
-  int solved_levels_ = 0;              // levels solved in the last DoStep
+  // The level that holds every objective task and nothing else, where
+  // phase 2's secant model is added (IkSolver::objective_curvature()); -1:
+  // none (no objectives, or they share a level with other tasks).
+  int curvature_level_ = -1;
+  int solved_levels_ = 0;  // levels solved in the last DoStep
   LevelCounts level_counts_;
   MatrixX task_A_;  // rows of the task being loaded, up to max rows x n
   VectorX task_b_;
