@@ -18,7 +18,9 @@
 //      tolerances (early in the budgets: kHandoverBudget);
 //   2. optimise: at most manipulability_steps steps with it on, whose
 //      objective target is scaled by a trust region (objective_scale(),
-//      starting where the last point of a path left it: Solve),
+//      starting where the last point of a path left it: Solve; with a
+//      secant model of the objective's curvature for solvers that use one,
+//      objective_curvature(), carried along the path with it),
 //      each tried whole, then scaled back (NextStepFraction) until m rises,
 //      no task error leaves a band of kOptimisationBand tolerances and no
 //      inequality (a distance constraint) is violated by more than it was or

@@ -25,7 +25,11 @@
 // an RCM, K_d1 without), so wqp and hqp3 take hqp's steps on the paper's
 // stack. Objective tasks (manipulability) take part only in the steps of the
 // optimisation phase (IkSolver::optimising()); by BuildStack's rule they are
-// in the last levels. The QP backend is the in-house Goldfarb-Idnani solver
+// in the last levels. A level that holds every objective and nothing else
+// (hqp3's last) adds dt^2 B to its objective, B the phase's secant model of
+// -Hess of the objectives (IkSolver::objective_curvature(), SecantModel):
+// its step in the null space of the levels above is then quasi-Newton.
+// The QP backend is the in-house Goldfarb-Idnani solver
 // (rcmik/solvers/qp/), warm-started per level.
 //
 // Each level is first solved with the slack eliminated. For a fixed qdot
