@@ -113,9 +113,8 @@ double IkEvaluation::top_level_error_ratio() const {
   double ratio = 0.0;
   if (level_rows_.empty()) return ratio;
   for (std::size_t i = 0; i < level_rows_[0].size(); ++i) {
-    const double tolerance = stack().levels[0][i].tolerance;
-    if (std::isinf(tolerance)) continue;
-    ratio = std::max(ratio, level_rows_[0][i].error / tolerance);
+    const StackTask& t = stack().levels[0][i];
+    if (t.blocks_convergence()) ratio = std::max(ratio, level_rows_[0][i].error / t.tolerance);
   }
   return ratio;
 }
@@ -161,7 +160,7 @@ double IkEvaluation::ErrorRatio(bool inequalities_only) const {
   double ratio = 0.0;
   auto add = [&](const StackTask& t, const TaskRows& rows) {
     if (inequalities_only && t.task->kind() != TaskKind::kInequality) return;
-    if (!std::isinf(t.tolerance)) ratio = std::max(ratio, rows.error / t.tolerance);
+    if (t.blocks_convergence()) ratio = std::max(ratio, rows.error / t.tolerance);
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i)
@@ -176,7 +175,7 @@ double IkEvaluation::ErrorRatio(bool inequalities_only) const {
 bool IkEvaluation::Converged() const {
   if (has_rcm() && !rcm_valid_) return false;
   auto met = [](const StackTask& t, const TaskRows& rows) {
-    return rows.valid && (std::isinf(t.tolerance) || rows.error < t.tolerance);
+    return rows.valid && (!t.blocks_convergence() || rows.error < t.tolerance);
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {

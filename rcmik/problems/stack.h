@@ -8,6 +8,7 @@
 // is [[rcm], [pose], [manipulability]], wqp's one level with all three.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,11 @@ struct StackTask {
   // The task's error (Task::Error) under which it counts as met; +inf for a
   // task that never blocks convergence (objectives, posture).
   double tolerance = 0.0;
+
+  // Whether a point's convergence waits for this task (a finite tolerance):
+  // the one test of it, for the convergence check, the error ratios, the
+  // restoration's residual and the seed predictor.
+  bool blocks_convergence() const { return std::isfinite(tolerance); }
 };
 
 struct Stack {

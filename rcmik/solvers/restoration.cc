@@ -15,7 +15,7 @@ enum class RowUse { kNone, kRcm, kEquality, kHinge };
 RowUse Use(const StackTask& t, bool with_inequalities) {
   switch (t.task->kind()) {
     case TaskKind::kEquality:
-      if (std::isinf(t.tolerance)) return RowUse::kNone;  // soft (posture)
+      if (!t.blocks_convergence()) return RowUse::kNone;  // soft (posture)
       return t.task->type() == "rcm" ? RowUse::kRcm : RowUse::kEquality;
     case TaskKind::kInequality:
       // The joint limits are held by the bounded step / the velocity bounds.

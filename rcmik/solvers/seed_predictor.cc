@@ -10,7 +10,7 @@ namespace {
 
 // The tasks a seed must extrapolate: those the convergence check holds.
 bool MustBeMet(const StackTask& t) {
-  return t.task->kind() == TaskKind::kEquality && std::isfinite(t.tolerance);
+  return t.task->kind() == TaskKind::kEquality && t.blocks_convergence();
 }
 
 // The rows of the tasks that must be met, over the stack's levels.

@@ -23,7 +23,7 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm f
       problem.settings().gains.K_t3 > 0.0 ? problem.settings().gains.K_t3 : TaskGains().K_t3;
   const Stack& stack = problem.stack();
   const auto hard = [](const StackTask& t) {
-    return t.task->kind() == TaskKind::kEquality && !std::isinf(t.tolerance);
+    return t.task->kind() == TaskKind::kEquality && t.blocks_convergence();
   };
   // kRelaxed: the highest level with a hard equality keeps it hard.
   int hard_level = stack.num_levels();
@@ -39,7 +39,7 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm f
     term.tolerance = t.tolerance;
     switch (t.task->kind()) {
       case TaskKind::kEquality:
-        if (std::isinf(t.tolerance)) {  // soft: (w / 2) |c|^2 in f
+        if (!t.blocks_convergence()) {  // soft: (w / 2) |c|^2 in f
           term.weight = t.weight;
           soft_.push_back(std::move(term));
           return;
