@@ -31,9 +31,8 @@ struct StackTask {
   // task that never blocks convergence (objectives, posture).
   double tolerance = 0.0;
 
-  // Whether a point's convergence waits for this task (a finite tolerance):
-  // the one test of it, for the convergence check, the error ratios, the
-  // restoration's residual and the seed predictor.
+  // Whether a point's convergence waits for this task (a finite tolerance);
+  // every reader of the tolerance asks this, not isinf/isfinite itself.
   bool blocks_convergence() const { return std::isfinite(tolerance); }
 };
 

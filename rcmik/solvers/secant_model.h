@@ -47,9 +47,8 @@ class SecantModel {
   // True while no pair has been taken (B = 0 until then).
   bool empty() const { return empty_; }
   const MatrixX& matrix() const { return B_; }
-
-  // Same-size copies do not allocate (Eigen assigns in place).
-  SecantModel& operator=(const SecantModel& other) = default;
+  // (Copies between models of the same size do not allocate: Eigen assigns
+  // in place.)
 
  private:
   MatrixX B_;

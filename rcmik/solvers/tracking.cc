@@ -148,9 +148,9 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   if (instance.scenario.seeding == SeedingMode::kPredicted) predictor.emplace(solver.problem());
   VectorX last = seed, predicted_seed = seed;
   int met_in_a_row = 0;  // points up to i - 1 that met the tolerances: seed, last
-  // Phase 2's state, carried like the seed (IkSolver::Solve); none at first.
+  // Phase 2's state, carried like the seed (IkSolver::Solve). The default
+  // one starts afresh, as no state does: tau = 1 and a model of no size.
   OptimisationState carried;
-  bool carry = false;
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -163,8 +163,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
               .count();
     }
-    solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve,
-                 carry ? &carried : nullptr);
+    solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, &carried);
     solve.solve_time_us += predict_us;
     PointRecord p;
     p.index = static_cast<int>(i);
@@ -184,7 +183,6 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
         last = seed;
         seed = solve.q;  // both meet the tolerances (re-checked by Solve)
         carried = solve.optimisation;
-        carry = true;
       }
       ++met_in_a_row;
       ++(solve.status == SolveStatus::kConverged ? s.converged : s.fallback);
