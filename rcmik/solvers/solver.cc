@@ -205,8 +205,14 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   optimising_ = false;
   double best_merit = std::numeric_limits<double>::infinity();
   int steps_since_best = 0;
+  // After a guarded step, the evaluation holds the values (no Jacobians) of
+  // the accepted trial, result.q: the tests before the next step need no
+  // more, so a point that converges or hands over there skips the Jacobians.
+  bool trial_evaluated = false;
   for (;;) {
-    evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
+    if (!trial_evaluated) {
+      evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
+    }
     if (evaluation_->Converged()) {
       result.status = SolveStatus::kConverged;
       return false;
@@ -243,6 +249,9 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     // A step that cuts the largest error ratio to kNewtonProgress of it is
     // converging: its top-level excursion (under that ratio) is transient.
     const double progress_limit = kNewtonProgress * merit;
+    if (trial_evaluated) {
+      evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
+    }
     bool has_top = false;
     double alpha = 1.0;
     const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha);
@@ -270,6 +279,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     }
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
+    trial_evaluated = has_top;
   }
   if (guard_top) HoldTopLevel(X_BEd, result);
   return false;
