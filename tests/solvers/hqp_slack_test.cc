@@ -1,13 +1,14 @@
-// hqp solves each level in qdot alone: with the slack eliminated (a
-// piecewise quadratic in qdot), or with qdot within the joint bounds, and only
-// falls back to the slack formulation x = [u; s] (hierarchical_qp_solver.h)
-// where those do not apply. Its steps must equal those of the slack
-// formulation at every level, built here from the solver's own evaluation as
-// the header states it and solved cold by a second Goldfarb-Idnani instance:
-// on the paper's stack, hqp3's, a free path, a distance constraint, and at
-// configurations pressed against the joint limits, where the slack is
-// non-zero (counted, as are the ways the solver took, so that each is
-// exercised: the test can fail).
+// hqp solves each level in qdot alone: level 1 in the row space of its
+// tasks, with the slack eliminated (a piecewise quadratic in qdot), or with
+// qdot within the joint bounds, and only falls back to the slack formulation
+// x = [u; s] (hierarchical_qp_solver.h) where those do not apply. Its steps
+// must equal those of the slack formulation at every level, built here from
+// the solver's own evaluation as the header states it and solved cold by a
+// second Goldfarb-Idnani instance: on the paper's stack, hqp3's, a free
+// path, a distance constraint, at configurations pressed against the joint
+// limits, where the slack is non-zero, and at the steps of tracked paths
+// (counted, as are the ways the solver took, so that each is exercised: the
+// test can fail).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -160,22 +161,61 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
             << reference[level].transpose();
       }
       EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1));
+      counts.row_space += hqp.level_counts().row_space;
+      counts.eliminated += hqp.level_counts().eliminated;
+      counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
+      counts.dual += hqp.level_counts().dual;
+    }
+  }
+  // Along tracked paths, from each point's solution towards the next point
+  // with a phase-2-sized objective target (Step asks for the whole gain
+  // K_r3; phase 2 for a fraction tau of it, 0.002 to 0.01 on these paths):
+  // the steps of a control loop, where level 1 is mostly solved in its row
+  // space and the levels below by the elimination.
+  for (const char* name : {"kc2_helix_rcm", "iiwa_insertion_helix_rcm", "xarm7_wrist3_lissajous"}) {
+    Scenario scenario = LoadScenario(ScenarioFile(name));
+    scenario.solver.manipulability = true;
+    const ScenarioInstance instance = InstantiateScenario(scenario, 30);
+    HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict,
+                             StackLayout::kTwoLevel);
+    SetupForScenario(hqp, instance, instance.scenario.solver);
+    const TrackResult track = TrackPath(hqp, instance);
+    SolverSettings settings = instance.scenario.solver;
+    settings.gains.K_r3 *= 0.005;
+    VectorX qdot(instance.model.num_joints());
+    for (std::size_t i = 0; i + 1 < track.points.size(); ++i) {
+      SetupForScenario(hqp, instance, settings);
+      ASSERT_EQ(hqp.Step(instance.path[i + 1], track.points[i].q, qdot), StepStatus::kOk);
+      double max_slack = 0.0;
+      const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
+      ASSERT_EQ(hqp.num_solved_levels(), static_cast<int>(reference.size()));
+      for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
+        const double difference =
+            (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
+            std::max(1.0, reference[level].lpNorm<Eigen::Infinity>());
+        largest_difference = std::max(largest_difference, difference);
+        EXPECT_LT(difference, 1e-6) << name << " point " << i << " level " << level;
+      }
+      counts.row_space += hqp.level_counts().row_space;
       counts.eliminated += hqp.level_counts().eliminated;
       counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
       counts.dual += hqp.level_counts().dual;
     }
   }
   std::printf(
-      "largest relative difference to the [u; s] cascade: %.3g; levels eliminated %ld "
-      "(%ld with slack), dual %ld\n",
-      largest_difference, counts.eliminated, counts.eliminated_with_slack, counts.dual);
+      "largest relative difference to the [u; s] cascade: %.3g; level 1 in its row space %ld; "
+      "levels eliminated %ld (%ld with slack), dual %ld\n",
+      largest_difference, counts.row_space, counts.eliminated, counts.eliminated_with_slack,
+      counts.dual);
   // Both kinds of step ran.
   EXPECT_GT(slack_cases, 5);
   // Measured: 2.1e-5 or more, well above the comparison tolerance.
   EXPECT_GT(largest_slack, 1e-5);
   EXPECT_GT(free_cases, 5);
-  // Every way a level is solved ran: the slack eliminated, with and without a
-  // joint beyond its bound, and the dual method.
+  // Every way a level is solved ran: level 1 in its row space, the slack
+  // eliminated, with and without a joint beyond its bound, and the dual
+  // method.
+  EXPECT_GT(counts.row_space, 5);
   EXPECT_GT(counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.eliminated - counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.dual, 5);

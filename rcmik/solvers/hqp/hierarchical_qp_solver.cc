@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rcmik/solvers/qp/dense_cholesky.h"
+
 namespace rcmik {
 namespace {
 
@@ -132,6 +134,13 @@ void HierarchicalQpSolver::DoSetup() {
   }
   task_A_.setZero(max_rows, n);
   task_b_.setZero(max_rows);
+  int top_rows = 0;
+  if (levels > 0) {
+    for (const StackTask& t : stack.levels[0]) top_rows += t.task->rows();
+  }
+  top_A_.setZero(std::max(top_rows, 1), n);
+  top_b_.setZero(std::max(top_rows, 1));
+  top_G_.setZero(std::max(top_rows, 1), std::max(top_rows, 1));
   M_.setZero(n, n);
   h_.setZero(n);
 }
@@ -240,6 +249,51 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   return false;
 }
 
+bool HierarchicalQpSolver::SolveTopInRowSpace() {
+  const IkEvaluation& p = evaluation();
+  const Stack& stack = p.stack();
+  const int n = p.num_joints();
+  if (!stack.constraints.empty() || !piece_[0].isZero() || slack_level_one_last_ ||
+      skip_eliminated_[0] > 0 || (curvature_level_ == 0 && objective_curvature() != nullptr)) {
+    return false;
+  }
+  int m = 0;
+  for (const StackTask& t : stack.levels[0]) {
+    if (!LeastSquares(t)) return false;
+    m += Active(t) ? t.task->rows() : 0;
+  }
+  if (m >= n) return false;
+  for (int i = 0, r = 0; i < static_cast<int>(stack.levels[0].size()); ++i) {
+    if (!Active(stack.levels[0][i])) continue;
+    LoadLeastSquares(0, i);
+    top_A_.middleRows(r, task_rows_) = task_A_.topRows(task_rows_);
+    top_b_.segment(r, task_rows_) = task_b_.head(task_rows_);
+    r += task_rows_;
+  }
+  // (A A^T + K_d I) y = b, qdot = A^T y: eq. 1's level without bounds,
+  // (K_d I + A^T A) qdot = A^T b, through the m x m system.
+  const auto A = top_A_.topRows(m);
+  top_G_.topLeftCorner(m, m).noalias() = A * A.transpose();
+  top_G_.topLeftCorner(m, m).diagonal().array() += level_damping_[0];
+  if (!CholeskyInPlace(top_G_, m, 0.0)) return false;
+  ForwardSubstitute(top_G_, m, top_b_.data());
+  BackSubstitute(top_G_, m, top_b_.data());
+  VectorX& x = level_qdot_[0];
+  x.noalias() = A.transpose() * top_b_.head(m);
+  if (!x.allFinite()) return false;
+  // Within the joint bounds, s = 0 is the level's optimum (the slack's
+  // gradient is the bounds' multipliers, all zero). Otherwise the joints
+  // beyond a bound are the piece SolveEliminated starts from (the one its
+  // first pass, from no piece, would find).
+  bool within = true;
+  for (int j = 0; j < n; ++j) {
+    piece_[0][j] = x[j] > p.velocity_upper()[j] ? 1 : (x[j] < p.velocity_lower()[j] ? -1 : 0);
+    within &= piece_[0][j] == 0;
+  }
+  if (within) slack_[0].setZero();
+  return within;
+}
+
 StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
@@ -254,6 +308,10 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       if (!p.level_rows(k, i).valid) return StepStatus::kNumericalError;
     }
     solved_levels_ = k + 1;
+    if (k == 0 && SolveTopInRowSpace()) {
+      ++level_counts_.row_space;
+      continue;
+    }
     const double K_d = level_damping_[k];
     const double K_w = k == 0 ? gains.K_w1 : gains.K_w2;
 

@@ -32,9 +32,17 @@
 // The QP backend is the in-house Goldfarb-Idnani solver
 // (rcmik/solvers/qp/), warm-started per level.
 //
-// Each level is first solved with the slack eliminated. For a fixed qdot
-// the best split is u = clamp(qdot) to the joint bounds [lb, ub], so the
-// level is
+// Level 1, when its tasks are least-squares rows A (m < n of them), no
+// inequality row applies and the last step's level 1 had no joint beyond a
+// bound, is first solved in the row space of A: (A A^T + K_d I) y = b,
+// qdot = A^T y, an m x m system (3 x 3 for the RCM) instead of the n x n
+// normal equations, with the same optimum; if that qdot is within the joint
+// bounds it is the level's solution (s = 0), else its joints beyond a bound
+// are the piece the elimination below starts from.
+//
+// Every other level (and level 1 where that does not apply) is solved with
+// the slack eliminated. For a fixed qdot the best split is u = clamp(qdot)
+// to the joint bounds [lb, ub], so the level is
 //   min 1/2 qdot^T M qdot + h^T qdot + K_wk/2 dist(qdot, [lb, ub])^2
 // over qdot within the bounds widened by the slack range above (none at
 // level 1), with the same rows: a convex, piecewise quadratic problem in n
@@ -91,10 +99,11 @@ class HierarchicalQpSolver : public IkSolver {
   // After a Step: the number of levels solved, and the qdot of each level
   // (the strictness test compares task residuals across levels).
   int num_solved_levels() const { return solved_levels_; }
-  // How the levels have been solved since Setup: with the slack eliminated
-  // (of which with a joint beyond its bound), and by the dual method.
+  // How the levels have been solved since Setup: level 1 in its row space,
+  // with the slack eliminated (of which with a joint beyond its bound), and
+  // by the dual method.
   struct LevelCounts {
-    long eliminated = 0, eliminated_with_slack = 0, dual = 0;
+    long row_space = 0, eliminated = 0, eliminated_with_slack = 0, dual = 0;
   };
   const LevelCounts& level_counts() const { return level_counts_; }
   const VectorX& level_solution(int level) const { return level_qdot_[level]; }
@@ -126,6 +135,14 @@ class HierarchicalQpSolver : public IkSolver {
   // Level k (reduced_problem_[k], M_, h_ loaded) with the slack eliminated
   // (header); true: level_qdot_[k] and slack_[k] hold its optimum.
   bool SolveEliminated(int k, double K_w);
+  // Level 1 of least-squares tasks with fewer rows m than joints, no
+  // inequality rows, and the last step's level 1 within the joint bounds:
+  // its unbounded optimum through the m x m system (A A^T + K_d I) y = b,
+  // qdot = A^T y (the same optimum as eq. 1's n x n normal equations, and
+  // exactly in the row space of A). True if that qdot is within the joint
+  // bounds: then it is the level's optimum (s = 0), in level_qdot_[0];
+  // else piece_[0] holds the joints beyond a bound.
+  bool SolveTopInRowSpace();
   // Pieces tried per level and step before the dual method takes over.
   static constexpr int kMaxPieces = 3;
   // After a level's pieces did not settle, its next 1, 2, 4, ... (at most
@@ -165,6 +182,8 @@ class HierarchicalQpSolver : public IkSolver {
   MatrixX task_A_;  // rows of the task being loaded, up to max rows x n
   VectorX task_b_;
   int task_rows_ = 0;
+  MatrixX top_A_, top_G_;  // SolveTopInRowSpace: level 1's rows (m x n), A A^T + K_d I
+  VectorX top_b_;
   MatrixX M_;  // n x n normal matrix of the level
   VectorX h_;  // n
 };
