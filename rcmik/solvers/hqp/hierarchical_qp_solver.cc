@@ -170,19 +170,21 @@ void HierarchicalQpSolver::AddNormalEquations(const MatrixX& A, int rows, const 
   }
 }
 
-void HierarchicalQpSolver::LoadLeastSquares(int level, int index) {
+int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b,
+                                           int row) const {
   const StackTask& t = problem().stack().levels[level][index];
   const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
   const double w = std::sqrt(t.weight);
-  task_rows_ = t.task->rows();
+  const int count = t.task->rows();
   if (t.task->kind() == TaskKind::kObjective) {
     // eq. 13: the row dt grad(log m)^T qdot = K_r3.
-    task_A_.topRows(task_rows_) = (w * settings().dt) * rows.jacobian;
-    task_b_.head(task_rows_).setConstant(w * t.gain * objective_scale());
+    A.middleRows(row, count) = (w * settings().dt) * rows.jacobian;
+    if (b != nullptr) b->segment(row, count).setConstant(w * t.gain * objective_scale());
   } else {
-    task_A_.topRows(task_rows_) = w * rows.jacobian;
-    task_b_.head(task_rows_) = (-w * t.gain) * rows.value;
+    A.middleRows(row, count) = w * rows.jacobian;
+    if (b != nullptr) b->segment(row, count) = (-w * t.gain) * rows.value;
   }
+  return count;
 }
 
 void HierarchicalQpSolver::OnSolveStart() {
@@ -264,22 +266,30 @@ bool HierarchicalQpSolver::SolveTopInRowSpace() {
   }
   if (m >= n) return false;
   for (int i = 0, r = 0; i < static_cast<int>(stack.levels[0].size()); ++i) {
-    if (!Active(stack.levels[0][i])) continue;
-    LoadLeastSquares(0, i);
-    top_A_.middleRows(r, task_rows_) = task_A_.topRows(task_rows_);
-    top_b_.segment(r, task_rows_) = task_b_.head(task_rows_);
-    r += task_rows_;
+    if (Active(stack.levels[0][i])) r += LoadLeastSquares(0, i, top_A_, &top_b_, r);
   }
   // (A A^T + K_d I) y = b, qdot = A^T y: eq. 1's level without bounds,
   // (K_d I + A^T A) qdot = A^T b, through the m x m system.
-  const auto A = top_A_.topRows(m);
-  top_G_.topLeftCorner(m, m).noalias() = A * A.transpose();
-  top_G_.topLeftCorner(m, m).diagonal().array() += level_damping_[0];
+  // G's lower triangle and x = A^T y by columns of A (m is a few rows).
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j <= i; ++j) top_G_(i, j) = i == j ? level_damping_[0] : 0.0;
+  }
+  for (int c = 0; c < n; ++c) {
+    const double* a = &top_A_(0, c);
+    for (int j = 0; j < m; ++j) {
+      for (int i = j; i < m; ++i) top_G_(i, j) += a[i] * a[j];
+    }
+  }
   if (!CholeskyInPlace(top_G_, m, 0.0)) return false;
   ForwardSubstitute(top_G_, m, top_b_.data());
   BackSubstitute(top_G_, m, top_b_.data());
   VectorX& x = level_qdot_[0];
-  x.noalias() = A.transpose() * top_b_.head(m);
+  for (int c = 0; c < n; ++c) {
+    const double* a = &top_A_(0, c);
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i) sum += a[i] * top_b_[i];
+    x[c] = sum;
+  }
   if (!x.allFinite()) return false;
   // Within the joint bounds, s = 0 is the level's optimum (the slack's
   // gradient is the bounds' multipliers, all zero). Otherwise the joints
@@ -322,8 +332,8 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
       const StackTask& t = stack.levels[k][i];
       if (!Active(t) || !LeastSquares(t)) continue;
-      LoadLeastSquares(k, i);
-      AddNormalEquations(task_A_, task_rows_, task_b_, M_, h_);
+      const int rows = LoadLeastSquares(k, i, task_A_, &task_b_, 0);
+      AddNormalEquations(task_A_, rows, task_b_, M_, h_);
     }
     // The objectives' level: + dt^2 B, B the secant model of -Hess of their
     // weighted sum (eq. 13's row then asks for its gain along a
@@ -348,12 +358,10 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       for (int j = 0; j < k; ++j) {
         for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
           if (!LeastSquares(stack.levels[j][i])) continue;
-          LoadLeastSquares(j, i);
-          const auto A = task_A_.topRows(task_rows_);
-          reduced.A.middleRows(r, task_rows_) = A;
-          reduced.lbA.segment(r, task_rows_).noalias() = A * qdot_prev;
-          reduced.ubA.segment(r, task_rows_) = reduced.lbA.segment(r, task_rows_);
-          r += task_rows_;
+          const int rows = LoadLeastSquares(j, i, reduced.A, nullptr, r);
+          reduced.lbA.segment(r, rows).noalias() = reduced.A.middleRows(r, rows) * qdot_prev;
+          reduced.ubA.segment(r, rows) = reduced.lbA.segment(r, rows);
+          r += rows;
         }
       }
     }

@@ -130,8 +130,9 @@ class HierarchicalQpSolver : public IkSolver {
   bool Active(const StackTask& t) const {
     return t.task->kind() != TaskKind::kObjective || optimising();
   }
-  // Rows of an equality or objective task weighted by sqrt(K_t): A, b.
-  void LoadLeastSquares(int level, int index);
+  // Rows of an equality or objective task weighted by sqrt(K_t), into A (and
+  // b, if not null) from `row` on; returns their number.
+  int LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b, int row) const;
   // Level k (reduced_problem_[k], M_, h_ loaded) with the slack eliminated
   // (header); true: level_qdot_[k] and slack_[k] hold its optimum.
   bool SolveEliminated(int k, double K_w);
@@ -181,7 +182,6 @@ class HierarchicalQpSolver : public IkSolver {
   LevelCounts level_counts_;
   MatrixX task_A_;  // rows of the task being loaded, up to max rows x n
   VectorX task_b_;
-  int task_rows_ = 0;
   MatrixX top_A_, top_G_;  // SolveTopInRowSpace: level 1's rows (m x n), A A^T + K_d I
   VectorX top_b_;
   MatrixX M_;  // n x n normal matrix of the level
