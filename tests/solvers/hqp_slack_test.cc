@@ -164,6 +164,7 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
       counts.row_space += hqp.level_counts().row_space;
       counts.eliminated += hqp.level_counts().eliminated;
       counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
+      counts.eliminated_with_hold += hqp.level_counts().eliminated_with_hold;
       counts.dual += hqp.level_counts().dual;
     }
   }
@@ -183,8 +184,11 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     SolverSettings settings = instance.scenario.solver;
     settings.gains.K_r3 *= 0.005;
     VectorX qdot(instance.model.num_joints());
+    // One Setup for the whole path: the elimination starts each step from
+    // the joints it held in the step before, as within a Solve.
+    SetupForScenario(hqp, instance, settings);
     for (std::size_t i = 0; i + 1 < track.points.size(); ++i) {
-      SetupForScenario(hqp, instance, settings);
+      const HierarchicalQpSolver::LevelCounts before = hqp.level_counts();
       ASSERT_EQ(hqp.Step(instance.path[i + 1], track.points[i].q, qdot), StepStatus::kOk);
       double max_slack = 0.0;
       const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
@@ -196,27 +200,30 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
         largest_difference = std::max(largest_difference, difference);
         EXPECT_LT(difference, 1e-6) << name << " point " << i << " level " << level;
       }
-      counts.row_space += hqp.level_counts().row_space;
-      counts.eliminated += hqp.level_counts().eliminated;
-      counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
-      counts.dual += hqp.level_counts().dual;
+      const HierarchicalQpSolver::LevelCounts& after = hqp.level_counts();
+      counts.row_space += after.row_space - before.row_space;
+      counts.eliminated += after.eliminated - before.eliminated;
+      counts.eliminated_with_slack += after.eliminated_with_slack - before.eliminated_with_slack;
+      counts.eliminated_with_hold += after.eliminated_with_hold - before.eliminated_with_hold;
+      counts.dual += after.dual - before.dual;
     }
   }
   std::printf(
       "largest relative difference to the [u; s] cascade: %.3g; level 1 in its row space %ld; "
-      "levels eliminated %ld (%ld with slack), dual %ld\n",
+      "levels eliminated %ld (%ld with slack, %ld with a joint held at a bound), dual %ld\n",
       largest_difference, counts.row_space, counts.eliminated, counts.eliminated_with_slack,
-      counts.dual);
+      counts.eliminated_with_hold, counts.dual);
   // Both kinds of step ran.
   EXPECT_GT(slack_cases, 5);
   // Measured: 2.1e-5 or more, well above the comparison tolerance.
   EXPECT_GT(largest_slack, 1e-5);
   EXPECT_GT(free_cases, 5);
   // Every way a level is solved ran: level 1 in its row space, the slack
-  // eliminated, with and without a joint beyond its bound, and the dual
-  // method.
+  // eliminated, with and without a joint beyond its bound, with a joint held
+  // at a hard bound, and the dual method.
   EXPECT_GT(counts.row_space, 5);
   EXPECT_GT(counts.eliminated_with_slack, 5);
+  EXPECT_GT(counts.eliminated_with_hold, 5);
   EXPECT_GT(counts.eliminated - counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.dual, 5);
 }

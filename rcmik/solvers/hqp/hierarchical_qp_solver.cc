@@ -85,6 +85,10 @@ void HierarchicalQpSolver::DoSetup() {
   eliminated_problem_.assign(levels, QpProblem());
   eliminated_solution_.assign(levels, QpSolution());
   piece_.assign(levels, Eigen::VectorXi::Zero(n));
+  held_.assign(levels, Eigen::VectorXi::Zero(n));
+  num_held_.assign(levels, 0);
+  piece_H_diagonal_.setZero(n);
+  piece_g_.setZero(n);
   skip_eliminated_.assign(levels, 0);
   skip_backoff_.assign(levels, 0);
   slack_level_one_last_ = false;
@@ -192,6 +196,8 @@ void HierarchicalQpSolver::OnSolveStart() {
   // (slack_ needs no reset: a step writes each level's before reading it).
   for (std::size_t k = 0; k < piece_.size(); ++k) {
     piece_[k].setZero();
+    held_[k].setZero();
+    num_held_[k] = 0;
     qp_[k].ResetWarmStart();
     reduced_qp_[k].ResetWarmStart();
     skip_eliminated_[k] = 0;
@@ -203,24 +209,25 @@ void HierarchicalQpSolver::OnSolveStart() {
 bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   const QpProblem& reduced = reduced_problem_[k];
   QpProblem& qp = eliminated_problem_[k];
-  const VectorX& x = eliminated_solution_[k].x;
+  const QpSolution& solution = eliminated_solution_[k];
+  const VectorX& x = solution.x;
   Eigen::VectorXi& piece = piece_[k];
+  Eigen::VectorXi& held = held_[k];
   const int n = static_cast<int>(h_.size());
-  // qdot = u + s: the joint bounds widened by the slack range of the level
-  // above (s is free at level 1).
-  if (k == 0) {
-    qp.lb.setConstant(-kQpInfinity);
-    qp.ub.setConstant(kQpInfinity);
-  } else {
-    qp.lb = reduced.lb + slack_[k - 1].cwiseMin(0.0);
-    qp.ub = reduced.ub + slack_[k - 1].cwiseMax(0.0);
-  }
-  qp.A = reduced.A;
-  qp.lbA = reduced.lbA;
-  qp.ubA = reduced.ubA;
+  // Below level 1, qdot = u + s lies within the joint bounds widened by the
+  // slack range of the level above (s is free at level 1). These bounds are
+  // hard: a joint that would cross one is held on it (its row and column of
+  // the piece's QP replaced by x_j = bound, so that it holds exactly) while
+  // its multiplier says the bound is active. A level starts from the joints
+  // it held in the last step.
+  const bool hard = k > 0;
+  auto hard_upper = [&](int j) { return reduced.ub[j] + std::max(slack_[k - 1][j], 0.0); };
+  auto hard_lower = [&](int j) { return reduced.lb[j] + std::min(slack_[k - 1][j], 0.0); };
+  int& num_held = num_held_[k];
   // Level 1 starts from its last piece (OnSolveStart clears it), a level
   // below from the piece of the level above in this step.
-  if (k > 0) PieceOf(slack_[k - 1], piece);
+  if (hard) PieceOf(slack_[k - 1], piece);
+  bool rows_changed = true;  // qp's rows differ from reduced's
   for (int pass = 0; pass < kMaxPieces; ++pass) {
     // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
     qp.H = M_;
@@ -230,15 +237,66 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
       qp.H(j, j) += K_w;
       qp.g[j] -= K_w * (piece[j] > 0 ? reduced.ub[j] : reduced.lb[j]);
     }
-    if (!shortcut_[k].Solve(qp, eliminated_solution_[k])) return false;
+    if (rows_changed) {
+      qp.A = reduced.A;
+      qp.lbA = reduced.lbA;
+      qp.ubA = reduced.ubA;
+    }
+    rows_changed = num_held > 0;
+    if (num_held > 0) {
+      // The held joints' multipliers are read off the piece's H and g.
+      piece_H_diagonal_ = qp.H.diagonal();
+      piece_g_ = qp.g;
+      for (int j = 0; j < n; ++j) {
+        if (held[j] == 0) continue;
+        const double bound = held[j] > 0 ? hard_upper(j) : hard_lower(j);
+        qp.g.noalias() += bound * qp.H.col(j);
+        qp.lbA.noalias() -= bound * qp.A.col(j);
+        qp.ubA.noalias() -= bound * qp.A.col(j);
+        qp.H.col(j).setZero();
+        qp.H.row(j).setZero();
+        qp.H(j, j) = 1.0;
+        qp.g[j] = -bound;
+        qp.A.col(j).setZero();
+      }
+    }
+    if (!shortcut_[k].Solve(qp, eliminated_solution_[k])) break;
     // The piece is decided without a tolerance: a joint a distance e on the
     // wrong side of its bound would change the gradient by K_w e, and K_w
-    // (1e4) is many orders above the damping that fixes the null-space step.
+    // (1e4) is many orders above the damping that fixes the null-space step;
+    // so is a joint's crossing of its hard bound.
     bool settled = true;
+    int release = -1;  // the held joint whose multiplier is most wrong-signed
+    double worst = 0.0;
     for (int j = 0; j < n; ++j) {
-      const int side = x[j] > reduced.ub[j] ? 1 : (x[j] < reduced.lb[j] ? -1 : 0);
+      int side = x[j] > reduced.ub[j] ? 1 : (x[j] < reduced.lb[j] ? -1 : 0);
+      if (hard && held[j] != 0) {
+        // The bound's multiplier is -r_j, r = H x + g + A^T y of the piece
+        // (qp_problem.h's convention): >= 0 at an upper bound, <= 0 at a
+        // lower one for the bound to be active.
+        const double r = M_.row(j).dot(x) + (piece_H_diagonal_[j] - M_(j, j)) * x[j] + piece_g_[j] +
+                         reduced.A.col(j).dot(solution.constraint_multipliers);
+        if (held[j] * r > worst) {
+          worst = held[j] * r;
+          release = j;
+        }
+      } else if (hard && side != 0 && (side > 0 ? x[j] > hard_upper(j) : x[j] < hard_lower(j))) {
+        held[j] = side;
+        ++num_held;
+        settled = false;
+      }
+      // A held joint lies beyond its joint bound exactly when its hard bound does.
+      if (hard && held[j] != 0) {
+        side = held[j] > 0 ? (hard_upper(j) > reduced.ub[j] ? 1 : 0)
+                           : (hard_lower(j) < reduced.lb[j] ? -1 : 0);
+      }
       settled &= side == piece[j];
       piece[j] = side;
+    }
+    if (release >= 0) {
+      held[release] = 0;
+      --num_held;
+      settled = false;
     }
     if (!settled) continue;
     level_qdot_[k] = x;
@@ -248,6 +306,8 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
     }
     return true;
   }
+  held.setZero();
+  num_held = 0;
   return false;
 }
 
@@ -392,6 +452,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       skip_backoff_[k] = 0;
       ++level_counts_.eliminated;
       level_counts_.eliminated_with_slack += slack_[k].isZero(0.0) ? 0 : 1;
+      level_counts_.eliminated_with_hold += num_held_[k] > 0 ? 1 : 0;
       continue;
     } else {
       skip_backoff_[k] = std::min(std::max(1, 2 * skip_backoff_[k]), kMaxSkippedSteps);

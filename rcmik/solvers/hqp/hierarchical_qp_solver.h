@@ -57,9 +57,17 @@
 // the last step's piece (none at the first step of a Solve) and below from
 // the piece of the level above. So steps with joints at their limits (free
 // paths with the manipulability optimisation) solve n-variable problems.
+// Below level 1 the widened bounds are hard: a joint whose solution crosses
+// one is held on it (its row and column of the piece's QP replaced by
+// x_j = bound, its coupling moved into g and the row bounds, so that it
+// holds exactly) and released again if its bound's multiplier, read off
+// the piece's stationarity, has the wrong sign; a level starts from the
+// joints it held in the last step (none at the first step of a Solve), so
+// a joint resting at its position limit (a tool joint on the RCM paths)
+// costs no extra pass.
 //
-// Where the shortcut declines (an inequality, or a widened bound, is active)
-// or the pieces do not settle, the level goes to the Goldfarb-Idnani solver,
+// Where the shortcut declines (an inequality is active) or the pieces and
+// holds do not settle, the level goes to the Goldfarb-Idnani solver,
 // and after such a failure its next 1, 2, 4, ... kMaxSkippedSteps steps go
 // there directly. It solves the level in qdot alone (lb <= qdot <= ub,
 // s = 0) where that is the level's solution exactly: when every level above
@@ -100,10 +108,11 @@ class HierarchicalQpSolver : public IkSolver {
   // (the strictness test compares task residuals across levels).
   int num_solved_levels() const { return solved_levels_; }
   // How the levels have been solved since Setup: level 1 in its row space,
-  // with the slack eliminated (of which with a joint beyond its bound), and
-  // by the dual method.
+  // with the slack eliminated (of which with a joint beyond its bound, and
+  // with a joint held at a hard bound), and by the dual method.
   struct LevelCounts {
-    long row_space = 0, eliminated = 0, eliminated_with_slack = 0, dual = 0;
+    long row_space = 0, eliminated = 0, eliminated_with_slack = 0, eliminated_with_hold = 0,
+         dual = 0;
   };
   const LevelCounts& level_counts() const { return level_counts_; }
   const VectorX& level_solution(int level) const { return level_qdot_[level]; }
@@ -170,10 +179,16 @@ class HierarchicalQpSolver : public IkSolver {
   // SolveEliminated's piece per level: +1 / -1 for a joint beyond its upper /
   // lower bound, else 0.
   std::vector<Eigen::VectorXi> piece_;
-  std::vector<int> skip_eliminated_;   // per level: steps left to go to the dual method directly
-  std::vector<int> skip_backoff_;      // per level: the skip after its next failure, / 2
-  bool slack_level_one_last_ = false;  // the last step's level 1 had s != 0
-  std::vector<double> level_damping_;  // K_d per level
+  // SolveEliminated's held joints per level: +1 / -1 for a joint held at its
+  // upper / lower hard bound (the joint bound widened by the slack range
+  // above), else 0; kept from step to step within a Solve.
+  std::vector<Eigen::VectorXi> held_;
+  std::vector<int> num_held_;           // per level: the joints held_ holds
+  VectorX piece_H_diagonal_, piece_g_;  // SolveEliminated's: the piece's H diagonal and g
+  std::vector<int> skip_eliminated_;    // per level: steps left to go to the dual method directly
+  std::vector<int> skip_backoff_;       // per level: the skip after its next failure, / 2
+  bool slack_level_one_last_ = false;   // the last step's level 1 had s != 0
+  std::vector<double> level_damping_;   // K_d per level
   // The level that holds every objective task and nothing else, where
   // phase 2's secant model is added (IkSolver::objective_curvature()); -1:
   // none (no objectives, or they share a level with other tasks).
