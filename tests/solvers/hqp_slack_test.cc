@@ -112,6 +112,41 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
   int slack_cases = 0, free_cases = 0;
   double largest_slack = 0.0, largest_difference = 0.0;
   HierarchicalQpSolver::LevelCounts counts;
+  // Compares every level of hqp's last Step (which wrote qdot) with the
+  // [u; s] cascade, and adds the ways the Step solved its levels (the counts
+  // since `before`) to `counts`; returns the cascade's largest |s|.
+  auto check_step = [&](const HierarchicalQpSolver& hqp, const VectorX& qdot,
+                        const HierarchicalQpSolver::LevelCounts& before,
+                        const std::string& label) -> double {
+    double max_slack = 0.0;
+    const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
+    EXPECT_EQ(hqp.num_solved_levels(), static_cast<int>(reference.size())) << label;
+    if (hqp.num_solved_levels() != static_cast<int>(reference.size())) return max_slack;
+    const bool slack_used = max_slack > 1e-9;
+    // Every level, not only the last: a lower level's equality rows fix the
+    // higher levels' task values but not their null-space motion.
+    // Tolerance: the eliminated and the [u; s] forms round differently in
+    // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
+    // largest difference 2.2e-7 relative.
+    for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
+      const double difference =
+          (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
+          std::max(1.0, reference[level].lpNorm<Eigen::Infinity>());
+      largest_difference = std::max(largest_difference, difference);
+      EXPECT_LT(difference, 1e-6) << label << " level " << level
+                                  << (slack_used ? " (slack)" : " (no slack)") << "\nhqp "
+                                  << hqp.level_solution(level).transpose() << "\nref "
+                                  << reference[level].transpose();
+    }
+    EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1)) << label;
+    const HierarchicalQpSolver::LevelCounts& after = hqp.level_counts();
+    counts.row_space += after.row_space - before.row_space;
+    counts.eliminated += after.eliminated - before.eliminated;
+    counts.eliminated_with_slack += after.eliminated_with_slack - before.eliminated_with_slack;
+    counts.eliminated_with_hold += after.eliminated_with_hold - before.eliminated_with_hold;
+    counts.dual += after.dual - before.dual;
+    return max_slack;
+  };
   for (const auto& [name, layout] : {std::pair{"kc2_helix_rcm", StackLayout::kTwoLevel},
                                      std::pair{"iiwa_insertion_helix_rcm", StackLayout::kTwoLevel},
                                      std::pair{"kc1_helix_sphere", StackLayout::kTwoLevel},
@@ -137,35 +172,12 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
       }
       const Pose& target = instance.path[k % instance.path.size()];
       ASSERT_EQ(hqp.Step(target, q, qdot), StepStatus::kOk) << name << " q#" << k;
-      double max_slack = 0.0;
-      const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
-      ASSERT_EQ(hqp.num_solved_levels(), static_cast<int>(reference.size()));
+      const double max_slack =
+          check_step(hqp, qdot, {}, std::string(name) + " q#" + std::to_string(k));
       // s != 0 only where u is at its bound, so qdot leaves the bounds by |s|:
       // a step solved without slack there would differ by that much.
-      const bool slack_used = max_slack > 1e-9;
-      ++(slack_used ? slack_cases : free_cases);
+      ++(max_slack > 1e-9 ? slack_cases : free_cases);
       largest_slack = std::max(largest_slack, max_slack);
-      // Every level, not only the last: a lower level's equality rows fix the
-      // higher levels' task values but not their null-space motion.
-      // Tolerance: the eliminated and the [u; s] forms round differently in
-      // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
-      // largest difference 1.9e-7 relative.
-      for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
-        const double difference =
-            (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
-            std::max(1.0, reference[level].lpNorm<Eigen::Infinity>());
-        largest_difference = std::max(largest_difference, difference);
-        EXPECT_LT(difference, 1e-6)
-            << name << " q#" << k << " level " << level << (slack_used ? " (slack)" : " (no slack)")
-            << "\nhqp " << hqp.level_solution(level).transpose() << "\nref "
-            << reference[level].transpose();
-      }
-      EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1));
-      counts.row_space += hqp.level_counts().row_space;
-      counts.eliminated += hqp.level_counts().eliminated;
-      counts.eliminated_with_slack += hqp.level_counts().eliminated_with_slack;
-      counts.eliminated_with_hold += hqp.level_counts().eliminated_with_hold;
-      counts.dual += hqp.level_counts().dual;
     }
   }
   // Along tracked paths, from each point's solution towards the next point
@@ -190,22 +202,7 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     for (std::size_t i = 0; i + 1 < track.points.size(); ++i) {
       const HierarchicalQpSolver::LevelCounts before = hqp.level_counts();
       ASSERT_EQ(hqp.Step(instance.path[i + 1], track.points[i].q, qdot), StepStatus::kOk);
-      double max_slack = 0.0;
-      const std::vector<VectorX> reference = SlackCascade(hqp, max_slack);
-      ASSERT_EQ(hqp.num_solved_levels(), static_cast<int>(reference.size()));
-      for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
-        const double difference =
-            (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
-            std::max(1.0, reference[level].lpNorm<Eigen::Infinity>());
-        largest_difference = std::max(largest_difference, difference);
-        EXPECT_LT(difference, 1e-6) << name << " point " << i << " level " << level;
-      }
-      const HierarchicalQpSolver::LevelCounts& after = hqp.level_counts();
-      counts.row_space += after.row_space - before.row_space;
-      counts.eliminated += after.eliminated - before.eliminated;
-      counts.eliminated_with_slack += after.eliminated_with_slack - before.eliminated_with_slack;
-      counts.eliminated_with_hold += after.eliminated_with_hold - before.eliminated_with_hold;
-      counts.dual += after.dual - before.dual;
+      check_step(hqp, qdot, before, std::string(name) + " point " + std::to_string(i));
     }
   }
   std::printf(

@@ -219,7 +219,8 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   // hard: a joint that would cross one is held on it (its row and column of
   // the piece's QP replaced by x_j = bound, so that it holds exactly) while
   // its multiplier says the bound is active. A level starts from the joints
-  // it held in the last step.
+  // it held in the last step. So qp has no bounds of its own (those of
+  // QpProblem::Resize, infinite).
   const bool hard = k > 0;
   auto hard_upper = [&](int j) { return reduced.ub[j] + std::max(slack_[k - 1][j], 0.0); };
   auto hard_lower = [&](int j) { return reduced.lb[j] + std::min(slack_[k - 1][j], 0.0); };
