@@ -18,11 +18,41 @@ void PieceOf(const VectorX& slack, Eigen::VectorXi& piece) {
 }
 
 // The lower triangle of AddNormalEquations, for R rows known at compile time
-// (unrolled; R = 0: `rows`, at run time).
+// (unrolled; R = 0: `rows`, at run time). For R > 0 and at most
+// kTransposedJoints joints, A's rows are first copied to a local array,
+// contiguous over the joints, so that the loop over the entries i of column j
+// of M runs in SIMD lanes; each entry's sum is formed in the same order
+// either way (r = 0, 1, ...), so both give the same bits.
+constexpr Eigen::Index kTransposedJoints = 64;
+
 template <int R>
 void NormalEquations(const MatrixX& A, int rows, const VectorX& b, MatrixX& M, VectorX& h) {
   const int count = R > 0 ? R : rows;
   const Eigen::Index n = M.cols();
+  if constexpr (R > 0) {
+    if (n <= kTransposedJoints) {
+      alignas(64) double at[R][kTransposedJoints];
+      for (Eigen::Index c = 0; c < n; ++c) {
+        for (int r = 0; r < R; ++r) at[r][c] = A(r, c);
+      }
+      for (Eigen::Index j = 0; j < n; ++j) {
+        double aj[R];
+        double hj = 0.0;
+        for (int r = 0; r < R; ++r) {
+          aj[r] = at[r][j];
+          hj += aj[r] * b[r];
+        }
+        h[j] -= hj;
+        double* mj = &M(0, j);
+        for (Eigen::Index i = j; i < n; ++i) {
+          double sum = 0.0;
+          for (int r = 0; r < R; ++r) sum += at[r][i] * aj[r];
+          mj[i] += sum;
+        }
+      }
+      return;
+    }
+  }
   for (Eigen::Index j = 0; j < n; ++j) {
     const double* aj = &A(0, j);
     double hj = 0.0;
@@ -180,13 +210,23 @@ int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, Vec
   const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
   const double w = std::sqrt(t.weight);
   const int count = t.task->rows();
-  if (t.task->kind() == TaskKind::kObjective) {
-    // eq. 13: the row dt grad(log m)^T qdot = K_r3.
-    A.middleRows(row, count) = (w * settings().dt) * rows.jacobian;
-    if (b != nullptr) b->segment(row, count).setConstant(w * t.gain * objective_scale());
-  } else {
-    A.middleRows(row, count) = w * rows.jacobian;
-    if (b != nullptr) b->segment(row, count) = (-w * t.gain) * rows.value;
+  const bool objective = t.task->kind() == TaskKind::kObjective;
+  // eq. 13 for an objective: the row dt grad(log m)^T qdot = K_r3.
+  const double scale = objective ? w * settings().dt : w;
+  // Column by column with plain loops: Eigen's assignment of a block of
+  // middle rows costs about three times the copy at these sizes (callgrind).
+  const Eigen::Index n = A.cols();
+  const Eigen::Index A_stride = A.outerStride(), J_stride = rows.jacobian.outerStride();
+  double* a = A.data() + row;
+  const double* jacobian = rows.jacobian.data();
+  for (Eigen::Index c = 0; c < n; ++c, a += A_stride, jacobian += J_stride) {
+    for (int r = 0; r < count; ++r) a[r] = scale * jacobian[r];
+  }
+  if (b != nullptr) {
+    double* out = b->data() + row;
+    const double target = w * t.gain * objective_scale();
+    const double gain = -w * t.gain;
+    for (int r = 0; r < count; ++r) out[r] = objective ? target : gain * rows.value[r];
   }
   return count;
 }
