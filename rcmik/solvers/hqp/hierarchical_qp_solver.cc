@@ -179,10 +179,12 @@ void HierarchicalQpSolver::DoSetup() {
   h_.setZero(n);
 }
 
-// Plain loops over the lower triangle, mirrored: at n ~ 10 and at most 6
-// rows, Eigen's dynamic product packs its operands for its blocked kernel
+// Loops over the lower triangle, mirrored: at n ~ 10 and at most 6 rows,
+// Eigen's dynamic product packs its operands for its blocked kernel
 // (callgrind, KC-2 + RCM with hqp: 2.7k instructions per task and step with
-// it and a second pass for h, 2.5k with these loops, which also build h).
+// it and a second pass for h, 2.5k with plain loops, which also build h;
+// over kc2_helix_rcm's 100 points, 2.70M in all -> 1.71M with the SIMD
+// columns of NormalEquations, at 204d2e7).
 void HierarchicalQpSolver::AddNormalEquations(const MatrixX& A, int rows, const VectorX& b,
                                               MatrixX& M, VectorX& h) {
   switch (rows) {  // the row counts of the paper's tasks, unrolled
