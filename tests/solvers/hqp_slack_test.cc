@@ -1,7 +1,8 @@
-// hqp solves each level in qdot alone: level 1 in the row space of its
-// tasks, with the slack eliminated (a piecewise quadratic in qdot), or with
-// qdot within the joint bounds, and only falls back to the slack formulation
-// x = [u; s] (hierarchical_qp_solver.h) where those do not apply. Its steps
+// hqp solves each level in qdot alone: with the slack eliminated (a
+// piecewise quadratic in qdot) in the row space of its rows or by the normal
+// equations, or with qdot within the joint bounds, and only falls back to
+// the slack formulation x = [u; s] (hierarchical_qp_solver.h) where those
+// do not apply. Its steps
 // must equal those of the slack formulation at every level, built here from
 // the solver's own evaluation as the header states it and solved cold by a
 // second Goldfarb-Idnani instance: on the paper's stack, hqp3's, a free
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -127,7 +129,7 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     // higher levels' task values but not their null-space motion.
     // Tolerance: the eliminated and the [u; s] forms round differently in
     // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
-    // largest difference 2.2e-7 relative.
+    // largest difference 2.8e-7 relative.
     for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
       const double difference =
           (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
@@ -141,6 +143,8 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     EXPECT_EQ(qdot, hqp.level_solution(hqp.num_solved_levels() - 1)) << label;
     const HierarchicalQpSolver::LevelCounts& after = hqp.level_counts();
     counts.row_space += after.row_space - before.row_space;
+    counts.row_space_with_slack += after.row_space_with_slack - before.row_space_with_slack;
+    counts.row_space_with_hold += after.row_space_with_hold - before.row_space_with_hold;
     counts.eliminated += after.eliminated - before.eliminated;
     counts.eliminated_with_slack += after.eliminated_with_slack - before.eliminated_with_slack;
     counts.eliminated_with_hold += after.eliminated_with_hold - before.eliminated_with_hold;
@@ -183,14 +187,25 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
   // Along tracked paths, from each point's solution towards the next point
   // with a phase-2-sized objective target (Step asks for the whole gain
   // K_r3; phase 2 for a fraction tau of it, 0.002 to 0.01 on these paths):
-  // the steps of a control loop, where level 1 is mostly solved in its row
-  // space and the levels below by the elimination.
-  for (const char* name : {"kc2_helix_rcm", "iiwa_insertion_helix_rcm", "xarm7_wrist3_lissajous"}) {
+  // the steps of a control loop, where most levels are solved in their row
+  // space (a tool joint held at its limit below level 1 on the RCM paths),
+  // and by the elimination where the rows are too many for that (KC-1's 9
+  // joints: its pose levels).
+  // Each path also with the row space off, so that the elimination meets
+  // the held joints too.
+  for (const auto& [name, layout, row_space] :
+       {std::tuple{"kc2_helix_rcm", StackLayout::kTwoLevel, true},
+        std::tuple{"iiwa_insertion_helix_rcm", StackLayout::kTwoLevel, true},
+        std::tuple{"kc1_helix_rcm", StackLayout::kThreeLevel, true},
+        std::tuple{"xarm7_wrist3_lissajous", StackLayout::kTwoLevel, true},
+        std::tuple{"kc2_helix_rcm", StackLayout::kTwoLevel, false},
+        std::tuple{"iiwa_insertion_helix_rcm", StackLayout::kTwoLevel, false},
+        std::tuple{"xarm7_wrist3_lissajous", StackLayout::kTwoLevel, false}}) {
     Scenario scenario = LoadScenario(ScenarioFile(name));
     scenario.solver.manipulability = true;
     const ScenarioInstance instance = InstantiateScenario(scenario, 30);
-    HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict,
-                             StackLayout::kTwoLevel);
+    HierarchicalQpSolver hqp("hqp", HierarchicalQpSolver::Priorities::kStrict, layout);
+    hqp.EnableRowSpace(row_space);
     SetupForScenario(hqp, instance, instance.scenario.solver);
     const TrackResult track = TrackPath(hqp, instance);
     SolverSettings settings = instance.scenario.solver;
@@ -206,19 +221,24 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     }
   }
   std::printf(
-      "largest relative difference to the [u; s] cascade: %.3g; level 1 in its row space %ld; "
-      "levels eliminated %ld (%ld with slack, %ld with a joint held at a bound), dual %ld\n",
-      largest_difference, counts.row_space, counts.eliminated, counts.eliminated_with_slack,
-      counts.eliminated_with_hold, counts.dual);
+      "largest relative difference to the [u; s] cascade: %.3g; levels in their row space %ld "
+      "(%ld with slack, %ld with a joint held at a bound); levels eliminated %ld (%ld with "
+      "slack, %ld with a joint held), dual %ld\n",
+      largest_difference, counts.row_space, counts.row_space_with_slack, counts.row_space_with_hold,
+      counts.eliminated, counts.eliminated_with_slack, counts.eliminated_with_hold, counts.dual);
   // Both kinds of step ran.
   EXPECT_GT(slack_cases, 5);
   // Measured: 2.1e-5 or more, well above the comparison tolerance.
   EXPECT_GT(largest_slack, 1e-5);
   EXPECT_GT(free_cases, 5);
-  // Every way a level is solved ran: level 1 in its row space, the slack
-  // eliminated, with and without a joint beyond its bound, with a joint held
-  // at a hard bound, and the dual method.
+  // Every way a level is solved ran: in its row space and by the normal
+  // equations with the slack eliminated, each with and without a joint
+  // beyond its bound and with a joint held at a hard bound; and the dual
+  // method.
   EXPECT_GT(counts.row_space, 5);
+  EXPECT_GT(counts.row_space_with_slack, 5);
+  EXPECT_GT(counts.row_space_with_hold, 5);
+  EXPECT_GT(counts.row_space - counts.row_space_with_slack, 5);
   EXPECT_GT(counts.eliminated_with_slack, 5);
   EXPECT_GT(counts.eliminated_with_hold, 5);
   EXPECT_GT(counts.eliminated - counts.eliminated_with_slack, 5);

@@ -168,13 +168,18 @@ void HierarchicalQpSolver::DoSetup() {
   }
   task_A_.setZero(max_rows, n);
   task_b_.setZero(max_rows);
-  int top_rows = 0;
-  if (levels > 0) {
-    for (const StackTask& t : stack.levels[0]) top_rows += t.task->rows();
-  }
-  top_A_.setZero(std::max(top_rows, 1), n);
-  top_b_.setZero(std::max(top_rows, 1));
-  top_G_.setZero(std::max(top_rows, 1), std::max(top_rows, 1));
+  // SolveEliminated in the row space: at most every least-squares row.
+  const int row_space_rows = std::max(equality_rows, 1);
+  row_W_.setZero(row_space_rows, n);
+  row_WT_.setZero(n, row_space_rows);
+  row_scaled_.setZero(n);
+  row_G_.setZero(row_space_rows, row_space_rows);
+  row_rhs_.setZero(row_space_rows);
+  row_v_.setZero(row_space_rows);
+  row_G_diagonal_.setZero(row_space_rows);
+  row_dinv_.setZero(n);
+  row_x_.setZero(n);
+  row_hold_.setZero(n);
   M_.setZero(n, n);
   h_.setZero(n);
 }
@@ -248,14 +253,132 @@ void HierarchicalQpSolver::OnSolveStart() {
   slack_level_one_last_ = false;
 }
 
-bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
+bool HierarchicalQpSolver::LoadRowSpace(int k) {
+  const IkEvaluation& p = evaluation();
+  const Stack& stack = p.stack();
+  const int n = p.num_joints();
+  if (!row_space_enabled_ || !stack.constraints.empty() || skip_eliminated_[k] > 0 ||
+      (k == curvature_level_ && objective_curvature() != nullptr)) {
+    return false;
+  }
+  int rows = 0;  // the level's active rows and every least-squares row above
+  for (int j = 0; j <= k; ++j) {
+    for (const StackTask& t : stack.levels[j]) {
+      if (!LeastSquares(t)) return false;  // an inequality row applies
+      rows += (j < k || Active(t)) ? t.task->rows() : 0;
+    }
+  }
+  // Fewer rows than joints: then G is smaller than the n x n normal
+  // matrix, and measured (callgrind) no dearer to build and factor.
+  if (rows >= n) return false;
+  // Level k's rows with their targets, then (negated: W = [A; -C]) the
+  // equality rows of the levels above, at the values the last level reached.
+  int r = 0;
+  for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+    if (Active(stack.levels[k][i])) r += LoadLeastSquares(k, i, row_W_, &row_rhs_, r);
+  }
+  row_tasks_ = r;
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
+      const int count = LoadLeastSquares(j, i, row_W_, nullptr, r);
+      for (int c = 0; c < n; ++c) {
+        for (int q = r; q < r + count; ++q) row_W_(q, c) = -row_W_(q, c);
+      }
+      r += count;
+    }
+  }
+  row_count_ = r;
+  for (int i = 0; i < r; ++i) {
+    for (int c = 0; c < n; ++c) row_WT_(c, i) = row_W_(i, c);
+  }
+  // rhs of the equality rows: -d = -C qdot_{k-1} = W_C qdot_{k-1}.
+  if (k > 0) {
+    const VectorX& qdot_prev = level_qdot_[k - 1];
+    for (int q = row_tasks_; q < r; ++q) row_rhs_[q] = 0.0;
+    for (int c = 0; c < n; ++c) {
+      const double* w = &row_W_(0, c);
+      for (int q = row_tasks_; q < r; ++q) row_rhs_[q] += w[q] * qdot_prev[c];
+    }
+  }
+  return true;
+}
+
+bool HierarchicalQpSolver::SolvePieceInRowSpace(int k, double K_w, const Eigen::VectorXi& piece,
+                                                const Eigen::VectorXi& held,
+                                                const VectorX& hold_value) {
+  const IkEvaluation& p = evaluation();
+  const int n = p.num_joints();
+  const int m = row_count_;
+  const double K_d = level_damping_[k];
+  const double free_inverse = 1.0 / K_d, piece_inverse = 1.0 / (K_d + K_w);
+  // x = z + Dinv W^T v, z_j the part fixed by the piece (Dinv r) or a hold.
+  for (int j = 0; j < n; ++j) {
+    if (held[j] != 0) {
+      row_dinv_[j] = 0.0;
+      row_x_[j] = hold_value[j];
+    } else if (piece[j] != 0) {
+      row_dinv_[j] = piece_inverse;
+      row_x_[j] =
+          piece_inverse * (K_w * (piece[j] > 0 ? p.velocity_upper()[j] : p.velocity_lower()[j]));
+    } else {
+      row_dinv_[j] = free_inverse;
+      row_x_[j] = 0.0;
+    }
+  }
+  // rhs = [b; -d] - W z, then G = diag(I, 0) + W Dinv W^T (lower
+  // triangle), entry by entry as dot products over the joints of the rows'
+  // copy row_WT_ (n x m, each row of W contiguous): at a few rows, loops
+  // over the rows are too short for SIMD lanes to pay.
+  for (int j = 0; j < m; ++j) row_v_[j] = row_rhs_[j];
+  for (int c = 0; c < n; ++c) {
+    const double z = row_x_[c];
+    if (z == 0.0) continue;
+    const double* w = &row_W_(0, c);
+    for (int j = 0; j < m; ++j) row_v_[j] -= w[j] * z;
+  }
+  for (int j = 0; j < m; ++j) {
+    const double* wj = &row_WT_(0, j);
+    for (int c = 0; c < n; ++c) row_scaled_[c] = row_dinv_[c] * wj[c];
+    for (int i = j; i < m; ++i) {
+      const double* wi = &row_WT_(0, i);
+      double sum = i == j && i < row_tasks_ ? 1.0 : 0.0;
+      for (int c = 0; c < n; ++c) sum += wi[c] * row_scaled_[c];
+      row_G_(i, j) = sum;
+    }
+  }
+  for (int i = 0; i < m; ++i) row_G_diagonal_[i] = row_G_(i, i);
+  if (!CholeskyInPlace(row_G_, m, 0.0)) return false;
+  // The equality rows must stay independent (in the metric Dinv), as in
+  // the shortcut; nearer dependence goes to the solvers that detect it.
+  for (int i = row_tasks_; i < m; ++i) {
+    if (!(row_G_(i, i) >=
+          EqualityQpShortcut::kIndependenceTolerance * std::sqrt(row_G_diagonal_[i]))) {
+      return false;
+    }
+  }
+  ForwardSubstitute(row_G_, m, row_v_.data());
+  BackSubstitute(row_G_, m, row_v_.data());
+  for (int c = 0; c < n; ++c) {
+    if (held[c] != 0) continue;
+    const double* w = &row_W_(0, c);
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i) sum += w[i] * row_v_[i];
+    row_x_[c] += row_dinv_[c] * sum;
+  }
+  return row_x_.allFinite();
+}
+
+bool HierarchicalQpSolver::SolveEliminated(int k, double K_w, bool row_space) {
+  const IkEvaluation& p = evaluation();
   const QpProblem& reduced = reduced_problem_[k];
   QpProblem& qp = eliminated_problem_[k];
   const QpSolution& solution = eliminated_solution_[k];
-  const VectorX& x = solution.x;
+  const VectorX& x = row_space ? row_x_ : solution.x;
+  const VectorX& lb = p.velocity_lower();
+  const VectorX& ub = p.velocity_upper();
   Eigen::VectorXi& piece = piece_[k];
   Eigen::VectorXi& held = held_[k];
-  const int n = static_cast<int>(h_.size());
+  const int n = p.num_joints();
   // Below level 1, qdot = u + s lies within the joint bounds widened by the
   // slack range of the level above (s is free at level 1). These bounds are
   // hard: a joint that would cross one is held on it (its row and column of
@@ -264,46 +387,53 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   // it held in the last step. So qp has no bounds of its own (those of
   // QpProblem::Resize, infinite).
   const bool hard = k > 0;
-  auto hard_upper = [&](int j) { return reduced.ub[j] + std::max(slack_[k - 1][j], 0.0); };
-  auto hard_lower = [&](int j) { return reduced.lb[j] + std::min(slack_[k - 1][j], 0.0); };
+  auto hard_upper = [&](int j) { return ub[j] + std::max(slack_[k - 1][j], 0.0); };
+  auto hard_lower = [&](int j) { return lb[j] + std::min(slack_[k - 1][j], 0.0); };
   int& num_held = num_held_[k];
   // Level 1 starts from its last piece (OnSolveStart clears it), a level
   // below from the piece of the level above in this step.
   if (hard) PieceOf(slack_[k - 1], piece);
   bool rows_changed = true;  // qp's rows differ from reduced's
   for (int pass = 0; pass < kMaxPieces; ++pass) {
-    // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
-    qp.H = M_;
-    qp.g = h_;
-    for (int j = 0; j < n; ++j) {
-      if (piece[j] == 0) continue;
-      qp.H(j, j) += K_w;
-      qp.g[j] -= K_w * (piece[j] > 0 ? reduced.ub[j] : reduced.lb[j]);
-    }
-    if (rows_changed) {
-      qp.A = reduced.A;
-      qp.lbA = reduced.lbA;
-      qp.ubA = reduced.ubA;
-    }
-    rows_changed = num_held > 0;
-    if (num_held > 0) {
-      // The held joints' multipliers are read off the piece's H and g.
-      piece_H_diagonal_ = qp.H.diagonal();
-      piece_g_ = qp.g;
-      for (int j = 0; j < n; ++j) {
-        if (held[j] == 0) continue;
-        const double bound = held[j] > 0 ? hard_upper(j) : hard_lower(j);
-        qp.g.noalias() += bound * qp.H.col(j);
-        qp.lbA.noalias() -= bound * qp.A.col(j);
-        qp.ubA.noalias() -= bound * qp.A.col(j);
-        qp.H.col(j).setZero();
-        qp.H.row(j).setZero();
-        qp.H(j, j) = 1.0;
-        qp.g[j] = -bound;
-        qp.A.col(j).setZero();
+    if (row_space) {
+      for (int j = 0; num_held > 0 && j < n; ++j) {
+        if (held[j] != 0) row_hold_[j] = held[j] > 0 ? hard_upper(j) : hard_lower(j);
       }
+      if (!SolvePieceInRowSpace(k, K_w, piece, held, row_hold_)) break;
+    } else {
+      // The piece's quadratic: K_w/2 (qdot_j - bound_j)^2 for each joint beyond a bound.
+      qp.H = M_;
+      qp.g = h_;
+      for (int j = 0; j < n; ++j) {
+        if (piece[j] == 0) continue;
+        qp.H(j, j) += K_w;
+        qp.g[j] -= K_w * (piece[j] > 0 ? ub[j] : lb[j]);
+      }
+      if (rows_changed) {
+        qp.A = reduced.A;
+        qp.lbA = reduced.lbA;
+        qp.ubA = reduced.ubA;
+      }
+      rows_changed = num_held > 0;
+      if (num_held > 0) {
+        // The held joints' multipliers are read off the piece's H and g.
+        piece_H_diagonal_ = qp.H.diagonal();
+        piece_g_ = qp.g;
+        for (int j = 0; j < n; ++j) {
+          if (held[j] == 0) continue;
+          const double bound = held[j] > 0 ? hard_upper(j) : hard_lower(j);
+          qp.g.noalias() += bound * qp.H.col(j);
+          qp.lbA.noalias() -= bound * qp.A.col(j);
+          qp.ubA.noalias() -= bound * qp.A.col(j);
+          qp.H.col(j).setZero();
+          qp.H.row(j).setZero();
+          qp.H(j, j) = 1.0;
+          qp.g[j] = -bound;
+          qp.A.col(j).setZero();
+        }
+      }
+      if (!shortcut_[k].Solve(qp, eliminated_solution_[k])) break;
     }
-    if (!shortcut_[k].Solve(qp, eliminated_solution_[k])) break;
     // The piece is decided without a tolerance: a joint a distance e on the
     // wrong side of its bound would change the gradient by K_w e, and K_w
     // (1e4) is many orders above the damping that fixes the null-space step;
@@ -312,13 +442,16 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
     int release = -1;  // the held joint whose multiplier is most wrong-signed
     double worst = 0.0;
     for (int j = 0; j < n; ++j) {
-      int side = x[j] > reduced.ub[j] ? 1 : (x[j] < reduced.lb[j] ? -1 : 0);
+      int side = x[j] > ub[j] ? 1 : (x[j] < lb[j] ? -1 : 0);
       if (hard && held[j] != 0) {
-        // The bound's multiplier is -r_j, r = H x + g + A^T y of the piece
-        // (qp_problem.h's convention): >= 0 at an upper bound, <= 0 at a
-        // lower one for the bound to be active.
-        const double r = M_.row(j).dot(x) + (piece_H_diagonal_[j] - M_(j, j)) * x[j] + piece_g_[j] +
-                         reduced.A.col(j).dot(solution.constraint_multipliers);
+        // The bound's multiplier is -r_j, r the gradient of the piece's
+        // Lagrangian in x_j (qp_problem.h's convention, r = H x + g + A^T y
+        // of the piece): >= 0 at an upper bound, <= 0 at a lower one for the
+        // bound to be active.
+        const double r = row_space ? HeldGradientInRowSpace(k, K_w, piece, j)
+                                   : M_.row(j).dot(x) + (piece_H_diagonal_[j] - M_(j, j)) * x[j] +
+                                         piece_g_[j] +
+                                         reduced.A.col(j).dot(solution.constraint_multipliers);
         if (held[j] * r > worst) {
           worst = held[j] * r;
           release = j;
@@ -330,8 +463,7 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
       }
       // A held joint lies beyond its joint bound exactly when its hard bound does.
       if (hard && held[j] != 0) {
-        side = held[j] > 0 ? (hard_upper(j) > reduced.ub[j] ? 1 : 0)
-                           : (hard_lower(j) < reduced.lb[j] ? -1 : 0);
+        side = held[j] > 0 ? (hard_upper(j) > ub[j] ? 1 : 0) : (hard_lower(j) < lb[j] ? -1 : 0);
       }
       settled &= side == piece[j];
       piece[j] = side;
@@ -344,8 +476,7 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
     if (!settled) continue;
     level_qdot_[k] = x;
     for (int j = 0; j < n; ++j) {
-      slack_[k][j] =
-          piece[j] > 0 ? x[j] - reduced.ub[j] : (piece[j] < 0 ? x[j] - reduced.lb[j] : 0.0);
+      slack_[k][j] = piece[j] > 0 ? x[j] - ub[j] : (piece[j] < 0 ? x[j] - lb[j] : 0.0);
     }
     return true;
   }
@@ -354,57 +485,17 @@ bool HierarchicalQpSolver::SolveEliminated(int k, double K_w) {
   return false;
 }
 
-bool HierarchicalQpSolver::SolveTopInRowSpace() {
+double HierarchicalQpSolver::HeldGradientInRowSpace(int k, double K_w, const Eigen::VectorXi& piece,
+                                                    int j) const {
+  // D x - r - W^T v at x_j (zero for a joint that is not held).
   const IkEvaluation& p = evaluation();
-  const Stack& stack = p.stack();
-  const int n = p.num_joints();
-  if (!stack.constraints.empty() || !piece_[0].isZero() || slack_level_one_last_ ||
-      skip_eliminated_[0] > 0 || (curvature_level_ == 0 && objective_curvature() != nullptr)) {
-    return false;
-  }
-  int m = 0;
-  for (const StackTask& t : stack.levels[0]) {
-    if (!LeastSquares(t)) return false;
-    m += Active(t) ? t.task->rows() : 0;
-  }
-  if (m >= n) return false;
-  for (int i = 0, r = 0; i < static_cast<int>(stack.levels[0].size()); ++i) {
-    if (Active(stack.levels[0][i])) r += LoadLeastSquares(0, i, top_A_, &top_b_, r);
-  }
-  // (A A^T + K_d I) y = b, qdot = A^T y: eq. 1's level without bounds,
-  // (K_d I + A^T A) qdot = A^T b, through the m x m system.
-  // G's lower triangle and x = A^T y by columns of A (m is a few rows).
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j <= i; ++j) top_G_(i, j) = i == j ? level_damping_[0] : 0.0;
-  }
-  for (int c = 0; c < n; ++c) {
-    const double* a = &top_A_(0, c);
-    for (int j = 0; j < m; ++j) {
-      for (int i = j; i < m; ++i) top_G_(i, j) += a[i] * a[j];
-    }
-  }
-  if (!CholeskyInPlace(top_G_, m, 0.0)) return false;
-  ForwardSubstitute(top_G_, m, top_b_.data());
-  BackSubstitute(top_G_, m, top_b_.data());
-  VectorX& x = level_qdot_[0];
-  for (int c = 0; c < n; ++c) {
-    const double* a = &top_A_(0, c);
-    double sum = 0.0;
-    for (int i = 0; i < m; ++i) sum += a[i] * top_b_[i];
-    x[c] = sum;
-  }
-  if (!x.allFinite()) return false;
-  // Within the joint bounds, s = 0 is the level's optimum (the slack's
-  // gradient is the bounds' multipliers, all zero). Otherwise the joints
-  // beyond a bound are the piece SolveEliminated starts from (the one its
-  // first pass, from no piece, would find).
-  bool within = true;
-  for (int j = 0; j < n; ++j) {
-    piece_[0][j] = x[j] > p.velocity_upper()[j] ? 1 : (x[j] < p.velocity_lower()[j] ? -1 : 0);
-    within &= piece_[0][j] == 0;
-  }
-  if (within) slack_[0].setZero();
-  return within;
+  const double bound = piece[j] > 0 ? p.velocity_upper()[j] : p.velocity_lower()[j];
+  const double D = level_damping_[k] + (piece[j] != 0 ? K_w : 0.0);
+  const double r = piece[j] != 0 ? K_w * bound : 0.0;
+  const double* w = &row_W_(0, j);
+  double sum = 0.0;
+  for (int i = 0; i < row_count_; ++i) sum += w[i] * row_v_[i];
+  return D * row_x_[j] - r - sum;
 }
 
 StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
@@ -421,12 +512,14 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       if (!p.level_rows(k, i).valid) return StepStatus::kNumericalError;
     }
     solved_levels_ = k + 1;
-    if (k == 0 && SolveTopInRowSpace()) {
-      ++level_counts_.row_space;
-      continue;
-    }
     const double K_d = level_damping_[k];
     const double K_w = k == 0 ? gains.K_w1 : gains.K_w2;
+    if (LoadRowSpace(k) && SolveEliminated(k, K_w, /*row_space=*/true)) {
+      ++level_counts_.row_space;
+      level_counts_.row_space_with_slack += slack_[k].isZero(0.0) ? 0 : 1;
+      level_counts_.row_space_with_hold += num_held_[k] > 0 ? 1 : 0;
+      continue;
+    }
 
     // Objective of eq. 1 in qdot: 1/2 qdot^T M qdot + h^T qdot.
     M_.setZero();
@@ -491,7 +584,7 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // this level in the steps just before.
     if (skip_eliminated_[k] > 0) {
       --skip_eliminated_[k];
-    } else if (SolveEliminated(k, K_w)) {
+    } else if (SolveEliminated(k, K_w, /*row_space=*/false)) {
       skip_backoff_[k] = 0;
       ++level_counts_.eliminated;
       level_counts_.eliminated_with_slack += slack_[k].isZero(0.0) ? 0 : 1;

@@ -32,39 +32,41 @@
 // The QP backend is the in-house Goldfarb-Idnani solver
 // (rcmik/solvers/qp/), warm-started per level.
 //
-// Level 1, when its tasks are least-squares rows A (m < n of them), no
-// inequality row applies and the last step's level 1 had no joint beyond a
-// bound, is first solved in the row space of A: (A A^T + K_d I) y = b,
-// qdot = A^T y, an m x m system (3 x 3 for the RCM) instead of the n x n
-// normal equations, with the same optimum; if that qdot is within the joint
-// bounds it is the level's solution (s = 0), else its joints beyond a bound
-// are the piece the elimination below starts from.
-//
-// Every other level (and level 1 where that does not apply) is solved with
-// the slack eliminated. For a fixed qdot the best split is u = clamp(qdot)
-// to the joint bounds [lb, ub], so the level is
+// Every level is solved first with the slack eliminated. For a fixed qdot
+// the best split is u = clamp(qdot) to the joint bounds [lb, ub], so the
+// level is
 //   min 1/2 qdot^T M qdot + h^T qdot + K_wk/2 dist(qdot, [lb, ub])^2
 // over qdot within the bounds widened by the slack range above (none at
 // level 1), with the same rows: a convex, piecewise quadratic problem in n
 // variables. Its pieces are the sets of joints beyond a bound; on a piece,
 // +K_wk on those joints' diagonal (and -K_wk times the bound in h) make it a
-// QP, solved with its inequalities dropped (EqualityQpShortcut,
-// rcmik/solvers/qp/equality_qp.h: one Cholesky factorisation and the Schur
-// complement of the equality rows). A solution that lies on its own piece
-// is the level's optimum (the penalty is C^1, so the piece's KKT conditions
-// are the level's); otherwise the piece is updated to where the solution
-// lies and solved again (at most kMaxPieces times), starting at level 1 from
-// the last step's piece (none at the first step of a Solve) and below from
-// the piece of the level above. So steps with joints at their limits (free
-// paths with the manipulability optimisation) solve n-variable problems.
-// Below level 1 the widened bounds are hard: a joint whose solution crosses
-// one is held on it (its row and column of the piece's QP replaced by
-// x_j = bound, its coupling moved into g and the row bounds, so that it
-// holds exactly) and released again if its bound's multiplier, read off
-// the piece's stationarity, has the wrong sign; a level starts from the
+// QP, solved with its inequalities dropped. A solution that lies on its own
+// piece is the level's optimum (the penalty is C^1, so the piece's KKT
+// conditions are the level's); otherwise the piece is updated to where the
+// solution lies and solved again (at most kMaxPieces times), starting at
+// level 1 from the last step's piece (none at the first step of a Solve)
+// and below from the piece of the level above. Below level 1 the widened
+// bounds are hard: a joint whose solution crosses one is held on it
+// (x_j = bound exactly) and released again if its bound's multiplier, read
+// off the piece's stationarity, has the wrong sign; a level starts from the
 // joints it held in the last step (none at the first step of a Solve), so
 // a joint resting at its position limit (a tool joint on the RCM paths)
 // costs no extra pass.
+//
+// A piece's QP is solved one of two ways (the same optimum):
+// - In the row space of the level's rows, where no inequality row applies,
+//   no curvature model is added at the level and the rows (the level's
+//   least-squares rows A, m_A of them, and the equality rows C of the levels
+//   above, m_C) are fewer than the joints:
+//   with D = K_d I + K_w on the piece's joints, the optimum is
+//   x = D^-1 (r + A^T y - C^T l), y = b - A x, from the (m_A + m_C) square
+//   system of SolvePieceInRowSpace (2 x 2 for the RCM level instead of the
+//   n x n normal equations). Held joints are fixed in it.
+// - Otherwise by the normal equations M and the equality-only shortcut
+//   (EqualityQpShortcut, rcmik/solvers/qp/equality_qp.h: one Cholesky
+//   factorisation and the Schur complement of the equality rows), a held
+//   joint's row and column of the piece's QP replaced by x_j = bound and its
+//   coupling moved into g and the row bounds.
 //
 // Where the shortcut declines (an inequality is active) or the pieces and
 // holds do not settle, the level goes to the Goldfarb-Idnani solver,
@@ -107,14 +109,18 @@ class HierarchicalQpSolver : public IkSolver {
   // After a Step: the number of levels solved, and the qdot of each level
   // (the strictness test compares task residuals across levels).
   int num_solved_levels() const { return solved_levels_; }
-  // How the levels have been solved since Setup: level 1 in its row space,
-  // with the slack eliminated (of which with a joint beyond its bound, and
-  // with a joint held at a hard bound), and by the dual method.
+  // How the levels have been solved since Setup: with the slack eliminated
+  // in their row space and by the normal equations (each: of which with a
+  // joint beyond its bound, and with a joint held at a hard bound), and by
+  // the dual method.
   struct LevelCounts {
-    long row_space = 0, eliminated = 0, eliminated_with_slack = 0, eliminated_with_hold = 0,
-         dual = 0;
+    long row_space = 0, row_space_with_slack = 0, row_space_with_hold = 0, eliminated = 0,
+         eliminated_with_slack = 0, eliminated_with_hold = 0, dual = 0;
   };
   const LevelCounts& level_counts() const { return level_counts_; }
+  // Off: no level is solved in its row space, every one by the normal
+  // equations (for tests and A/B measurements of the two; on by default).
+  void EnableRowSpace(bool on) { row_space_enabled_ = on; }
   const VectorX& level_solution(int level) const { return level_qdot_[level]; }
 
   // M += A^T A and h -= A^T b over the first `rows` rows of A (column-major,
@@ -142,17 +148,28 @@ class HierarchicalQpSolver : public IkSolver {
   // Rows of an equality or objective task weighted by sqrt(K_t), into A (and
   // b, if not null) from `row` on; returns their number.
   int LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b, int row) const;
-  // Level k (reduced_problem_[k], M_, h_ loaded) with the slack eliminated
-  // (header); true: level_qdot_[k] and slack_[k] hold its optimum.
-  bool SolveEliminated(int k, double K_w);
-  // Level 1 of least-squares tasks with fewer rows m than joints, no
-  // inequality rows, and the last step's level 1 within the joint bounds:
-  // its unbounded optimum through the m x m system (A A^T + K_d I) y = b,
-  // qdot = A^T y (the same optimum as eq. 1's n x n normal equations, and
-  // exactly in the row space of A). True if that qdot is within the joint
-  // bounds: then it is the level's optimum (s = 0), in level_qdot_[0];
-  // else piece_[0] holds the joints beyond a bound.
-  bool SolveTopInRowSpace();
+  // Level k with the slack eliminated (header); true: level_qdot_[k] and
+  // slack_[k] hold its optimum. Each piece's QP is solved by the shortcut
+  // (reduced_problem_[k], M_, h_ loaded) or, with `row_space`, in the row
+  // space of the level's rows (LoadRowSpace(k) done).
+  bool SolveEliminated(int k, double K_w, bool row_space);
+  // Loads level k's least-squares rows and the equality rows of the levels
+  // above into row_W_ / row_rhs_ (and row_WT_) if the level can be solved
+  // in their row space (no inequality row applies, fewer rows than joints,
+  // no curvature model at this level, no dual-method backoff); false
+  // otherwise.
+  bool LoadRowSpace(int k);
+  // One piece of level k in the row space: with D = K_d I + K_w on the
+  // piece's joints, r = K_w times their bounds, W = [A; -C] the loaded rows
+  // and the held joints fixed at hold_value,
+  //   (diag(I, 0) + W D^-1 W^T) v = [b; -d] - W z,   x = z + D^-1 W^T v
+  // (z: hold_value on held joints, D^-1 r elsewhere), the KKT conditions of
+  // min 1/2 |A x - b|^2 + 1/2 x^T D x - r^T x s.t. C x = d with v = [b - A x;
+  // the multipliers of C]. Writes row_x_; false if the rows are dependent.
+  bool SolvePieceInRowSpace(int k, double K_w, const Eigen::VectorXi& piece,
+                            const Eigen::VectorXi& held, const VectorX& hold_value);
+  // The gradient of that piece's Lagrangian in the held joint j.
+  double HeldGradientInRowSpace(int k, double K_w, const Eigen::VectorXi& piece, int j) const;
   // Pieces tried per level and step before the dual method takes over.
   static constexpr int kMaxPieces = 3;
   // After a level's pieces did not settle, its next 1, 2, 4, ... (at most
@@ -197,8 +214,15 @@ class HierarchicalQpSolver : public IkSolver {
   LevelCounts level_counts_;
   MatrixX task_A_;  // rows of the task being loaded, up to max rows x n
   VectorX task_b_;
-  MatrixX top_A_, top_G_;  // SolveTopInRowSpace: level 1's rows (m x n), A A^T + K_d I
-  VectorX top_b_;
+  // SolveEliminated in the row space: the rows W (row_count_ x n, the first
+  // row_tasks_ the level's own), their right-hand side, G and its factor,
+  // G's diagonal before the factorisation, the solution v; per joint D^-1,
+  // x and the held joints' values.
+  MatrixX row_W_, row_WT_, row_G_;  // row_WT_: W^T, n x row_count_
+  VectorX row_rhs_, row_v_, row_G_diagonal_;
+  VectorX row_dinv_, row_scaled_, row_x_, row_hold_;  // row_scaled_: D^-1 times a row
+  int row_tasks_ = 0, row_count_ = 0;
+  bool row_space_enabled_ = true;
   MatrixX M_;  // n x n normal matrix of the level
   VectorX h_;  // n
 };
