@@ -21,7 +21,15 @@ void RotateAboutAxis(const Vector3& axis, double angle, Eigen::Ref<Matrix3> R) {
   for (int a = 0; a < 3; ++a) {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     if (axis[b] != 0.0 || axis[c] != 0.0 || std::abs(axis[a]) != 1.0) continue;
+#if defined(__GLIBC__)
+    // One call for both (glibc's sincos: the same values as sin and cos,
+    // one range reduction); sin is odd, so axis[a] = -1 flips its sign.
+    double s = 0.0, co = 1.0;
+    sincos(angle, &s, &co);
+    s *= axis[a];
+#else
     const double s = std::sin(axis[a] * angle), co = std::cos(angle);
+#endif
     const Vector3 rb = R.col(b), rc = R.col(c);
     R.col(b) = co * rb + s * rc;
     R.col(c) = co * rc - s * rb;
