@@ -2,14 +2,13 @@
 // piecewise quadratic in qdot) in the row space of its rows or by the normal
 // equations, or with qdot within the joint bounds, and only falls back to
 // the slack formulation x = [u; s] (hierarchical_qp_solver.h) where those
-// do not apply. Its steps
-// must equal those of the slack formulation at every level, built here from
-// the solver's own evaluation as the header states it and solved cold by a
-// second Goldfarb-Idnani instance: on the paper's stack, hqp3's, a free
-// path, a distance constraint, at configurations pressed against the joint
-// limits, where the slack is non-zero, and at the steps of tracked paths
-// (counted, as are the ways the solver took, so that each is exercised: the
-// test can fail).
+// do not apply. Its steps must equal those of the slack formulation at every
+// level, built here from the solver's own evaluation as the header states it
+// and solved cold by a second Goldfarb-Idnani instance: on the paper's
+// stack, hqp3's, a free path, a distance constraint, at configurations
+// pressed against the joint limits, where the slack is non-zero, and at the
+// steps of tracked paths (counted, as are the ways the solver took, so that
+// each is exercised: the test can fail).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -129,7 +128,7 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     // higher levels' task values but not their null-space motion.
     // Tolerance: the eliminated and the [u; s] forms round differently in
     // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
-    // largest difference 2.8e-7 relative.
+    // largest difference 4.1e-7 relative.
     for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
       const double difference =
           (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /

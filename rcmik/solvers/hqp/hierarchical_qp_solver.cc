@@ -211,15 +211,15 @@ void HierarchicalQpSolver::AddNormalEquations(const MatrixX& A, int rows, const 
   }
 }
 
-int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b,
-                                           int row) const {
+int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b, int row,
+                                           double sign) const {
   const StackTask& t = problem().stack().levels[level][index];
   const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
   const double w = std::sqrt(t.weight);
   const int count = t.task->rows();
   const bool objective = t.task->kind() == TaskKind::kObjective;
   // eq. 13 for an objective: the row dt grad(log m)^T qdot = K_r3.
-  const double scale = objective ? w * settings().dt : w;
+  const double scale = sign * (objective ? w * settings().dt : w);
   // Column by column with plain loops: Eigen's assignment of a block of
   // middle rows costs about three times the copy at these sizes (callgrind).
   const Eigen::Index n = A.cols();
@@ -280,11 +280,7 @@ bool HierarchicalQpSolver::LoadRowSpace(int k) {
   row_tasks_ = r;
   for (int j = 0; j < k; ++j) {
     for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
-      const int count = LoadLeastSquares(j, i, row_W_, nullptr, r);
-      for (int c = 0; c < n; ++c) {
-        for (int q = r; q < r + count; ++q) row_W_(q, c) = -row_W_(q, c);
-      }
-      r += count;
+      r += LoadLeastSquares(j, i, row_W_, nullptr, r, /*sign=*/-1.0);
     }
   }
   row_count_ = r;

@@ -147,7 +147,9 @@ class HierarchicalQpSolver : public IkSolver {
   }
   // Rows of an equality or objective task weighted by sqrt(K_t), into A (and
   // b, if not null) from `row` on; returns their number.
-  int LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b, int row) const;
+  // `sign` -1 loads the rows negated (the equality rows of W = [A; -C]).
+  int LoadLeastSquares(int level, int index, MatrixX& A, VectorX* b, int row,
+                       double sign = 1.0) const;
   // Level k with the slack eliminated (header); true: level_qdot_[k] and
   // slack_[k] hold its optimum. Each piece's QP is solved by the shortcut
   // (reduced_problem_[k], M_, h_ loaded) or, with `row_space`, in the row
