@@ -78,11 +78,12 @@ def inclusive_counts(callgrind_file):
 def measure(binary, scenario_file, solver, manipulability, work_dir):
     command = [binary, "track", "--solver", solver, "--manipulability", manipulability,
                "--scenario", scenario_file]
-    summary = json.loads(subprocess.run(command, check=True, capture_output=True,
-                                        text=True).stdout)
     out = os.path.join(work_dir, "callgrind.out")
-    subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out] + command,
-                   check=True, capture_output=True)
+    # One run: valgrind writes to stderr, the track summary (JSON) to stdout;
+    # with no clock in the solves, iterations and m are those of a plain run.
+    valgrind = ["valgrind", "-q", "--tool=callgrind", "--callgrind-out-file=" + out]
+    run = subprocess.run(valgrind + command, check=True, capture_output=True, text=True)
+    summary = json.loads(run.stdout)
     counts = inclusive_counts(out)
     os.remove(out)
     if "TrackPath" not in counts:
