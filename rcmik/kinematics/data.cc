@@ -1,5 +1,6 @@
 #include "rcmik/kinematics/data.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -77,6 +78,35 @@ void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<M
       J.col(j).tail<3>() = axis;
     }
   }
+}
+
+FrameJacobianCache::FrameJacobianCache(const Model& model, int capacity)
+    : entries_(static_cast<std::size_t>(std::max(capacity, 1))) {
+  for (Entry& e : entries_) e.J.setZero(6, model.num_joints());
+}
+
+void FrameJacobianCache::Invalidate() {
+  for (Entry& e : entries_) e.frame = -1;
+}
+
+const Matrix6X& FrameJacobianCache::Get(const Model& model, const Data& data, int frame) {
+  ++requests_;
+  for (Entry& e : entries_) {
+    if (e.frame == frame) {
+      e.used = requests_;
+      return e.J;
+    }
+  }
+  // An empty entry, else the least recently used one.
+  Entry* slot = &entries_.front();
+  for (Entry& e : entries_) {
+    if (slot->frame < 0) break;
+    if (e.frame < 0 || e.used < slot->used) slot = &e;
+  }
+  FrameJacobian(model, data, frame, slot->J);
+  slot->frame = frame;
+  slot->used = requests_;
+  return slot->J;
 }
 
 }  // namespace rcmik

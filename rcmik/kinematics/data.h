@@ -5,6 +5,7 @@
 // no call below allocates.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "rcmik/kinematics/model.h"
@@ -28,5 +29,31 @@ void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ve
 // frame's origin, expressed in the base frame. Columns of joints that do not move
 // the frame are zero. Requires ForwardKinematics at the same q.
 void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<Matrix6X> J);
+
+// The frame Jacobians of one configuration, each computed once: Get(frame)
+// computes it on its first request after Invalidate() and returns the stored
+// one after that, so that tasks on the same frame (the pose and the
+// manipulability at the tip) share it. Call Invalidate() after every
+// ForwardKinematics. Holds up to `capacity` frames (sized once, no call
+// below allocates); a request beyond them replaces the least recent one.
+class FrameJacobianCache {
+ public:
+  FrameJacobianCache(const Model& model, int capacity);
+
+  void Invalidate();
+  // Requires ForwardKinematics(model, data, q) at the q of the last
+  // Invalidate(). The reference is valid until the next Invalidate() or
+  // until `capacity` other frames have been requested.
+  const Matrix6X& Get(const Model& model, const Data& data, int frame);
+
+ private:
+  struct Entry {
+    Matrix6X J;
+    int frame = -1;          // -1: empty, or stale since the last Invalidate
+    std::uint64_t used = 0;  // request counter at the last use
+  };
+  std::vector<Entry> entries_;
+  std::uint64_t requests_ = 0;
+};
 
 }  // namespace rcmik

@@ -11,6 +11,10 @@
 
 namespace rcmik {
 namespace {
+// Frames whose Jacobians one configuration keeps: the tip (pose and
+// manipulability) and room for the frames of distance tasks.
+constexpr int kJacobianCacheFrames = 4;
+
 Stack DefaultStack(const Model& model, const std::optional<RcmGeometry>& rcm,
                    const SolverSettings& settings) {
   if (!rcm) return PaperStack(model, "", "", settings);
@@ -32,13 +36,12 @@ IkEvaluation::IkEvaluation(const IkProblem& problem)
       rcm_(problem.rcm()),
       data_(problem.model()),
       fk_q_(problem.num_joints()),
+      jacobians_(problem.model(), kJacobianCacheFrames),
       manipulability_workspace_(problem.num_joints()),
       own_rcm_state_(problem.model()),
-      J_ee_(6, problem.num_joints()),
       own_gradient_(problem.num_joints()),
       qdot_lower_(problem.num_joints()),
       qdot_upper_(problem.num_joints()) {
-  J_ee_.setZero();
   own_gradient_.setZero();
   qdot_lower_.setZero();
   qdot_upper_.setZero();
@@ -86,8 +89,10 @@ void IkEvaluation::SetTrocar(const Vector3& p_trocar_B) {
 void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
                                  bool with_jacobian, bool with_objectives) {
   const Vector3 trocar = rcm_ ? rcm_->p_trocar_B : Vector3::Zero();
-  const TaskContext context{model(), data_, q, X_BEd, trocar, with_jacobian};
-  const TaskContext value_context{model(), data_, q, X_BEd, trocar, false};
+  const TaskContext context{model(), data_,         q,           X_BEd,
+                            trocar,  with_jacobian, &jacobians_, configuration_};
+  const TaskContext value_context{model(), data_, q,           X_BEd,
+                                  trocar,  false, &jacobians_, configuration_};
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
     const bool objective = t.task->kind() == TaskKind::kObjective;
@@ -127,6 +132,8 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
     ForwardKinematics(model, data_, q);
     fk_q_ = q;
     fk_valid_ = true;
+    ++configuration_;
+    jacobians_.Invalidate();
   }
   EvaluateStack(q, X_BEd, with_tasks, with_objectives);
   pose_error_ = pose_rows_ ? pose_rows_->value.norm() : PoseError(data_.X_BF[tip], X_BEd).norm();
@@ -138,11 +145,11 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
   if (manipulability_rows_) {
     manipulability_ = ManipulabilityTask::Manipulability(*manipulability_rows_->workspace);
   } else {
-    FrameJacobian(model, data_, tip, J_ee_);
+    const Matrix6X& J_ee = jacobians_.Get(model, data_, tip);
     manipulability_ = with_tasks && with_objectives
-                          ? ManipulabilityAndGradient(J_ee_, ManipulabilityKind::kFull,
+                          ? ManipulabilityAndGradient(J_ee, ManipulabilityKind::kFull,
                                                       manipulability_workspace_, own_gradient_)
-                          : Manipulability(J_ee_);
+                          : Manipulability(J_ee);
   }
   if (!with_tasks) return;
   const double inv_dt = 1.0 / settings().dt;

@@ -164,10 +164,12 @@ class IkEvaluation {
   // q (a trial accepted, then stepped from) does not repeat them.
   VectorX fk_q_;
   bool fk_valid_ = false;
+  // Counts the ForwardKinematics runs: TaskContext::configuration of data_.
+  std::uint64_t configuration_ = 0;
+  FrameJacobianCache jacobians_;  // of data_'s configuration
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState own_rcm_state_;
   const RcmState* rcm_state_ = &own_rcm_state_;
-  Matrix6X J_ee_;
   double pose_error_ = 0.0;
   double manipulability_ = 0.0;
   bool rcm_valid_ = true;

@@ -15,6 +15,9 @@ struct ManipulabilityTaskWorkspace final : TaskWorkspace {
   VectorX gradient;
   ManipulabilityWorkspace scratch;
   double m = 0.0;
+  // TaskContext::configuration of m (and of the gradient if has_gradient).
+  std::uint64_t configuration = 0;
+  bool has_gradient = false;
 };
 
 }  // namespace
@@ -41,13 +44,24 @@ const VectorX& ManipulabilityTask::Gradient(const TaskWorkspace& workspace) {
 bool ManipulabilityTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
                                   Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
   auto& ws = static_cast<ManipulabilityTaskWorkspace&>(workspace);
-  FrameJacobian(ctx.model, ctx.data, tip_frame_, ws.J);
+  // At a configuration evaluated before (a trial, then the step from it), m
+  // and the gradient are those computed there.
+  const bool same = ctx.configuration != 0 && ctx.configuration == ws.configuration;
   if (!ctx.with_jacobian) {
-    ws.m = rcmik::Manipulability(ws.J, kind_);
+    if (!same) {
+      ws.m = rcmik::Manipulability(ctx.FrameJacobian(tip_frame_, ws.J), kind_);
+      ws.configuration = ctx.configuration;
+      ws.has_gradient = false;
+    }
     value[0] = std::log(std::max(ws.m, kMinManipulability));
     return std::isfinite(value[0]);
   }
-  ws.m = ManipulabilityAndGradient(ws.J, kind_, ws.scratch, ws.gradient);
+  if (!same || !ws.has_gradient) {
+    ws.m = ManipulabilityAndGradient(ctx.FrameJacobian(tip_frame_, ws.J), kind_, ws.scratch,
+                                     ws.gradient);
+    ws.configuration = ctx.configuration;
+    ws.has_gradient = true;
+  }
   const double m = std::max(ws.m, kMinManipulability);
   value[0] = std::log(m);
   jacobian.row(0) = ws.gradient.transpose() / m;

@@ -52,17 +52,17 @@ bool PoseTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen:
                         Eigen::Ref<MatrixX> jacobian) const {
   auto& ws = static_cast<PoseWorkspace&>(workspace);
   const Pose& X_BE = ctx.data.X_BF[tip_frame_];
-  if (ctx.with_jacobian) FrameJacobian(ctx.model, ctx.data, tip_frame_, ws.J);
+  const Matrix6X& J = ctx.with_jacobian ? ctx.FrameJacobian(tip_frame_, ws.J) : ws.J;
   if (variant_ == PoseVariant::kFull) {
     value = PoseError(X_BE, ctx.X_BEd);
     if (ctx.with_jacobian) {
-      PoseErrorJacobian(X_BE, ctx.X_BEd, ws.J, ws.A);
+      PoseErrorJacobian(X_BE, ctx.X_BEd, J, ws.A);
       jacobian = -ws.A;
     }
     return value.allFinite();
   }
   value.head<3>() = ctx.X_BEd.translation() - X_BE.translation();
-  if (ctx.with_jacobian) jacobian.topRows(3) = -ws.J.topRows(3);
+  if (ctx.with_jacobian) jacobian.topRows(3) = -J.topRows(3);
   if (variant_ == PoseVariant::kAxis) {
     const Vector3 a_E = X_BE.linear() * axis_E_;
     const Vector3 a_d = ctx.X_BEd.linear() * axis_E_;
@@ -70,7 +70,7 @@ bool PoseTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen:
     value.tail<2>() = U.transpose() * a_E;
     // d a_E / dq = w x a_E = -[a_E]x J_w.
     if (ctx.with_jacobian) {
-      jacobian.bottomRows(2).noalias() = -(U.transpose() * Skew(a_E)) * ws.J.bottomRows(3);
+      jacobian.bottomRows(2).noalias() = -(U.transpose() * Skew(a_E)) * J.bottomRows(3);
     }
     ws.axis_angle = std::atan2(a_E.cross(a_d).norm(), a_E.dot(a_d));
   }

@@ -36,6 +36,12 @@ enum class TaskKind { kEquality, kInequality, kObjective };
 // Without with_jacobian only the value (and what Error reads) is wanted, e.g.
 // by a line-search trial: a task may then leave the Jacobian as it is and
 // skip the work (value-only mode; the value must equal the full evaluation's).
+//
+// An evaluator that evaluates several tasks, or one configuration more than
+// once (a trial, then the step from it), may pass a Jacobian cache and a
+// configuration id: tasks on the same frame then share its Jacobian, and a
+// task may keep what it computed for an id (nonzero; the same id means the
+// same q and kinematics) instead of computing it again.
 struct TaskContext {
   const Model& model;
   const Data& data;
@@ -43,6 +49,16 @@ struct TaskContext {
   const Pose& X_BEd;
   const Vector3& p_trocar_B;
   bool with_jacobian = true;
+  FrameJacobianCache* jacobians = nullptr;  // null: each task computes its own
+  std::uint64_t configuration = 0;          // 0: unknown, nothing may be kept
+
+  // The geometric Jacobian of `frame` at this configuration: the cache's, or
+  // computed into `scratch`.
+  const Matrix6X& FrameJacobian(int frame, Matrix6X& scratch) const {
+    if (jacobians != nullptr) return jacobians->Get(model, data, frame);
+    rcmik::FrameJacobian(model, data, frame, scratch);
+    return scratch;
+  }
 };
 
 // Per-task scratch space, sized for one model.

@@ -22,6 +22,7 @@ TEST(Allocation, KinematicsCallsDoNotAllocate) {
   const RcmGeometry rcm = RcmGeometry::FromLinks(model, "interface_link", "pitch_link_1",
                                                  Vector3(0.406, -0.024, 0.415));
   RcmState rcm_state(model);
+  FrameJacobianCache cache(model, 2);
   Pose target = Pose::Identity();
   target.translation() = Vector3(0.47, -0.02, 0.26);
 
@@ -30,6 +31,10 @@ TEST(Allocation, KinematicsCallsDoNotAllocate) {
     q[k % n] += 0.01;
     ForwardKinematics(model, data, q);
     FrameJacobian(model, data, model.tip_frame(), J);
+    cache.Invalidate();
+    cache.Get(model, data, model.tip_frame());
+    cache.Get(model, data, 0);
+    cache.Get(model, data, 1);
     ManipulabilityAndGradient(J, ManipulabilityKind::kFull, workspace, gradient);
     ManipulabilityAndGradient(J, ManipulabilityKind::kTranslational, workspace, gradient);
     ComputeRcm(model, data, rcm, rcm_state);

@@ -100,6 +100,36 @@ TEST_P(Derivatives, FrameJacobianOfEveryFrame) {
   }
 }
 
+// The cache returns FrameJacobian's matrix exactly, for more frames than it
+// holds (the least recently used one is replaced and recomputed when asked
+// again), and the new configuration's after Invalidate().
+TEST_P(Derivatives, FrameJacobianCacheEqualsFrameJacobian) {
+  FrameJacobianCache cache(*model_, 2);
+  const int frames = model_->num_frames();
+  for (int k = 0; k < 4; ++k) {
+    const VectorX q = RandomQ(k);
+    std::vector<Matrix6X> expected;
+    for (int frame = 0; frame < frames; ++frame) expected.push_back(Jacobian(q, frame));
+    ForwardKinematics(*model_, *data_, q);
+    cache.Invalidate();
+    // Each frame twice in a row (a hit), then all again in reverse (misses
+    // for the frames replaced since).
+    for (int frame = 0; frame < frames; ++frame) {
+      EXPECT_EQ(cache.Get(*model_, *data_, frame), expected[frame]) << "frame " << frame;
+      EXPECT_EQ(cache.Get(*model_, *data_, frame), expected[frame]) << "frame " << frame;
+    }
+    for (int frame = frames - 1; frame >= 0; --frame) {
+      EXPECT_EQ(cache.Get(*model_, *data_, frame), expected[frame]) << "frame " << frame;
+    }
+    // Two frames alternating stay in the cache and keep their values.
+    const int a = model_->tip_frame(), b = frames / 2;
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_EQ(cache.Get(*model_, *data_, a), expected[a]);
+      EXPECT_EQ(cache.Get(*model_, *data_, b), expected[b]);
+    }
+  }
+}
+
 TEST_P(Derivatives, ManipulabilityGradient) {
   ManipulabilityWorkspace workspace(n());
   VectorX gradient(n());

@@ -96,85 +96,134 @@ TaskSpec GenericSpec(const std::string& type, const Model& model, const std::str
   return spec;
 }
 
-class EveryTask : public ::testing::TestWithParam<Chain> {};
+// Every registered task type on one chain, with a common target and trocar.
+class EveryTask : public ::testing::TestWithParam<Chain> {
+ protected:
+  EveryTask()
+      : model_(LoadChain(GetParam().urdf)),
+        shaft_to_(ShaftEnd(model_, GetParam())),
+        X_BEd_(Exp6((Vector6() << 0.4, -0.1, 0.3, 0.3, -0.2, 0.5).finished())),
+        trocar_(0.45, -0.02, 0.4) {}
 
-TEST_P(EveryTask, JacobianMatchesCentralDifferences) {
-  const Chain& chain = GetParam();
-  const Model model = LoadChain(chain.urdf);
-  const std::string shaft_to = ShaftEnd(model, chain);
-  const Pose X_BEd = Exp6((Vector6() << 0.4, -0.1, 0.3, 0.3, -0.2, 0.5).finished());
-  const Vector3 trocar(0.45, -0.02, 0.4);
-  const TaskBuildContext context{model, chain.shaft_from, shaft_to};
-
-  for (const std::string& type : TaskTypes()) {
-    // Four variants (point/segment x sphere/plane) matter for distance only.
-    const int variants = type == "distance" ? 4 : 1;
-    for (int variant = 0; variant < variants; ++variant) {
-      const auto task =
-          MakeTask(GenericSpec(type, model, chain.shaft_from, shaft_to, variant), context, type);
-      for (int k = 0; k < kConfigurations; ++k) {
-        const VectorX q = RandomConfiguration(model.lower_limits(), model.upper_limits(), 300 + k);
-        auto ws = task->MakeWorkspace(model);
-        const std::string where = std::string(chain.urdf) + " " + type + " variant " +
-                                  std::to_string(variant) + " q#" + std::to_string(k);
-        if (type == "rcm") {
-          // The rows with the basis frozen at q's shaft direction: the exact
-          // Jacobian the NLP backends use (at q it equals the moving basis').
-          Value(*task, model, *ws, q, X_BEd, trocar);
-          RcmTask::FreezeBasis(*ws, RcmTask::State(*ws).shaft_direction_B);
-        }
-        ExpectJacobianMatchesDifferences(*task, model, *ws, q, X_BEd, trocar, where);
+  // fn(task, type, where) for every type, and for distance its four variants
+  // (point/segment x sphere/plane); `where` names the chain, type and variant.
+  template <typename Fn>
+  void ForEachTask(Fn fn) const {
+    const Chain& chain = GetParam();
+    const TaskBuildContext context{model_, chain.shaft_from, shaft_to_};
+    for (const std::string& type : TaskTypes()) {
+      const int variants = type == "distance" ? 4 : 1;
+      for (int variant = 0; variant < variants; ++variant) {
+        const auto task = MakeTask(GenericSpec(type, model_, chain.shaft_from, shaft_to_, variant),
+                                   context, type);
+        fn(*task, type,
+           std::string(chain.urdf) + " " + type + " variant " + std::to_string(variant));
       }
     }
   }
+
+  const Model model_;
+  const std::string shaft_to_;
+  const Pose X_BEd_;
+  const Vector3 trocar_;
+};
+
+TEST_P(EveryTask, JacobianMatchesCentralDifferences) {
+  ForEachTask([&](const Task& task, const std::string& type, const std::string& name) {
+    for (int k = 0; k < kConfigurations; ++k) {
+      const VectorX q = RandomConfiguration(model_.lower_limits(), model_.upper_limits(), 300 + k);
+      auto ws = task.MakeWorkspace(model_);
+      const std::string where = name + " q#" + std::to_string(k);
+      if (type == "rcm") {
+        // The rows with the basis frozen at q's shaft direction: the exact
+        // Jacobian the NLP backends use (at q it equals the moving basis').
+        Value(task, model_, *ws, q, X_BEd_, trocar_);
+        RcmTask::FreezeBasis(*ws, RcmTask::State(*ws).shaft_direction_B);
+      }
+      ExpectJacobianMatchesDifferences(task, model_, *ws, q, X_BEd_, trocar_, where);
+    }
+  });
 }
 
 // The value-only mode (TaskContext::with_jacobian false, the line-search
 // trials of IkSolver) gives the full evaluation's value and error exactly,
 // for every registered type, from a workspace that last evaluated elsewhere.
 TEST_P(EveryTask, ValueOnlyEqualsTheFullEvaluation) {
-  const Chain& chain = GetParam();
-  const Model model = LoadChain(chain.urdf);
-  const std::string shaft_to = ShaftEnd(model, chain);
-  const Pose X_BEd = Exp6((Vector6() << 0.4, -0.1, 0.3, 0.3, -0.2, 0.5).finished());
-  const Vector3 trocar(0.45, -0.02, 0.4);
-  const TaskBuildContext context{model, chain.shaft_from, shaft_to};
-  Data data(model);
-  for (const std::string& type : TaskTypes()) {
-    const int variants = type == "distance" ? 4 : 1;
-    for (int variant = 0; variant < variants; ++variant) {
-      const auto task =
-          MakeTask(GenericSpec(type, model, chain.shaft_from, shaft_to, variant), context, type);
-      auto full_ws = task->MakeWorkspace(model);
-      auto value_ws = task->MakeWorkspace(model);
-      VectorX full(task->rows()), value_only(task->rows());
-      MatrixX jacobian(task->rows(), model.num_joints());
-      for (int k = 0; k < kConfigurations; ++k) {
-        const VectorX q = RandomConfiguration(model.lower_limits(), model.upper_limits(), 500 + k);
-        const std::string where = std::string(chain.urdf) + " " + type + " variant " +
-                                  std::to_string(variant) + " q#" + std::to_string(k);
-        ForwardKinematics(model, data, q);
-        const bool full_ok =
-            task->Evaluate({model, data, q, X_BEd, trocar}, *full_ws, full, jacobian);
-        const bool value_ok =
-            task->Evaluate({model, data, q, X_BEd, trocar, /*with_jacobian=*/false}, *value_ws,
-                           value_only, jacobian);
-        EXPECT_EQ(value_ok, full_ok) << where;
-        EXPECT_EQ(value_only, full) << where;
-        EXPECT_EQ(task->Error(*value_ws, value_only), task->Error(*full_ws, full)) << where;
-        if (type == "manipulability" || type == "translational_manipulability") {
-          EXPECT_EQ(ManipulabilityTask::Manipulability(*value_ws),
-                    ManipulabilityTask::Manipulability(*full_ws))
-              << where;
-        }
-        if (type == "rcm") {
-          EXPECT_EQ(RcmTask::State(*value_ws).residual_B, RcmTask::State(*full_ws).residual_B)
-              << where;
-          EXPECT_EQ(RcmTask::State(*value_ws).error, RcmTask::State(*full_ws).error) << where;
+  Data data(model_);
+  ForEachTask([&](const Task& task, const std::string& type, const std::string& name) {
+    auto full_ws = task.MakeWorkspace(model_);
+    auto value_ws = task.MakeWorkspace(model_);
+    VectorX full(task.rows()), value_only(task.rows());
+    MatrixX jacobian(task.rows(), model_.num_joints());
+    for (int k = 0; k < kConfigurations; ++k) {
+      const VectorX q = RandomConfiguration(model_.lower_limits(), model_.upper_limits(), 500 + k);
+      const std::string where = name + " q#" + std::to_string(k);
+      ForwardKinematics(model_, data, q);
+      const bool full_ok =
+          task.Evaluate({model_, data, q, X_BEd_, trocar_}, *full_ws, full, jacobian);
+      const bool value_ok =
+          task.Evaluate({model_, data, q, X_BEd_, trocar_, /*with_jacobian=*/false}, *value_ws,
+                        value_only, jacobian);
+      EXPECT_EQ(value_ok, full_ok) << where;
+      EXPECT_EQ(value_only, full) << where;
+      EXPECT_EQ(task.Error(*value_ws, value_only), task.Error(*full_ws, full)) << where;
+      if (type == "manipulability" || type == "translational_manipulability") {
+        EXPECT_EQ(ManipulabilityTask::Manipulability(*value_ws),
+                  ManipulabilityTask::Manipulability(*full_ws))
+            << where;
+      }
+      if (type == "rcm") {
+        EXPECT_EQ(RcmTask::State(*value_ws).residual_B, RcmTask::State(*full_ws).residual_B)
+            << where;
+        EXPECT_EQ(RcmTask::State(*value_ws).error, RcmTask::State(*full_ws).error) << where;
+      }
+    }
+  });
+}
+
+// What IkEvaluation passes (a shared FrameJacobianCache and a configuration
+// id) changes nothing: through value-only and full evaluations at the same
+// configuration, in both orders, and across configurations, every value and
+// Jacobian equals that of the same task evaluated alone, bit for bit. Two
+// workspaces of each task share the cache, as the pose and the
+// manipulability share the tip's Jacobian.
+TEST_P(EveryTask, SharedJacobiansAndKeptValuesChangeNothing) {
+  Data data(model_);
+  FrameJacobianCache cache(model_, 2);
+  std::uint64_t configuration = 0;
+  ForEachTask([&](const Task& task, const std::string&, const std::string& name) {
+    auto shared_ws = task.MakeWorkspace(model_);
+    auto other_ws = task.MakeWorkspace(model_);
+    const int rows = task.rows(), n = model_.num_joints();
+    VectorX shared(rows), other(rows), alone(rows);
+    MatrixX shared_jacobian = MatrixX::Zero(rows, n), other_jacobian = MatrixX::Zero(rows, n);
+    MatrixX alone_jacobian(rows, n);
+    for (int k = 0; k < kConfigurations; ++k) {
+      const VectorX q = RandomConfiguration(model_.lower_limits(), model_.upper_limits(), 700 + k);
+      const std::string where = name + " q#" + std::to_string(k);
+      ForwardKinematics(model_, data, q);
+      cache.Invalidate();
+      ++configuration;
+      auto alone_ws = task.MakeWorkspace(model_);
+      ASSERT_TRUE(
+          task.Evaluate({model_, data, q, X_BEd_, trocar_}, *alone_ws, alone, alone_jacobian))
+          << where;
+      // Odd k: value-only first (a trial), then full (the step from it).
+      for (const bool with_jacobian : {k % 2 == 1, k % 2 == 0, true}) {
+        const TaskContext ctx{model_,  data,          q,      X_BEd_,
+                              trocar_, with_jacobian, &cache, configuration};
+        ASSERT_TRUE(task.Evaluate(ctx, *shared_ws, shared, shared_jacobian)) << where;
+        ASSERT_TRUE(task.Evaluate(ctx, *other_ws, other, other_jacobian)) << where;
+        EXPECT_EQ(shared, alone) << where;
+        EXPECT_EQ(other, alone) << where;
+        EXPECT_EQ(task.Error(*shared_ws, shared), task.Error(*alone_ws, alone)) << where;
+        if (with_jacobian) {
+          EXPECT_EQ(shared_jacobian, alone_jacobian) << where;
+          EXPECT_EQ(other_jacobian, alone_jacobian) << where;
         }
       }
     }
-  }
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Chains, EveryTask, ::testing::ValuesIn(kChains),
