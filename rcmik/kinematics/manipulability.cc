@@ -1,12 +1,61 @@
 #include "rcmik/kinematics/manipulability.h"
 
-#include <Eigen/Cholesky>
+#include <cmath>
 
 namespace rcmik {
 namespace {
 
 // det(J J^T) below this counts as singular: m is not differentiable there.
 constexpr double kSingularDeterminant = 1e-300;
+
+// Cholesky A = L L^T of a small symmetric matrix (lower triangle read), with
+// loops of compile-time length that the compiler unrolls: Eigen's LLT of a
+// fixed 6 x 6 matrix costs about 700 instructions per factorisation here
+// (callgrind), several times the arithmetic, and every evaluation of m
+// factors one.
+template <int Rows>
+struct SmallCholesky {
+  double L[Rows][Rows] = {};  // L[i][j], j <= i
+
+  // False where a pivot is not positive (A not positive definite, or NaN).
+  bool Factor(const Eigen::Matrix<double, Rows, Rows>& A) {
+    for (int j = 0; j < Rows; ++j) {
+      double pivot = A(j, j);
+      for (int k = 0; k < j; ++k) pivot -= L[j][k] * L[j][k];
+      if (!(pivot > 0.0)) return false;
+      const double diagonal = std::sqrt(pivot);
+      L[j][j] = diagonal;
+      const double inverse = 1.0 / diagonal;
+      for (int i = j + 1; i < Rows; ++i) {
+        double sum = A(i, j);
+        for (int k = 0; k < j; ++k) sum -= L[i][k] * L[j][k];
+        L[i][j] = sum * inverse;
+      }
+    }
+    return true;
+  }
+  double DiagonalProduct() const {
+    double product = 1.0;
+    for (int i = 0; i < Rows; ++i) product *= L[i][i];
+    return product;
+  }
+  // x = A^-1 b (forward, then back substitution).
+  template <typename In, typename Out>
+  void Solve(const In& b, Out&& x) const {
+    double y[Rows];
+    for (int i = 0; i < Rows; ++i) {
+      double sum = b[i];
+      for (int k = 0; k < i; ++k) sum -= L[i][k] * y[k];
+      y[i] = sum / L[i][i];
+    }
+    for (int i = Rows - 1; i >= 0; --i) {
+      double sum = y[i];
+      for (int k = i + 1; k < Rows; ++k) sum -= L[k][i] * y[k];
+      y[i] = sum / L[i][i];
+    }
+    for (int i = 0; i < Rows; ++i) x[i] = y[i];
+  }
+};
 
 template <int Rows>
 double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<VectorX>* gradient) {
@@ -15,11 +64,9 @@ double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<Vect
   // kernel (packing, blocking) costs more than the arithmetic at n ~ 10.
   Eigen::Matrix<double, Rows, Rows> A = Eigen::Matrix<double, Rows, Rows>::Zero();
   for (Eigen::Index i = 0; i < Js.cols(); ++i) A.noalias() += Js.col(i) * Js.col(i).transpose();
-  const Eigen::LLT<Eigen::Matrix<double, Rows, Rows>> llt(A);
+  SmallCholesky<Rows> cholesky;
   double m = 0.0;
-  if (llt.info() == Eigen::Success) {
-    m = llt.matrixLLT().diagonal().prod();  // sqrt(det A) = prod diag(L)
-  }
+  if (cholesky.Factor(A)) m = cholesky.DiagonalProduct();  // sqrt(det A) = prod diag(L)
   if (gradient == nullptr) return m * m > kSingularDeterminant ? m : 0.0;
   Eigen::Ref<VectorX>& g = *gradient;
   if (!(m * m > kSingularDeterminant)) {
@@ -30,7 +77,7 @@ double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<Vect
   //   S_i = sum_{j>=i} v_j x Bv_j + w_j x Bw_j,  P_i = sum_{j<i} Bv_j x w_j,
   //   dm/dq_i = m (w_i . S_i + v_i . P_i)        (see manipulability.h).
   const int n = static_cast<int>(J.cols());
-  for (int i = 0; i < n; ++i) B->col(i).head<Rows>() = llt.solve(Js.col(i));
+  for (int i = 0; i < n; ++i) cholesky.Solve(Js.col(i), B->col(i));
   Vector3 suffix = Vector3::Zero();
   for (int i = n - 1; i >= 0; --i) {
     suffix += J.col(i).head<3>().cross(B->col(i).head<3>());

@@ -114,16 +114,6 @@ void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose&
   }
 }
 
-double IkEvaluation::top_level_error_ratio() const {
-  double ratio = 0.0;
-  if (level_rows_.empty()) return ratio;
-  for (std::size_t i = 0; i < level_rows_[0].size(); ++i) {
-    const StackTask& t = stack().levels[0][i];
-    if (t.blocks_convergence()) ratio = std::max(ratio, level_rows_[0][i].error / t.tolerance);
-  }
-  return ratio;
-}
-
 void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_tasks,
                             bool with_objectives) {
   const Model& model = problem_.model();
@@ -136,6 +126,7 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
     jacobians_.Invalidate();
   }
   EvaluateStack(q, X_BEd, with_tasks, with_objectives);
+  UpdateErrorRatios();
   pose_error_ = pose_rows_ ? pose_rows_->value.norm() : PoseError(data_.X_BF[tip], X_BEd).norm();
   if (rcm_rows_) {
     rcm_valid_ = rcm_rows_->valid;
@@ -157,26 +148,29 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
   qdot_upper_ = ((model.upper_limits() - q) * inv_dt).cwiseMin(model.velocity_limits());
 }
 
-double IkEvaluation::error_ratio() const { return ErrorRatio(/*inequalities_only=*/false); }
-
-double IkEvaluation::inequality_error_ratio() const {
-  return ErrorRatio(/*inequalities_only=*/true);
-}
-
-double IkEvaluation::ErrorRatio(bool inequalities_only) const {
-  double ratio = 0.0;
-  auto add = [&](const StackTask& t, const TaskRows& rows) {
-    if (inequalities_only && t.task->kind() != TaskKind::kInequality) return;
-    if (t.blocks_convergence()) ratio = std::max(ratio, rows.error / t.tolerance);
+void IkEvaluation::UpdateErrorRatios() {
+  // max over the blocking tasks of error / tolerance: of level 1, of every
+  // task and constraint, of the inequalities alone.
+  top_level_error_ratio_ = 0.0;
+  error_ratio_ = 0.0;
+  inequality_error_ratio_ = 0.0;
+  auto add = [&](const StackTask& t, const TaskRows& rows, bool top) {
+    if (!t.blocks_convergence()) return;
+    const double ratio = rows.error / t.tolerance;
+    error_ratio_ = std::max(error_ratio_, ratio);
+    if (top) top_level_error_ratio_ = std::max(top_level_error_ratio_, ratio);
+    if (t.task->kind() == TaskKind::kInequality) {
+      inequality_error_ratio_ = std::max(inequality_error_ratio_, ratio);
+    }
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
-    for (std::size_t i = 0; i < level_rows_[k].size(); ++i)
-      add(stack().levels[k][i], level_rows_[k][i]);
+    for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
+      add(stack().levels[k][i], level_rows_[k][i], k == 0);
+    }
   }
   for (std::size_t j = 0; j < constraint_rows_.size(); ++j) {
-    add(stack().constraints[j], constraint_rows_[j]);
+    add(stack().constraints[j], constraint_rows_[j], false);
   }
-  return ratio;
 }
 
 bool IkEvaluation::Converged() const {

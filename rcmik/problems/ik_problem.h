@@ -130,12 +130,12 @@ class IkEvaluation {
   double min_clearance() const { return min_clearance_; }
   // The error of the top level relative to its tolerances: max over its
   // tasks of error / tolerance (0 if it has no blocking task).
-  double top_level_error_ratio() const;
+  double top_level_error_ratio() const { return top_level_error_ratio_; }
   // The same over every task and constraint of the stack.
-  double error_ratio() const;
+  double error_ratio() const { return error_ratio_; }
   // The same over the inequality tasks and constraints alone (0 without
   // any): how far the hard constraints are violated, in tolerances.
-  double inequality_error_ratio() const;
+  double inequality_error_ratio() const { return inequality_error_ratio_; }
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max;
   // after an Evaluate with tasks.
@@ -145,7 +145,7 @@ class IkEvaluation {
  private:
   void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian,
                      bool with_objectives);
-  double ErrorRatio(bool inequalities_only) const;
+  void UpdateErrorRatios();  // the three ratios above, after EvaluateStack
   TaskRows MakeRows(const StackTask& t) const;
 
   const IkProblem& problem_;
@@ -170,6 +170,7 @@ class IkEvaluation {
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState own_rcm_state_;
   const RcmState* rcm_state_ = &own_rcm_state_;
+  double top_level_error_ratio_ = 0.0, error_ratio_ = 0.0, inequality_error_ratio_ = 0.0;
   double pose_error_ = 0.0;
   double manipulability_ = 0.0;
   bool rcm_valid_ = true;

@@ -3,6 +3,9 @@
 // 3 x n), J_rcm and the pose-error Jacobian.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -139,6 +142,11 @@ TEST_P(Derivatives, ManipulabilityGradient) {
       const Matrix6X J = Jacobian(q, model_->tip_frame());
       const double m = ManipulabilityAndGradient(J, kind, workspace, gradient);
       ASSERT_NEAR(m, Manipulability(J, kind), 1e-15);
+      // m itself, against sqrt(det(J J^T)) by Eigen's partial-pivoting LU.
+      const int rows = kind == ManipulabilityKind::kFull ? 6 : 3;
+      const MatrixX Js = J.topRows(rows);
+      const double det = (Js * Js.transpose()).partialPivLu().determinant();
+      EXPECT_NEAR(m, det > 0.0 ? std::sqrt(det) : 0.0, 1e-12 * std::max(1.0, m));
       auto f = [&](const VectorX& qq) -> VectorX {
         return VectorX::Constant(1, Manipulability(Jacobian(qq, model_->tip_frame()), kind));
       };
