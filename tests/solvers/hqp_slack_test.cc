@@ -128,7 +128,8 @@ TEST(HierarchicalQpSlack, StepsEqualTheSlackFormulation) {
     // higher levels' task values but not their null-space motion.
     // Tolerance: the eliminated and the [u; s] forms round differently in
     // problems whose curvature spans K_w = 1e4 to K_d = 1e-9; measured
-    // largest difference 4.1e-7 relative.
+    // largest difference 3.5e-7 relative (4.1e-7 before the paths moved by
+    // rounding at ab24f6c).
     for (int level = 0; level < static_cast<int>(reference.size()); ++level) {
       const double difference =
           (hqp.level_solution(level) - reference[level]).lpNorm<Eigen::Infinity>() /
