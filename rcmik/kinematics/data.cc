@@ -81,7 +81,7 @@ void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<M
 }
 
 FrameJacobianCache::FrameJacobianCache(const Model& model, int capacity)
-    : entries_(static_cast<std::size_t>(std::max(capacity, 1))) {
+    : entries_(static_cast<std::size_t>(std::max(capacity, 2))) {
   for (Entry& e : entries_) e.J.setZero(6, model.num_joints());
 }
 

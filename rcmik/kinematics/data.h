@@ -34,8 +34,9 @@ void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<M
 // computes it on its first request after Invalidate() and returns the stored
 // one after that, so that tasks on the same frame (the pose and the
 // manipulability at the tip) share it. Call Invalidate() after every
-// ForwardKinematics. Holds up to `capacity` frames (sized once, no call
-// below allocates); a request beyond them replaces the least recent one.
+// ForwardKinematics. Holds up to `capacity` frames, at least 2 (sized once,
+// no call below allocates); a request beyond them replaces the least
+// recently used one, so a task may hold two frames' Jacobians at once.
 class FrameJacobianCache {
  public:
   FrameJacobianCache(const Model& model, int capacity);

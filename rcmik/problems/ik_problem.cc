@@ -12,7 +12,7 @@
 namespace rcmik {
 namespace {
 // Frames whose Jacobians one configuration keeps: the tip (pose and
-// manipulability) and room for the frames of distance tasks.
+// manipulability) and the one or two frames of a distance task.
 constexpr int kJacobianCacheFrames = 4;
 
 Stack DefaultStack(const Model& model, const std::optional<RcmGeometry>& rcm,

@@ -63,10 +63,11 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
   auto& ws = static_cast<DistanceWorkspace&>(workspace);
   const Vector3 a = ctx.data.X_BF[frame_a_].translation();
   const Vector3 b = is_segment() ? Vector3(ctx.data.X_BF[frame_b_].translation()) : a;
+  const Matrix6X* J_a = &ws.J_a;
+  const Matrix6X* J_b = &ws.J_b;
   if (ctx.with_jacobian) {
-    FrameJacobian(ctx.model, ctx.data, frame_a_, ws.J_a);
-    if (!is_segment()) ws.J_b.setZero();
-    if (is_segment()) FrameJacobian(ctx.model, ctx.data, frame_b_, ws.J_b);
+    J_a = &ctx.FrameJacobian(frame_a_, ws.J_a);
+    if (is_segment()) J_b = &ctx.FrameJacobian(frame_b_, ws.J_b);
   }
 
   if (obstacle_ == Obstacle::kHalfSpace) {
@@ -75,8 +76,7 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
     const bool use_a = !is_segment() || d_a <= d_b;
     value[0] = (use_a ? d_a : d_b) - min_;
     if (ctx.with_jacobian) {
-      jacobian.row(0).noalias() =
-          plane_.normal_B.transpose() * (use_a ? ws.J_a : ws.J_b).topRows(3);
+      jacobian.row(0).noalias() = plane_.normal_B.transpose() * (use_a ? *J_a : *J_b).topRows(3);
     }
     return true;
   }
@@ -92,8 +92,8 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
   const Vector3 u = offset / centre_distance;
   value[0] = centre_distance - sphere_.radius - min_;
   if (!ctx.with_jacobian) return true;
-  jacobian.row(0).noalias() = (1.0 - t) * u.transpose() * ws.J_a.topRows(3);
-  if (is_segment()) jacobian.row(0).noalias() += t * u.transpose() * ws.J_b.topRows(3);
+  jacobian.row(0).noalias() = (1.0 - t) * u.transpose() * J_a->topRows(3);
+  if (is_segment()) jacobian.row(0).noalias() += t * u.transpose() * J_b->topRows(3);
   return true;
 }
 
