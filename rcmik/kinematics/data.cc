@@ -87,6 +87,7 @@ FrameJacobianCache::FrameJacobianCache(const Model& model, int capacity)
 
 void FrameJacobianCache::Invalidate() {
   for (Entry& e : entries_) e.frame = -1;
+  ++configuration_;
 }
 
 const Matrix6X& FrameJacobianCache::Get(const Model& model, const Data& data, int frame) {
@@ -97,11 +98,14 @@ const Matrix6X& FrameJacobianCache::Get(const Model& model, const Data& data, in
       return e.J;
     }
   }
-  // An empty entry, else the least recently used one.
+  // The first empty entry, else the least recently used one.
   Entry* slot = &entries_.front();
   for (Entry& e : entries_) {
-    if (slot->frame < 0) break;
-    if (e.frame < 0 || e.used < slot->used) slot = &e;
+    if (e.frame < 0) {
+      slot = &e;
+      break;
+    }
+    if (e.used < slot->used) slot = &e;
   }
   FrameJacobian(model, data, frame, slot->J);
   slot->frame = frame;

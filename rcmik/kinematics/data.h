@@ -41,7 +41,11 @@ class FrameJacobianCache {
  public:
   FrameJacobianCache(const Model& model, int capacity);
 
+  // The configuration changed: every frame is recomputed on request.
   void Invalidate();
+  // Counts the Invalidate() calls: an id of the configuration the cache is
+  // for (nonzero after the first call), e.g. TaskContext::configuration.
+  std::uint64_t configuration() const { return configuration_; }
   // Requires ForwardKinematics(model, data, q) at the q of the last
   // Invalidate(). The reference is valid until the next Invalidate() or
   // until `capacity` other frames have been requested.
@@ -55,6 +59,7 @@ class FrameJacobianCache {
   };
   std::vector<Entry> entries_;
   std::uint64_t requests_ = 0;
+  std::uint64_t configuration_ = 0;
 };
 
 }  // namespace rcmik

@@ -89,10 +89,11 @@ void IkEvaluation::SetTrocar(const Vector3& p_trocar_B) {
 void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd,
                                  bool with_jacobian, bool with_objectives) {
   const Vector3 trocar = rcm_ ? rcm_->p_trocar_B : Vector3::Zero();
+  const std::uint64_t configuration = jacobians_.configuration();
   const TaskContext context{model(), data_,         q,           X_BEd,
-                            trocar,  with_jacobian, &jacobians_, configuration_};
+                            trocar,  with_jacobian, &jacobians_, configuration};
   const TaskContext value_context{model(), data_, q,           X_BEd,
-                                  trocar,  false, &jacobians_, configuration_};
+                                  trocar,  false, &jacobians_, configuration};
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
     const bool objective = t.task->kind() == TaskKind::kObjective;
@@ -122,7 +123,6 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
     ForwardKinematics(model, data_, q);
     fk_q_ = q;
     fk_valid_ = true;
-    ++configuration_;
     jacobians_.Invalidate();
   }
   EvaluateStack(q, X_BEd, with_tasks, with_objectives);

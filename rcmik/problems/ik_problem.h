@@ -164,9 +164,9 @@ class IkEvaluation {
   // q (a trial accepted, then stepped from) does not repeat them.
   VectorX fk_q_;
   bool fk_valid_ = false;
-  // Counts the ForwardKinematics runs: TaskContext::configuration of data_.
-  std::uint64_t configuration_ = 0;
-  FrameJacobianCache jacobians_;  // of data_'s configuration
+  // Of data_'s configuration, invalidated at each ForwardKinematics; its
+  // configuration() is TaskContext::configuration.
+  FrameJacobianCache jacobians_;
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState own_rcm_state_;
   const RcmState* rcm_state_ = &own_rcm_state_;

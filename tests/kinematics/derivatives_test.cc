@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,7 @@ TEST_P(Derivatives, FrameJacobianCacheEqualsFrameJacobian) {
     for (int frame = 0; frame < frames; ++frame) expected.push_back(Jacobian(q, frame));
     ForwardKinematics(*model_, *data_, q);
     cache.Invalidate();
+    EXPECT_EQ(cache.configuration(), static_cast<std::uint64_t>(k + 1));
     // Each frame twice in a row (a hit), then all again in reverse (misses
     // for the frames replaced since).
     for (int frame = 0; frame < frames; ++frame) {

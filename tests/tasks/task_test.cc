@@ -190,7 +190,6 @@ TEST_P(EveryTask, ValueOnlyEqualsTheFullEvaluation) {
 TEST_P(EveryTask, SharedJacobiansAndKeptValuesChangeNothing) {
   Data data(model_);
   FrameJacobianCache cache(model_, 2);
-  std::uint64_t configuration = 0;
   ForEachTask([&](const Task& task, const std::string&, const std::string& name) {
     auto shared_ws = task.MakeWorkspace(model_);
     auto other_ws = task.MakeWorkspace(model_);
@@ -203,7 +202,6 @@ TEST_P(EveryTask, SharedJacobiansAndKeptValuesChangeNothing) {
       const std::string where = name + " q#" + std::to_string(k);
       ForwardKinematics(model_, data, q);
       cache.Invalidate();
-      ++configuration;
       auto alone_ws = task.MakeWorkspace(model_);
       ASSERT_TRUE(
           task.Evaluate({model_, data, q, X_BEd_, trocar_}, *alone_ws, alone, alone_jacobian))
@@ -211,7 +209,7 @@ TEST_P(EveryTask, SharedJacobiansAndKeptValuesChangeNothing) {
       // Odd k: value-only first (a trial), then full (the step from it).
       for (const bool with_jacobian : {k % 2 == 1, k % 2 == 0, true}) {
         const TaskContext ctx{model_,  data,          q,      X_BEd_,
-                              trocar_, with_jacobian, &cache, configuration};
+                              trocar_, with_jacobian, &cache, cache.configuration()};
         ASSERT_TRUE(task.Evaluate(ctx, *shared_ws, shared, shared_jacobian)) << where;
         ASSERT_TRUE(task.Evaluate(ctx, *other_ws, other, other_jacobian)) << where;
         EXPECT_EQ(shared, alone) << where;
