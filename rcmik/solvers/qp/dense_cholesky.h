@@ -1,7 +1,9 @@
 // Small dense Cholesky kernels of the QP backend (column-major, plain loops):
 // at n ~ 10-40 Eigen's dynamic-size factorisation and triangular solvers
-// spend more on dispatch and blocking than on the arithmetic. Used by
-// GoldfarbIdnaniSolver and EqualityQpShortcut.
+// spend more on dispatch and blocking than on the arithmetic. Up to 12 x 12
+// (without column ends), fully unrolled kernels of compile-time size. Used
+// by GoldfarbIdnaniSolver, EqualityQpShortcut and HierarchicalQpSolver's
+// row-space systems.
 #pragma once
 
 #include "rcmik/kinematics/types.h"

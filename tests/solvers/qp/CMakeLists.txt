@@ -10,5 +10,6 @@ if(RCMIK_WITH_IPOPT)
                  LIBS GTest::gmock rcmik_ipopt_qp)
 endif()
 rcmik_add_test(equality_qp_test SOURCES equality_qp_test.cc ${QP_TEST_SUPPORT})
+rcmik_add_test(dense_cholesky_test SOURCES dense_cholesky_test.cc)
 rcmik_add_test(qp_allocation_test SOURCES qp_allocation_test.cc ${QP_TEST_SUPPORT}
                LIBS rcmik_allocation_counter)
