@@ -35,12 +35,16 @@ void SecantModel::Update(const VectorX& q, const VectorX& gradient) {
       Bs_.noalias() = B_ * s_;
       const double a = 1.0 / s_.dot(Bs_);  // > 0: B is positive definite
       const double b = 1.0 / sy;
-      // The lower triangle, mirrored: B stays exactly symmetric.
+      // The lower triangle, column by column (contiguous), then mirrored: B
+      // stays exactly symmetric.
       for (Eigen::Index j = 0; j < n; ++j) {
+        double* column = &B_(0, j);
         for (Eigen::Index i = j; i < n; ++i) {
-          B_(i, j) += b * y_[i] * y_[j] - a * Bs_[i] * Bs_[j];
-          B_(j, i) = B_(i, j);
+          column[i] += b * y_[i] * y_[j] - a * Bs_[i] * Bs_[j];
         }
+      }
+      for (Eigen::Index j = 0; j < n; ++j) {
+        for (Eigen::Index i = j + 1; i < n; ++i) B_(j, i) = B_(i, j);
       }
       empty_ = false;
     }
