@@ -9,12 +9,13 @@ namespace rcmik {
 namespace {
 
 // The kernels at a compile-time size K <= kMaxFixedSize, fully unrolled: at
-// the sizes of the IK solvers' row-space and shortcut systems (2 to 12) the
-// runtime-size loops cost more in bounds, counters and SIMD prologues than
-// in arithmetic (callgrind: a 9 x 9 factorisation took 1.9k instructions).
-// The same operations in the same order as the runtime-size kernels; the
-// unrolled dot products of BackSubstitute are fused multiply-adds where the
-// vectorised loop multiplies first and then adds, so they round differently.
+// the sizes of the IK solvers' row-space and shortcut systems (2 to 12),
+// loops cost more in bounds, counters and SIMD prologues than in
+// arithmetic (callgrind: as loops, even at a compile-time size, a 9 x 9
+// factorisation took 1.9k instructions). The same operations in the same
+// order as the runtime-size kernels; the unrolled dot products of
+// BackSubstitute are fused multiply-adds where the vectorised loop
+// multiplies first and then adds, so they round differently.
 constexpr int kMaxFixedSize = 12;
 
 template <int K>
