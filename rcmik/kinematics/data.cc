@@ -17,26 +17,28 @@ Data::Data(const Model& model)
 namespace {
 
 // R <- R Rot(axis, angle). A joint axis along +-x, +-y or +-z (most URDF
-// joints) rotates two columns of R; any other takes the Rodrigues matrix.
-void RotateAboutAxis(const Vector3& axis, double angle, Eigen::Ref<Matrix3> R) {
-  for (int a = 0; a < 3; ++a) {
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    if (axis[b] != 0.0 || axis[c] != 0.0 || std::abs(axis[a]) != 1.0) continue;
-#if defined(__GLIBC__)
-    // One call for both (glibc's sincos: the same values as sin and cos,
-    // one range reduction); sin is odd, so axis[a] = -1 flips its sign.
-    double s = 0.0, co = 1.0;
-    sincos(angle, &s, &co);
-    s *= axis[a];
-#else
-    const double s = std::sin(axis[a] * angle), co = std::cos(angle);
-#endif
-    const Vector3 rb = R.col(b), rc = R.col(c);
-    R.col(b) = co * rb + s * rc;
-    R.col(c) = co * rc - s * rb;
+// joints; Frame::coordinate_axis, found at load) rotates two columns of R;
+// any other takes the Rodrigues matrix.
+void RotateAboutAxis(const Frame& frame, double angle, Eigen::Ref<Matrix3> R) {
+  const Vector3& axis = frame.axis_J;
+  const int a = frame.coordinate_axis;
+  if (a < 0) {
+    R = R * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     return;
   }
-  R = R * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+#if defined(__GLIBC__)
+  // One call for both (glibc's sincos: the same values as sin and cos,
+  // one range reduction); sin is odd, so axis[a] = -1 flips its sign.
+  double s = 0.0, co = 1.0;
+  sincos(angle, &s, &co);
+  s *= axis[a];
+#else
+  const double s = std::sin(axis[a] * angle), co = std::cos(angle);
+#endif
+  const Vector3 rb = R.col(b), rc = R.col(c);
+  R.col(b) = co * rb + s * rc;
+  R.col(c) = co * rc - s * rb;
 }
 
 }  // namespace
@@ -56,7 +58,7 @@ void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ve
     if (model.joints()[j].type == JointType::kPrismatic) {
       X_BF.translation() += q[j] * data.axis_B.col(j);
     } else {
-      RotateAboutAxis(frame.axis_J, q[j], X_BF.linear());
+      RotateAboutAxis(frame, q[j], X_BF.linear());
     }
   }
 }

@@ -135,6 +135,12 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
       if (!axis.allFinite()) throw InputError(where + ": <axis> has a non-finite value");
       if (axis.norm() < 1e-12) throw InputError(where + ": <axis> is zero");
       frame.axis_J = axis.normalized();
+      for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        if (frame.axis_J[b] == 0.0 && frame.axis_J[c] == 0.0 && std::abs(frame.axis_J[a]) == 1.0) {
+          frame.coordinate_axis = a;
+        }
+      }
 
       Joint joint;
       joint.name = uj->name;

@@ -32,6 +32,8 @@ struct Frame {
   Pose X_PJ = Pose::Identity();  // joint origin in the parent link frame
   int joint_index = -1;          // index into joints(), -1 for a fixed joint
   Vector3 axis_J = Vector3::Zero();  // unit joint axis in the joint frame (movable only)
+  // 0, 1 or 2 where axis_J is exactly +-x, +-y or +-z (most URDF joints), else -1.
+  int coordinate_axis = -1;
 };
 
 class Model {

@@ -18,16 +18,24 @@ namespace {
 // multiplies first and then adds, so they round differently.
 constexpr int kMaxFixedSize = 12;
 
+// Column j's pivot: false if it is not above min_pivot, else L_jj in place
+// and its inverse returned in `inverse`.
+inline bool TakePivot(double* __restrict__ lj, int j, double min_pivot, double& inverse) {
+  const double pivot = lj[j];
+  if (!(pivot > min_pivot)) return false;
+  const double diagonal = std::sqrt(pivot);
+  inverse = 1.0 / diagonal;
+  lj[j] = diagonal;
+  return true;
+}
+
 template <int K>
 bool FixedCholesky(double* __restrict__ l, std::ptrdiff_t stride, double min_pivot) {
 #pragma GCC unroll 12
   for (int j = 0; j < K; ++j) {
     double* __restrict__ lj = l + j * stride;
-    const double pivot = lj[j];
-    if (!(pivot > min_pivot)) return false;
-    const double diagonal = std::sqrt(pivot);
-    const double inverse = 1.0 / diagonal;
-    lj[j] = diagonal;
+    double inverse = 0.0;
+    if (!TakePivot(lj, j, min_pivot, inverse)) return false;
 #pragma GCC unroll 12
     for (int i = j + 1; i < K; ++i) lj[i] *= inverse;
 #pragma GCC unroll 12
@@ -94,11 +102,8 @@ bool CholeskyInPlace(MatrixX& M, int k, double min_pivot, int* column_end) {
   if (column_end == nullptr && k <= kMaxFixedSize) return kCholesky[k](l, stride, min_pivot);
   for (int j = 0; j < k; ++j) {
     double* __restrict__ lj = l + j * stride;
-    const double pivot = lj[j];
-    if (!(pivot > min_pivot)) return false;
-    const double diagonal = std::sqrt(pivot);
-    const double inverse = 1.0 / diagonal;
-    lj[j] = diagonal;
+    double inverse = 0.0;
+    if (!TakePivot(lj, j, min_pivot, inverse)) return false;
     int end = k;  // rows end.. of column j are zero (and stay zero when scaled)
     while (end > j + 1 && lj[end - 1] == 0.0) --end;
     if (column_end != nullptr) column_end[j] = end;
