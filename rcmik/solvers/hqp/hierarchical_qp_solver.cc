@@ -537,10 +537,9 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       }
     }
     // The level in qdot alone, qdot within the joint bounds (the slack-free
-    // problem: see the header for when it is the level's exact solution).
+    // problem: see the header for when it is the level's exact solution);
+    // its H and g, M_ and h_, are copied in only for the dual method below.
     QpProblem& reduced = reduced_problem_[k];
-    reduced.H = M_;
-    reduced.g = h_;
     reduced.lb = p.velocity_lower();
     reduced.ub = p.velocity_upper();
     int r = 0;
@@ -599,6 +598,8 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     // bound, e.g. a point that cannot converge) goes to [u; s] directly.
     const bool slack_free_above = k == 0 || slack_[k - 1].isZero(0.0);
     if (slack_free_above && !(k == 0 && slack_level_one_last_)) {
+      reduced.H = M_;
+      reduced.g = h_;
       const QpStatus status = reduced_qp_[k].Solve(reduced, reduced_solution_[k]);
       const bool exact = k > 0 || (status == QpStatus::kOptimal &&
                                    reduced_solution_[k].bound_multipliers.isZero(0.0));

@@ -30,7 +30,11 @@ bool EqualityQpShortcut::Solve(const QpProblem& problem, QpSolution& solution) {
   // H = L L^T from its lower triangle (as GoldfarbIdnaniSolver reads it),
   // with that solver's positive-definiteness test: a near-singular H is left
   // to it and its message.
-  L_.triangularView<Eigen::Lower>() = problem.H.triangularView<Eigen::Lower>();
+  for (int j = 0; j < n; ++j) {
+    const double* h = &problem.H(0, j);
+    double* l = &L_(0, j);
+    for (int i = j; i < n; ++i) l[i] = h[i];
+  }
   const double h_max = problem.H.diagonal().maxCoeff();
   if (!(h_max > 0.0) || !CholeskyInPlace(L_, n, kPositiveDefiniteTolerance * h_max)) return false;
 
