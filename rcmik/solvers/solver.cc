@@ -51,11 +51,21 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   given_stack_ = stack;
   evaluation_.reset();
   problem_ = std::make_unique<const IkProblem>(model, rcm, settings, std::move(tasks));
+  // The soft levels: the last ones, with no task that blocks convergence.
+  const Stack& arranged = problem_->stack();
+  first_soft_level_ = arranged.num_levels();
+  while (first_soft_level_ > 0 &&
+         std::none_of(arranged.levels[first_soft_level_ - 1].begin(),
+                      arranged.levels[first_soft_level_ - 1].end(),
+                      [](const StackTask& t) { return t.blocks_convergence(); })) {
+    --first_soft_level_;
+  }
   evaluation_ = std::make_unique<IkEvaluation>(*problem_);
   const int n = model.num_joints();
   qdot_.setZero(n);
   step_.setZero(n);
   top_step_.setZero(n);
+  soft_step_.setZero(n);
   q_trial_.setZero(n);
   q_converged_.setZero(n);
   curvature_.Resize(n);
@@ -153,10 +163,11 @@ bool IkSolver::BudgetLeft(const SolveResult& result, double fraction) const {
   return elapsed_ms <= fraction * settings().max_time_ms;
 }
 
-StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
-                                 double& max_alpha) {
+StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha,
+                                 bool* has_soft) {
   const StepStatus status = DoStep(qdot_);
   ++result.iterations;
+  if (has_soft != nullptr) *has_soft = false;
   if (status != StepStatus::kOk) return status;
   if (!qdot_.allFinite()) return StepStatus::kNumericalError;
   const double dt = settings().dt;
@@ -168,30 +179,44 @@ StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
     step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot_;
     return StepStatus::kOk;
   }
+  // The soft levels' share of the rest (soft_step_ holds the blocking
+  // levels' qdot until it is replaced by the difference).
+  if (has_soft != nullptr && first_soft_level_ > 0 && BlockingLevelsStep(soft_step_) &&
+      soft_step_.allFinite()) {
+    soft_step_ = dt * (qdot_ - soft_step_);
+    *has_soft = soft_step_.lpNorm<Eigen::Infinity>() > 0.0;
+  }
   // Top level whole (capped by itself), the rest as a share of max_step.
   step_.noalias() = dt * (qdot_ - top_step_);
   top_step_ *= dt;
   const double top_length = top_step_.lpNorm<Eigen::Infinity>();
   if (top_length > max_step) top_step_ *= max_step / top_length;
-  if (top_length > max_step) {
-    max_alpha = 0.0;
-  } else {
-    // Largest alpha with |top + alpha rest|_inf <= max_step, per component.
-    for (Eigen::Index i = 0; i < step_.size(); ++i) {
-      const double r = step_[i];
-      if (r == 0.0) continue;
-      const double bound = (r > 0.0 ? max_step - top_step_[i] : -max_step - top_step_[i]) / r;
-      max_alpha = std::min(max_alpha, std::max(0.0, bound));
-    }
-  }
+  top_capped_ = top_length > max_step;
+  max_alpha = MaxRestFraction(0.0);
   return StepStatus::kOk;
 }
 
-bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
+double IkSolver::MaxRestFraction(double soft_cut) const {
+  if (top_capped_) return 0.0;
+  const double max_step = settings().max_step;
+  // Largest alpha with |top + alpha rest|_inf <= max_step, per component,
+  // the rest without soft_cut of the soft levels' share.
+  double max_alpha = 1.0;
+  for (Eigen::Index i = 0; i < step_.size(); ++i) {
+    const double r = soft_cut > 0.0 ? step_[i] - soft_cut * soft_step_[i] : step_[i];
+    if (r == 0.0) continue;
+    const double bound = (r > 0.0 ? max_step - top_step_[i] : -max_step - top_step_[i]) / r;
+    max_alpha = std::min(max_alpha, std::max(0.0, bound));
+  }
+  return max_alpha;
+}
+
+bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top, double soft_cut) {
   const Model& model = problem_->model();
   q_trial_ = q;
   if (with_top) q_trial_ += top_step_;
   q_trial_.noalias() += alpha * step_;
+  if (soft_cut > 0.0) q_trial_.noalias() -= (alpha * soft_cut) * soft_step_;
   const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
                        ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
   q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
@@ -252,9 +277,9 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     if (trial_evaluated) {
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     }
-    bool has_top = false;
+    bool has_top = false, has_soft = false;
     double alpha = 1.0;
-    const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha);
+    const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha, &has_soft);
     if (step_status != StepStatus::kOk) {
       result.status = step_status == StepStatus::kInfeasible ? SolveStatus::kInfeasible
                                                              : SolveStatus::kNumericalError;
@@ -266,15 +291,28 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     if (has_top) {
       // Scale the lower levels' share back until the top level's error stays
       // under top_limit or the step converges; at worst only the top level's
-      // step is taken.
+      // step is taken. The soft levels' share (a posture) goes first, and
+      // is kept only in a step that converges, so that it never holds back
+      // the correction of the tasks that block convergence.
+      double soft_cut = 0.0;  // the part of the soft share taken out
       for (;;) {
         evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
-        if (alpha == 0.0 ||
-            (evaluation_->rcm_valid() && (evaluation_->top_level_error_ratio() <= top_limit ||
-                                          evaluation_->error_ratio() <= progress_limit)))
+        const bool converging = evaluation_->error_ratio() <= progress_limit;
+        const bool with_soft = has_soft && soft_cut < 1.0;
+        if (evaluation_->rcm_valid() &&
+            (converging || (!with_soft && evaluation_->top_level_error_ratio() <= top_limit))) {
           break;
-        alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
-        clamped = TrialPoint(result.q, alpha, true);
+        }
+        if (with_soft && alpha > 0.0) {
+          const double kept = 0.5 * (1.0 - soft_cut);
+          soft_cut = kept < kMinStepFraction ? 1.0 : 1.0 - kept;
+          alpha = MaxRestFraction(soft_cut);
+        } else if (alpha == 0.0) {
+          break;
+        } else {
+          alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
+        }
+        clamped = TrialPoint(result.q, alpha, true, soft_cut);
       }
     }
     result.q = q_trial_;

@@ -34,7 +34,10 @@
 // max(its current value, kPriorityBand tolerances) or the step converges (the
 // largest error ratio falls to kNewtonProgress of its value): a lower-priority
 // task that cannot be met (a pose the RCM does not allow) can then not drag
-// the RCM with it, and the point ends `stalled` once the errors stop falling. A point
+// the RCM with it, and the point ends `stalled` once the errors stop falling. The
+// share of the soft levels (first_soft_level(), a posture) is cut before the
+// rest and kept only in a step that converges, so that a soft task never
+// holds back the tasks above it (BlockingLevelsStep). A point
 // that ends unconverged then takes up to kHoldSteps steps of the top level
 // alone, so that its RCM error is back under tolerance where the RCM can be
 // met (such a Solve may overrun max_time_ms by those steps).
@@ -241,6 +244,15 @@ class IkSolver {
   // alone (the RCM level; the rest of DoStep's qdot lies in its null space)
   // and returns true; false if it has none (one level, no RCM).
   virtual bool TopLevelStep(Eigen::Ref<VectorX> /*qdot_top*/) const { return false; }
+  // After DoStep, a strict solver writes the qdot of the levels down to the
+  // last one that holds a task blocking convergence (first_soft_level() - 1;
+  // DoStep's qdot adds the soft levels' share, a posture, in their null
+  // space) and returns true; false if it has no such split.
+  virtual bool BlockingLevelsStep(Eigen::Ref<VectorX> /*qdot_blocking*/) const { return false; }
+  // The first of the last levels whose tasks all leave convergence alone (a
+  // posture, objectives: StackTask::blocks_convergence()); the number of
+  // levels if the last one has a blocking task.
+  int first_soft_level() const { return first_soft_level_; }
 
  private:
   // Phases 1 and 3: steps with the optimisation off until converged or a
@@ -273,16 +285,26 @@ class IkSolver {
   // `split`, also the top level's part into top_step_ (step_ then holds the
   // rest) and returns in max_alpha the largest share of the rest that keeps
   // the whole step within max_step; false if the solver has no top level.
-  StepStatus ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha);
-  // q (+ top_step_ if with_top) + alpha step_, clamped to the limits, into
+  // With has_soft, a strict solver's soft levels' share of the rest goes
+  // into soft_step_ (BlockingLevelsStep) and *has_soft says whether it has one.
+  StepStatus ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha,
+                         bool* has_soft = nullptr);
+  // After a split ComputeStep: the largest share of the rest, without
+  // soft_cut (in [0, 1]) of the soft levels' share, that keeps the whole
+  // step within max_step (0 if the top level's step alone reaches it).
+  double MaxRestFraction(double soft_cut) const;
+  // q (+ top_step_ if with_top) + alpha (step_ - soft_cut soft_step_),
+  // clamped to the limits, into
   // q_trial_; true if clamped.
-  bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
+  bool TrialPoint(const VectorX& q, double alpha, bool with_top = false, double soft_cut = 0.0);
   bool BudgetLeft(const SolveResult& result, double fraction) const;
 
   std::unique_ptr<const IkProblem> problem_;
   std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_
   std::optional<Stack> given_stack_;
-  VectorX qdot_, step_, top_step_, q_trial_, q_converged_;
+  VectorX qdot_, step_, top_step_, soft_step_, q_trial_, q_converged_;
+  bool top_capped_ = false;  // the last split step's top level reached max_step alone
+  int first_soft_level_ = 0;
   bool optimising_ = false;
   double objective_scale_ = 1.0;
   double initial_objective_scale_ = 1.0;  // from Solve's start

@@ -489,5 +489,46 @@ TEST(HierarchicalQp, ManipulabilityLevelDoesNotChangeThePoseLevel) {
   }
 }
 
+// A posture at the lowest level (a soft task: it leaves convergence alone)
+// may pull the redundancy, but never keep the tasks above it from converging
+// (IkSolver::first_soft_level(): its share of a step is cut first and kept
+// only in a converging step), on KC-1 and a robot of the robot set, with
+// default settings: before that, nsp stalled on every point of kc1_helix_rcm
+// (pose error up to 1.3) and took 300 iterations per point.
+TEST(StrictSolvers, APostureLevelNeverKeepsTheLevelsAboveFromConverging) {
+  for (const char* name : {"kc1_helix_rcm", "iiwa_insertion_helix_rcm"}) {
+    Scenario scenario = LoadScenario(ScenarioFile(name));
+    scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+    const ScenarioInstance instance = InstantiateScenario(scenario);
+    const Scenario& s = instance.scenario;
+    const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
+    TaskSpec rcm, pose, posture;
+    rcm.type = "rcm";
+    pose.type = "pose";
+    posture.type = "posture";
+    posture.reference = s.q0;
+    for (const char* solver_name : {"hqp", "hqp3", "nsp"}) {
+      double distance[2] = {0.0, 0.0};  // mean |q - q0| without / with the posture
+      for (bool with_posture : {false, true}) {
+        std::vector<std::vector<TaskSpec>> levels = {{rcm}, {pose}};
+        if (with_posture) levels.push_back({posture});
+        auto solver = CreateSolver(solver_name);
+        solver->Setup(instance.model, instance.rcm, s.solver,
+                      BuildStack(levels, {}, context, s.solver));
+        const TrackResult result = TrackPath(*solver, instance);
+        EXPECT_EQ(result.summary.converged, result.summary.points)
+            << name << " " << solver_name << " posture " << with_posture;
+        EXPECT_LT(result.summary.max_pose_error, s.solver.max_error);
+        EXPECT_LT(result.summary.max_rcm_error_m, s.solver.rcm_error_max);
+        for (const PointRecord& point : result.points) {
+          distance[with_posture] += (point.q - s.q0).norm() / result.points.size();
+        }
+      }
+      // The posture did pull: the path stays nearer q0 than without it.
+      EXPECT_LT(distance[1], distance[0]) << name << " " << solver_name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rcmik

@@ -672,4 +672,13 @@ bool HierarchicalQpSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
   return true;
 }
 
+bool HierarchicalQpSolver::BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const {
+  const int last_blocking = first_soft_level() - 1;
+  if (!strict_priorities() || last_blocking < 0 || last_blocking >= solved_levels_ - 1) {
+    return false;
+  }
+  qdot_blocking = level_qdot_[last_blocking];
+  return true;
+}
+
 }  // namespace rcmik

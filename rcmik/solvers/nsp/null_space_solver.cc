@@ -60,6 +60,8 @@ void NullSpaceSolver::DoSetup() {
   P_.setZero(n, n);
   x_.setZero(n);
   x_top_.setZero(n);
+  x_blocking_.setZero(n);
+  soft_levels_ = first_soft_level() > 0 && first_soft_level() < stack.num_levels();
   a_.setZero(n);
   bound_.setZero(n);
   Pg_.setZero(n);
@@ -90,9 +92,24 @@ void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
   P_.noalias() -= level.JPpinv * level.JP;
 }
 
-void NullSpaceSolver::Cascade() {
+void NullSpaceSolver::LoadLevel(int k) {
   const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
+  int r = 0;
+  for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
+    const StackTask& t = stack.levels[k][i];
+    if (t.task->kind() != TaskKind::kEquality) continue;
+    const IkEvaluation::TaskRows& rows = p.level_rows(k, i);
+    const double w = std::sqrt(t.weight);
+    const int m = t.task->rows();
+    level_A_[k].middleRows(r, m) = w * rows.jacobian;
+    level_b_[k].segment(r, m) = (-w * t.gain) * rows.value;
+    r += m;
+  }
+}
+
+void NullSpaceSolver::Cascade(int end, bool with_objectives) {
+  const IkEvaluation& p = evaluation();
   const int n = p.num_joints();
   P_.setZero();
   for (int i = 0; i < n; ++i) {
@@ -101,24 +118,45 @@ void NullSpaceSolver::Cascade() {
   }
   // Each level's equality tasks, stacked and weighted by sqrt(K_t), in the
   // null space of the levels above: J = -dc/dq rows, b = -K_r c.
-  for (int k = 0; k < stack.num_levels(); ++k) {
+  for (int k = 0; k < end; ++k) {
     if (level_A_[k].rows() == 0) continue;
-    int r = 0;
-    for (int i = 0; i < static_cast<int>(stack.levels[k].size()); ++i) {
-      const StackTask& t = stack.levels[k][i];
-      if (t.task->kind() != TaskKind::kEquality) continue;
-      const IkEvaluation::TaskRows& rows = p.level_rows(k, i);
-      const double w = std::sqrt(t.weight);
-      const int m = t.task->rows();
-      level_A_[k].middleRows(r, m) = w * rows.jacobian;
-      level_b_[k].segment(r, m) = (-w * t.gain) * rows.value;
-      r += m;
-    }
+    LoadLevel(k);
     PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
     // The top level's own step: that of the first round, before any joint
     // was saturated for the lower levels.
     if (k == 0 && saturated_.count() == 0) x_top_ = x_;
   }
+  if (with_objectives) ProjectObjectives();
+}
+
+void NullSpaceSolver::AddSoftLevels() {
+  const IkEvaluation& p = evaluation();
+  const Stack& stack = p.stack();
+  x_blocking_ = x_;
+  for (int k = first_soft_level(); k < stack.num_levels(); ++k) {
+    if (level_A_[k].rows() == 0) continue;
+    LoadLevel(k);
+    PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
+  }
+  ProjectObjectives();
+  // The largest share s in [0, 1] of the soft step within the bounds.
+  const VectorX& lo = p.velocity_lower();
+  const VectorX& hi = p.velocity_upper();
+  double share = 1.0;
+  for (Eigen::Index i = 0; i < x_.size(); ++i) {
+    const double d = x_[i] - x_blocking_[i];
+    if (d > 0.0 && x_blocking_[i] + d > hi[i]) {
+      share = std::min(share, std::max(0.0, (hi[i] - x_blocking_[i]) / d));
+    } else if (d < 0.0 && x_blocking_[i] + d < lo[i]) {
+      share = std::min(share, std::max(0.0, (lo[i] - x_blocking_[i]) / d));
+    }
+  }
+  if (share < 1.0) x_ = x_blocking_ + share * (x_ - x_blocking_);
+}
+
+void NullSpaceSolver::ProjectObjectives() {
+  const IkEvaluation& p = evaluation();
+  const Stack& stack = p.stack();
   if (!optimising()) return;
   // Gradient projection of every objective with the least-squares gain of
   // its row (eq. 13 on log m) inside what remains free.
@@ -142,8 +180,11 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   const VectorX& lo = p.velocity_lower();
   const VectorX& hi = p.velocity_upper();
   saturated_.setConstant(false);
+  // With soft levels, the joints are saturated for the blocking levels
+  // only; the soft ones are added after (AddSoftLevels).
+  const int end = soft_levels_ ? first_soft_level() : p.stack().num_levels();
   for (int round = 0; round <= n; ++round) {
-    Cascade();
+    Cascade(end, /*with_objectives=*/!soft_levels_);
     if (!x_.allFinite()) return StepStatus::kNumericalError;
     // Saturate the free joint that leaves its bounds the most.
     int worst = -1;
@@ -160,9 +201,17 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
     saturated_[worst] = true;
     bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
   }
+  if (soft_levels_) AddSoftLevels();
   // Bounds can exclude zero only if q started outside the limits; clamp once more.
   qdot = x_.cwiseMax(lo).cwiseMin(hi);
   return StepStatus::kOk;
+}
+
+bool NullSpaceSolver::BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const {
+  if (!soft_levels_) return false;
+  qdot_blocking =
+      x_blocking_.cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
+  return true;
 }
 
 bool NullSpaceSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {

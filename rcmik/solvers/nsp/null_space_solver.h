@@ -44,6 +44,9 @@ class NullSpaceSolver final : public IkSolver {
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
   // The RCM level's qdot of the last cascade (saturated joints at their bounds).
   bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
+  // The blocking levels' qdot of the last step (saturated joints at their
+  // bounds), when the stack has soft levels.
+  bool BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const override;
 
  private:
   // Scratch space for one task of k rows.
@@ -59,8 +62,19 @@ class NullSpaceSolver final : public IkSolver {
   // with a nearly undamped one, so that P is a true null-space projector.
   void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
                        double damping, Level& level);
-  // The cascade with the joints in saturated_ fixed at x's values.
-  void Cascade();
+  // The cascade of levels [0, end) with the joints in saturated_ fixed at
+  // x's values, then (with_objectives, while optimising) the objectives'
+  // gradient projection.
+  void Cascade(int end, bool with_objectives);
+  // The soft levels (IkSolver::first_soft_level()) and then the objectives
+  // on top of the blocking levels' x_, as one share scaled back to the
+  // velocity bounds: a soft task never saturates a joint, so it never
+  // moves the joints the levels above it use.
+  void AddSoftLevels();
+  // The objectives' gradient projection in what P_ leaves free (optimising only).
+  void ProjectObjectives();
+  // Level k's equality rows and targets into level_A_[k], level_b_[k].
+  void LoadLevel(int k);
 
   std::vector<Level> levels_;          // one per stack level
   std::vector<MatrixX> level_A_;       // the level's equality rows, sqrt(K_t) J
@@ -68,6 +82,8 @@ class NullSpaceSolver final : public IkSolver {
   std::vector<double> level_damping_;  // K_d1 for an RCM level, else the pose's
   MatrixX P_;  // n x n: what remains free; saturated joints have zero rows and columns
   VectorX x_, x_top_, bound_, a_, Pg_;  // a_: the manipulability row A_3^T
+  VectorX x_blocking_;                  // x_ after the blocking levels (soft levels only)
+  bool soft_levels_ = false;            // 0 < first_soft_level() < levels
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_;
 };
 
