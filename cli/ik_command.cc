@@ -12,6 +12,7 @@
 
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
@@ -141,6 +142,19 @@ IkRun RunIk(const IkArguments& args) {
   std::vector<VectorX> seeds;
   if (!args.seeds.empty()) seeds = ReadSeedsCsv(args.seeds, model, count);
   const VectorX nominal = NominalConfiguration(model);
+  if (rcm) {
+    // As a scenario file's rcm is checked (at its start): shaft links whose
+    // origins coincide (a fixed joint without offset) leave eqs. 15-17
+    // undefined for every target.
+    Data data(model);
+    ForwardKinematics(model, data, nominal);
+    RcmState state(model);
+    if (!ComputeRcm(model, data, *rcm, state)) {
+      throw UsageError("--shaft-from '" + args.shaft_from + "' and --shaft-to '" + args.shaft_to +
+                       "' have coincident origins at the joint-range midpoints: the shaft line "
+                       "is undefined");
+    }
+  }
 
   SolverSettings settings;
   settings.max_time_ms = args.max_time_ms;

@@ -108,8 +108,14 @@ class Reader {
     return node;
   }
 
+  // YAML gives a plain scalar the non-specific tag "?"; a quoted one, "!",
+  // and an explicit tag its own (!!str): numbers and booleans are plain.
+  static bool Plain(const YAML::Node& node) { return node.Tag() == "?"; }
+
   double Number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, "expected a number, got " + Describe(node));
+    if (!node.IsScalar() || !Plain(node)) {
+      Fail(node, key, "expected a number, got " + Describe(node));
+    }
     const std::string& text = node.Scalar();
     double value = 0.0;
     if (!ParseNumber(text, value)) Fail(node, key, "expected a number, got '" + text + "'");
@@ -118,7 +124,9 @@ class Reader {
   }
 
   int Integer(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, "expected an integer, got " + Describe(node));
+    if (!node.IsScalar() || !Plain(node)) {
+      Fail(node, key, "expected an integer, got " + Describe(node));
+    }
     std::string_view text = node.Scalar();
     if (!text.empty() && text.front() == '+') text.remove_prefix(1);
     long long value = 0;
@@ -134,7 +142,7 @@ class Reader {
   }
 
   bool Bool(const YAML::Node& node, const std::string& key) const {
-    if (node.IsScalar()) {
+    if (node.IsScalar() && Plain(node)) {
       const std::string& t = node.Scalar();
       if (t == "true" || t == "True" || t == "TRUE") return true;
       if (t == "false" || t == "False" || t == "FALSE") return false;
@@ -201,6 +209,7 @@ class Reader {
     if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
+    if (!Plain(node)) return "the string '" + node.Scalar() + "' (quoted or tagged)";
     return "'" + node.Scalar() + "'";
   }
 

@@ -154,6 +154,27 @@ TEST_F(IkCommand, BadFlags) {
               "--trocar");
 }
 
+// Shaft links whose origins coincide (a joint without offset between them)
+// leave the RCM undefined for every target: a usage error before any solve,
+// not a run of restarts that ends every target at the time budget.
+TEST_F(IkCommand, CoincidentShaftLinks) {
+  const std::string urdf = Write("coincident.urdf", R"(<robot name="coincident">
+  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
+    <origin xyz="0 0 0.2"/><axis xyz="1 0 0"/>
+    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+</robot>)");
+  ExpectError(Rcmik("ik --urdf " + urdf + " --base base --tip tip --targets " + targets_ +
+                    " --trocar 0,0,0.4 --shaft-from a --shaft-to b"),
+              kUsage, "--shaft-from 'a' and --shaft-to 'b' have coincident origins");
+}
+
 TEST_F(IkCommand, BadTargetsFile) {
   ExpectError(Rcmik(Ik("", (dir_ / "missing.csv").string())), kInputFile, "missing.csv");
   const std::string short_line = Write("short.csv", "x,y,z,qw,qx,qy,qz\n0.4,0,0.3,1,0,0,0\n1,2\n");
