@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
   track->add_option("--manipulability", track_args.manipulability,
                     "on|off: override the scenario's manipulability optimisation");
   int track_points = 0;
-  CLI::Option* track_points_option =
-      track->add_option("--points", track_points, "number of path points (overrides N, >= 1)");
+  CLI::Option* track_points_option = track->add_option(
+      "--points", track_points,
+      "number of path points (overrides N, >= 1; a CSV path keeps at most its own)");
   track->add_option("--out", track_args.out, "directory for points.csv and geometry.csv");
 
   CompareArguments compare_args;
@@ -51,8 +52,10 @@ int main(int argc, char** argv) {
                       "scenario files (default: the paper's four in $RCMIK_DATA_DIR/scenarios)");
   compare->add_option("--solvers", compare_args.solvers, "solver names (default: all registered)");
   int compare_points = 0;
-  CLI::Option* compare_points_option = compare->add_option(
-      "--points", compare_points, "number of path points of every scenario (overrides N, >= 1)");
+  CLI::Option* compare_points_option =
+      compare->add_option("--points", compare_points,
+                          "number of path points of every scenario (overrides N, >= 1; a CSV path "
+                          "keeps at most its own)");
   double compare_max_time_ms = 0.0;
   CLI::Option* compare_max_time_option =
       compare->add_option("--max-time-ms", compare_max_time_ms,
