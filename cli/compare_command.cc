@@ -230,6 +230,17 @@ std::string DataDir() { return EnvOr("RCMIK_DATA_DIR", RCMIK_DEFAULT_DATA_DIR); 
 
 std::vector<std::string> ConflictScenarioNames() { return {"kc1_conflict_rcm"}; }
 
+bool IsConflictScenario(const std::string& name) {
+  static const std::string kRcm = "_rcm", kConflict = "_conflict";
+  std::string stem = name;
+  if (stem.size() > kRcm.size() &&
+      stem.compare(stem.size() - kRcm.size(), kRcm.size(), kRcm) == 0) {
+    stem.resize(stem.size() - kRcm.size());
+  }
+  return stem.size() > kConflict.size() &&
+         stem.compare(stem.size() - kConflict.size(), kConflict.size(), kConflict) == 0;
+}
+
 std::vector<std::string> StackScenarioNames() {
   return {"kc2_helix_tissue_plane", "kc1_helix_sphere", "kc2_helix_breathing"};
 }
@@ -266,12 +277,11 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
     if (!names.insert(instance.scenario.name).second) {
       throw UsageError("--scenarios: two scenarios named '" + instance.scenario.name + "'");
     }
-    const std::vector<std::string> conflicts = ConflictScenarioNames();
     ReportScenario entry;
     entry.name = instance.scenario.name;
     entry.description = instance.scenario.description;
     entry.rcm = instance.rcm.has_value();
-    entry.conflict = std::find(conflicts.begin(), conflicts.end(), entry.name) != conflicts.end();
+    entry.conflict = IsConflictScenario(entry.name);
     entry.constraints = Constraints(instance.scenario);
     entry.obstacle = !entry.constraints.empty();
     if (instance.scenario.rcm && instance.scenario.rcm->motion) {

@@ -28,10 +28,14 @@ struct CompareArguments {
 // $RCMIK_DATA_DIR if set, else the source tree's data/ (fixed at configure time).
 std::string DataDir();
 
-// The pose/RCM conflict scenarios by name: {"kc1_conflict_rcm"}. A scenario
-// of that name is reported apart from Tables II/III (results.md "Conflict:
-// strict and weighted priorities", and its figure).
+// The pose/RCM conflict scenarios of the default set: {"kc1_conflict_rcm"}.
 std::vector<std::string> ConflictScenarioNames();
+
+// Whether a scenario is reported as a pose/RCM conflict, apart from Tables
+// II/III (results.md "Conflict: strict and weighted priorities", and its
+// figure): its name is <chain>_conflict or <chain>_conflict_rcm, the path
+// part `conflict` (as tools/robustness_report.py reads the names).
+bool IsConflictScenario(const std::string& name);
 
 // The task-stack scenarios of issue 12 by name: {"kc2_helix_tissue_plane",
 // "kc1_helix_sphere", "kc2_helix_breathing"}. Like every scenario with

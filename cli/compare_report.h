@@ -47,7 +47,7 @@ struct ReportScenario {
   std::string name;
   std::string description;
   bool rcm = false;
-  // A pose/RCM conflict scenario (ConflictScenarioNames in compare_command.h):
+  // A pose/RCM conflict scenario (IsConflictScenario in compare_command.h):
   // no point can meet both tasks. Not in Tables II/III or the change table;
   // reported in the section "Conflict: strict and weighted priorities".
   bool conflict = false;

@@ -137,8 +137,9 @@ void WriteSuiteMarkdown(const SuiteReport& report, std::ostream& out) {
 
   out << "## Success rate\n\n"
          "Points converged / points, in %, optimisation off / on (a `fallback` point, met by an "
-         "NLP's restoration phase, is not counted as converged). On `conflict` no point can be "
-         "met, so every solver should score 0 there.\n\n";
+         "NLP's restoration phase, is not counted as converged). On `conflict` the first point "
+         "of every case was drawn so that it cannot be met; later points of a case may be, so "
+         "a few points converge there.\n\n";
   header("solver");
   for (const std::string& s : solvers) {
     out << "| " << s << " |";

@@ -379,10 +379,23 @@ TEST_F(CompareTest, DefaultScenariosAreThePapersFourTheConflictAndTheStackScenar
                                       "kc2_lissajous", "kc1_conflict_rcm", "kc2_helix_tissue_plane",
                                       "kc1_helix_sphere", "kc2_helix_breathing"}));
   EXPECT_EQ(ConflictScenarioNames(), std::vector<std::string>{"kc1_conflict_rcm"});
+  for (const std::string& name : ConflictScenarioNames()) EXPECT_TRUE(IsConflictScenario(name));
   EXPECT_EQ(StackScenarioNames(),
             (std::vector<std::string>{"kc2_helix_tissue_plane", "kc1_helix_sphere",
                                       "kc2_helix_breathing"}));
   for (const std::string& file : DefaultScenarios()) EXPECT_TRUE(fs::exists(file)) << file;
+}
+
+// A conflict is recognised by the path part of its name, for any chain.
+TEST(CompareScenarioNames, ConflictByThePathPartOfTheName) {
+  for (const char* name :
+       {"kc1_conflict_rcm", "armA_conflict_rcm", "my_arm_conflict", "x_conflict"}) {
+    EXPECT_TRUE(IsConflictScenario(name)) << name;
+  }
+  for (const char* name : {"kc1_helix_rcm", "conflict", "conflict_rcm", "kc1_conflicts_rcm",
+                           "kc1_conflict_helix_rcm", "_rcm"}) {
+    EXPECT_FALSE(IsConflictScenario(name)) << name;
+  }
 }
 
 // The conflict scenario resampled: its own section with every solver and
