@@ -86,7 +86,8 @@ void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& resul
   const std::optional<RcmGeometry>& rcm = instance.rcm;
   out << "index,target_x,target_y,target_z,tip_x,tip_y,tip_z";
   if (rcm) {
-    out << ",pre_x,pre_y,pre_z,post_x,post_y,post_z,rcm_x,rcm_y,rcm_z,trocar_x,trocar_y,trocar_z";
+    out << ",pre_x,pre_y,pre_z,post_x,post_y,post_z,rcm_x,rcm_y,rcm_z,trocar_x,trocar_y,trocar_z,"
+           "shaft_fraction";
   }
   out << "\n" << std::setprecision(17);
   Data data(model);
@@ -105,6 +106,7 @@ void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& resul
       WriteXyz(out, data.X_BF[static_cast<std::size_t>(rcm->post_frame)].translation());
       WriteXyz(out, rcm_state.p_rcm_B);
       WriteXyz(out, p.trocar);
+      out << ',' << rcm_state.shaft_fraction;
     }
     out << "\n";
   }

@@ -139,6 +139,19 @@ TEST_F(CompareTest, ReducedRunWritesEveryFile) {
       EXPECT_EQ(std::count(geometry.begin(), geometry.end(), '\n'), 5) << dir;
       // Shaft ends only where there is an RCM.
       EXPECT_EQ(geometry.find("pre_x") != std::string::npos, scenario == "kc1_helix_rcm") << dir;
+      if (scenario == "kc1_helix_rcm") {
+        // The last column, the RCM point's place on the shaft: KC-1's trocar
+        // is between the shaft's ends (docs/chains.md).
+        std::istringstream lines(geometry);
+        std::string line;
+        std::getline(lines, line);
+        EXPECT_EQ(line.substr(line.rfind(',') + 1), "shaft_fraction") << dir;
+        while (std::getline(lines, line)) {
+          const double fraction = std::stod(line.substr(line.rfind(',') + 1));
+          EXPECT_GT(fraction, 0.0) << dir;
+          EXPECT_LT(fraction, 1.0) << dir;
+        }
+      }
     }
   }
   EXPECT_THAT(progress.str(), HasSubstr("[1/8] kc1_helix_rcm hqp manip=off: "));
