@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -53,6 +54,13 @@ bool ParseNumber(std::string_view text, double& value) {
   if (ec != std::errc()) return false;
   if (negative) value = -value;
   return true;
+}
+
+std::string FormatNumber(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
 }
 
 }  // namespace rcmik

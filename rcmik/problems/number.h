@@ -1,6 +1,8 @@
-// The one number parser of scenario files, CSV paths and the command line.
+// The one number parser of scenario files, CSV paths and the command line,
+// and the one format of numbers in their messages.
 #pragma once
 
+#include <string>
 #include <string_view>
 
 namespace rcmik {
@@ -15,5 +17,9 @@ namespace rcmik {
 // spaces (callers trim), no hexadecimal. Returns false, leaving `value`
 // unspecified, if `text` is not such a number.
 bool ParseNumber(std::string_view text, double& value);
+
+// `value` for a message: 10 significant digits, exponent where due ("1e-05",
+// "0.035"), so that a small value is not printed as 0.000010.
+std::string FormatNumber(double value);
 
 }  // namespace rcmik

@@ -31,13 +31,6 @@ constexpr double kRotationTolerance = 1e-6;
 // Largest N accepted for a generated path (guards against typos like 1e9).
 constexpr int kMaxPathPoints = 1000000;
 
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 // The name used in messages for a scenario that did not come from a file.
 std::string SourceName(const Scenario& scenario) {
   return scenario.file.empty() ? std::string("<scenario>") : scenario.file;

@@ -2,13 +2,15 @@
 
 #include <cmath>
 
+#include "rcmik/problems/number.h"
+
 namespace rcmik {
 namespace {
 
 std::string CheckNonNegative(const char* name, double value, bool strictly_positive = false) {
   if (!std::isfinite(value) || value < 0.0 || (strictly_positive && value == 0.0)) {
     return std::string(name) + " must be a finite number " + (strictly_positive ? "> 0" : ">= 0") +
-           " (got " + std::to_string(value) + ")";
+           " (got " + FormatNumber(value) + ")";
   }
   return {};
 }

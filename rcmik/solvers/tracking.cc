@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/seed_predictor.h"
@@ -116,8 +117,8 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
     problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
     throw InputError(scenario.file + ": start: first_point: the solve of the first path point " +
                      "from q0 did not converge in " + std::to_string(iterations) +
-                     " iterations (pose error " + std::to_string(problem.pose_error()) +
-                     ", RCM error " + std::to_string(problem.rcm_error()) + " m)");
+                     " iterations (pose error " + FormatNumber(problem.pose_error()) +
+                     ", RCM error " + FormatNumber(problem.rcm_error()) + " m)");
   }
   return HoldConstraints(instance, q, "first_point");
 }
