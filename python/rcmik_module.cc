@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,6 +25,7 @@
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/settings.h"
 #include "rcmik/solvers/registry.h"
@@ -306,7 +308,11 @@ class PySolver {
 
   std::string name() const { return std::string(solver_->name()); }
 
-  void SetTrocar(const py::handle& trocar) { solver_->SetTrocar(Point(trocar, "trocar")); }
+  void SetTrocar(const py::handle& trocar) {
+    const Vector3 p = Point(trocar, "trocar");
+    const std::lock_guard<std::mutex> lock(mutex_);
+    solver_->SetTrocar(p);
+  }
 
   py::dict Solve(const py::handle& position, const py::handle& rotation, const py::handle& seed) {
     Pose X_BEd = Pose::Identity();
@@ -323,21 +329,35 @@ class PySolver {
     }
     X_BEd.linear() = R;
     const VectorX q0 = Values(seed, "seed", model_->num_joints());
+    // As `rcmik ik` checks a seeds file (the library itself clamps a seed).
+    for (int j = 0; j < model_->num_joints(); ++j) {
+      const Joint& joint = model_->joints()[static_cast<std::size_t>(j)];
+      if (q0[j] < joint.lower || q0[j] > joint.upper) {
+        Fail("seed[" + std::to_string(j) + "] (joint " + joint.name + "): value " +
+             FormatNumber(q0[j]) + " is outside the limits [" + FormatNumber(joint.lower) + ", " +
+             FormatNumber(joint.upper) + "]");
+      }
+    }
+    SolveResult r;
     {
+      // One solve at a time per solver (it and result_ are its state); the
+      // GIL is released first, so a thread waiting here does not hold it.
       py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
       solver_->Solve(X_BEd, q0, result_);
+      r = result_;
     }
     py::dict d;
-    d["q"] = py::array_t<double>(result_.q.size(), result_.q.data());
-    d["status"] = std::string(ToString(result_.status));
-    d["iterations"] = result_.iterations;
-    d["pose_error"] = result_.pose_error;
-    d["rcm_error"] = result_.rcm_error;
-    d["manipulability"] = result_.manipulability;
-    d["solve_time_us"] = result_.solve_time_us;
-    d["limit_clamps"] = result_.limit_clamps;
-    d["limit_violation"] = result_.limit_violation;
-    d["message"] = std::string(result_.message);
+    d["q"] = py::array_t<double>(r.q.size(), r.q.data());
+    d["status"] = std::string(ToString(r.status));
+    d["iterations"] = r.iterations;
+    d["pose_error"] = r.pose_error;
+    d["rcm_error"] = r.rcm_error;
+    d["manipulability"] = r.manipulability;
+    d["solve_time_us"] = r.solve_time_us;
+    d["limit_clamps"] = r.limit_clamps;
+    d["limit_violation"] = r.limit_violation;
+    d["message"] = std::string(r.message);
     return d;
   }
 
@@ -345,6 +365,7 @@ class PySolver {
   std::shared_ptr<const Model> model_;
   std::unique_ptr<IkSolver> solver_;
   SolveResult result_;
+  std::mutex mutex_;  // Solve and SetTrocar, from any thread
 };
 
 py::array_t<double> Array(const VectorX& v) { return py::array_t<double>(v.size(), v.data()); }
@@ -356,6 +377,11 @@ PYBIND11_MODULE(_rcmik, m) {
   using namespace rcmik;
   using namespace rcmik::python;
   m.doc() = "rcmik: constrained inverse kinematics of surgical robots (compiled part)";
+  // pybind11 (2.10) looks numpy's C API up on first use, in a function-local
+  // static that imports numpy: two threads reaching it first together
+  // deadlock (one waits on the static with the GIL, the other imports
+  // without it). One array made here, at import, initialises it.
+  { const py::array_t<double> numpy_api_initialised(0); }
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

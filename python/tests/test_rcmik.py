@@ -8,6 +8,7 @@ import csv
 import json
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -253,3 +254,59 @@ def test_solver_object(name, kc2_helix):
         solver.solve(target["position"], 2 * target["rotation"], seed)
     with pytest.raises(ValueError, match="seed: expected 11 values"):
         solver.solve(target["position"], target["rotation"], seed[:3])
+    # A seed outside the limits is refused, as in an `rcmik ik` seeds file.
+    outside = start.copy()
+    outside[0] = chain.upper[0] + 1.0
+    with pytest.raises(ValueError, match=r"seed\[0\] \(joint joint_1\): value .* is outside the "
+                                         r"limits"):
+        solver.solve(target["position"], target["rotation"], outside)
+
+
+# Run in a fresh interpreter, so that the threads are the first to make
+# numpy arrays (pybind11 initialises numpy's C API lazily) and a crash of
+# the linear solver (MUMPS, under ipopt) fails the test instead of pytest.
+THREADS_SCRIPT = r"""
+import sys, threading
+import numpy as np
+import rcmik
+scenario, urdf, name = sys.argv[1], sys.argv[2], sys.argv[3]
+points = {}
+def track(k):
+    points[k] = rcmik.track(scenario, name, points=5).summary["points"]
+threads = [threading.Thread(target=track, args=(k,)) for k in range(2)]
+for t in threads: t.start()
+for t in threads: t.join()
+chain = rcmik.load_chain(urdf, "base_link", "link_ee")
+q = np.array([0.0, -0.17, 0.0, 1.31, 0.0, 1.57, 0.0, 0.1, -0.1, 0.05, 0.2])
+target = rcmik.kinematics(chain, q)
+shared = rcmik.Solver(name, chain)
+statuses = []
+def solve():
+    for _ in range(20):
+        r = shared.solve(target["position"], target["rotation"], q + 0.01)
+        assert np.isfinite(r["q"]).all()
+        statuses.append(r["status"])
+threads = [threading.Thread(target=solve) for _ in range(2)]
+for t in threads: t.start()
+for t in threads: t.join()
+print(points[0], points[1], len(statuses), sorted(set(statuses)))
+"""
+
+
+@pytest.mark.parametrize("name", ["ipopt", "hqp"])
+def test_solvers_in_threads(name, tmp_path):
+    """Two threads: each its own track, then one Solver shared (solves serialised)."""
+    if name not in dict(rcmik.solvers()):
+        pytest.skip(f"solver {name!r} is not in this build (its backend is off)")
+    script = tmp_path / "threads.py"
+    script.write_text(THREADS_SCRIPT)
+    proc = subprocess.run([sys.executable, str(script), KC2_HELIX, KC2, name],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    words = proc.stdout.split()
+    assert words[:3] == ["5", "5", "40"], proc.stdout
+    # A solve that waited for the other thread's ipopt call may end on its
+    # clock (fallback, time_budget); none may fail otherwise.
+    for status in ("numerical_error", "infeasible"):
+        assert status not in proc.stdout, proc.stdout
+

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "IpIpoptApplication.hpp"
 #include "IpSolveStatistics.hpp"
@@ -30,6 +31,14 @@ void KeepFreedMemory() {
     return true;
   }();
   (void)once;
+}
+// Debian's Ipopt factorises with the sequential MUMPS, whose state is
+// process-wide (two solves at once abort in DMUMPS_LOAD_INIT): every call
+// into Ipopt (set-up, solve, the applications' end) takes this lock, so
+// ipopt solvers in several threads run one at a time.
+std::mutex& IpoptLock() {
+  static std::mutex lock;
+  return lock;
 }
 }  // namespace
 
@@ -200,9 +209,13 @@ struct IpoptSolver::Impl {
 
 IpoptSolver::IpoptSolver(const IpoptOptions& options)
     : options_(options), impl_(std::make_unique<Impl>()) {}
-IpoptSolver::~IpoptSolver() = default;
+IpoptSolver::~IpoptSolver() {
+  const std::lock_guard<std::mutex> lock(IpoptLock());
+  impl_.reset();  // the applications end their MUMPS instances
+}
 
 void IpoptSolver::SetupBackend() {
+  const std::lock_guard<std::mutex> lock(IpoptLock());
   KeepFreedMemory();
   nlp_.Setup(mutable_evaluation());
   relaxed_nlp_.Setup(mutable_evaluation(), {}, NlpForm::kRelaxed);
@@ -313,6 +326,8 @@ void IpoptSolver::Run(Instance& instance, PointNlp& nlp, const Pose& X_BEd, Solv
   tnlp.iterations = 0;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   try {
+    // Waiting for another thread's solve counts against this one's clock.
+    const std::lock_guard<std::mutex> lock(IpoptLock());
     // The same TNLP with the same structure every time (Ipopt's condition
     // for ReOptimizeTNLP, which keeps the algorithm and MUMPS objects).
     const Ipopt::SmartPtr<Ipopt::TNLP> tnlp_ptr = GetRawPtr(instance.tnlp);

@@ -72,6 +72,11 @@ struct IpoptOptions {
   int limited_memory_max_history = 6;  // Ipopt's default
 };
 
+// Thread safety: every call into Ipopt in the process (set-up, solve, the
+// end of a solver) takes one process-wide lock, since the sequential MUMPS
+// that Debian's Ipopt factorises with keeps process-wide state; ipopt
+// solvers in several threads therefore solve one at a time, and a solve's
+// wait for the lock counts against its max_time_ms.
 class IpoptSolver final : public NlpSolverBase {
  public:
   explicit IpoptSolver(const IpoptOptions& options = {});
