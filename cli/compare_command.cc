@@ -193,22 +193,6 @@ void AddRcmViolations(const TrackResult& result, double rcm_error_max, Json& run
   run["rcm_violations"] = violations;
 }
 
-// Empty if `solver` takes the scenario, else why not: the InputError of
-// SetupForScenario (e.g. a solver without inequalities on a distance
-// constraint). The solver is only set up here; the run sets up its own.
-std::string Refusal(const ScenarioInstance& instance, const std::string& solver,
-                    bool manipulability) {
-  std::unique_ptr<IkSolver> probe = CreateSolver(solver);
-  SolverSettings settings = instance.scenario.solver;
-  settings.manipulability = manipulability;
-  try {
-    SetupForScenario(*probe, instance, settings);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return {};
-}
-
 // Runs the figure script on `out`; fills the figures or the reason there are none.
 void DrawFigures(const CompareArguments& args, ReportInput& report, std::ostream& progress) {
   std::vector<std::string> arguments;
@@ -312,7 +296,7 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
         const std::string head = "[" + std::to_string(++done) + "/" + std::to_string(total) + "] " +
                                  name + " " + solver + " manip=" + (manipulability ? "on" : "off") +
                                  ": ";
-        if (const std::string why = Refusal(instance, solver, manipulability); !why.empty()) {
+        if (const std::string why = SetupRefusal(instance, solver, manipulability); !why.empty()) {
           refused.push_back({{"scenario", name},
                              {"solver", solver},
                              {"manipulability", manipulability},

@@ -112,6 +112,19 @@ void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& resul
   }
 }
 
+std::string SetupRefusal(const ScenarioInstance& instance, const std::string& solver,
+                         bool manipulability) {
+  std::unique_ptr<IkSolver> probe = CreateSolver(solver);
+  SolverSettings settings = instance.scenario.solver;
+  settings.manipulability = manipulability;
+  try {
+    SetupForScenario(*probe, instance, settings);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return {};
+}
+
 TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver_name,
                              std::optional<bool> manipulability, const std::string& out) {
   std::unique_ptr<IkSolver> solver;

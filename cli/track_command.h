@@ -39,10 +39,19 @@ std::optional<bool> ParseOnOff(const std::string& text, const std::string& optio
 TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver,
                              std::optional<bool> manipulability, const std::string& out);
 
+// Empty if `solver` takes the scenario, else why not: the InputError of
+// SetupForScenario (e.g. a solver without inequalities on a distance
+// constraint, an NLP with more equality rows than joints). The solver is
+// only set up here; a run sets up its own. `rcmik compare` and `rcmik
+// suite` report such runs as refused and go on.
+std::string SetupRefusal(const ScenarioInstance& instance, const std::string& solver,
+                         bool manipulability);
+
 // geometry.csv, one row per path point, positions in the base frame (m):
 // index,target_x,target_y,target_z,tip_x,tip_y,tip_z and, with an RCM,
 // pre_x,pre_y,pre_z,post_x,post_y,post_z (the shaft ends p_pre, p_post at the
-// solved q), rcm_x,rcm_y,rcm_z (p_rcm) and trocar_x,trocar_y,trocar_z.
+// solved q), rcm_x,rcm_y,rcm_z (p_rcm), trocar_x,trocar_y,trocar_z and
+// shaft_fraction (where p_rcm lies on the shaft line: 0 at p_pre, 1 at p_post).
 void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& result,
                       std::ostream& out);
 

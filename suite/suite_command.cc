@@ -100,9 +100,17 @@ Json RunCase(const SuiteSpec& spec, const CaseSpec& c, const std::vector<std::st
   const std::string file = WriteCaseFiles(generated, dir);
   // The run uses the written file, so `rcmik track --scenario` reruns it exactly.
   const ScenarioInstance instance = InstantiateScenario(LoadScenario(file));
-  Json runs = Json::array();
+  Json runs = Json::array(), refused = Json::array();
   for (const std::string& solver : solvers) {
     for (bool manipulability : {false, true}) {
+      // A solver that cannot take this case's stack (an NLP with more
+      // equality rows than the chain has joints) is listed, not run.
+      if (const std::string why = cli::SetupRefusal(instance, solver, manipulability);
+          !why.empty()) {
+        refused.push_back(
+            {{"solver", solver}, {"manipulability", manipulability}, {"refused", why}});
+        continue;
+      }
       std::unique_lock<std::mutex> lock(thread_unsafe_mutex, std::defer_lock);
       if (ThreadUnsafe(solver)) lock.lock();
       const TrackResult result = cli::RunTrackScenario(
@@ -125,6 +133,7 @@ Json RunCase(const SuiteSpec& spec, const CaseSpec& c, const std::vector<std::st
   j["seed"] = c.seed;
   j["scenario"] = "cases/" + c.id + "/scenario.yaml";
   j["runs"] = std::move(runs);
+  if (!refused.empty()) j["refused"] = std::move(refused);
   return j;
 }
 

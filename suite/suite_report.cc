@@ -125,7 +125,22 @@ void WriteSuiteMarkdown(const SuiteReport& report, std::ostream& out) {
       << machine.value("build_type", std::string("?")) << ").\n";
   out << "- Every case is `cases/<id>/scenario.yaml` (`rcmik track --scenario` reruns it); every "
          "run's points.csv and geometry.csv are in `cases/<id>/<solver>_<off|on>/`. How the "
-         "families are generated: docs/suite.md.\n\n";
+         "families are generated: docs/suite.md.\n";
+  // Runs a solver refused at setup: not run, not in the tables below.
+  std::map<std::pair<std::string, std::string>, std::pair<int, std::string>> refusals;
+  for (const Json& c : *report.cases_with_times) {
+    if (!c.contains("refused")) continue;
+    for (const Json& r : c["refused"]) {
+      auto& entry = refusals[{r["solver"].get<std::string>(), c["robot"].get<std::string>()}];
+      entry.first += 1;
+      entry.second = r["refused"].get<std::string>();
+    }
+  }
+  for (const auto& [key, entry] : refusals) {
+    out << "- Refused at setup, not run (not in the tables): `" << key.first << "` on `"
+        << key.second << "`, " << entry.first << " run(s): " << entry.second << "\n";
+  }
+  out << "\n";
 
   auto header = [&](const std::string& first) {
     out << "| " << first << " |";

@@ -21,6 +21,7 @@
 #include "suite/scenario_generator.h"
 #include "suite/suite_command.h"
 #include "suite/suite_file.h"
+#include "tests/support/require_solver.h"
 
 namespace rcmik::suite {
 namespace {
@@ -247,6 +248,37 @@ TEST(Suite, JobsOneAndTwoGiveIdenticalResultsAndTrackRerunsACaseExactly) {
   cli::RunTrack(track);
   EXPECT_EQ(PointsWithoutTimes(one + "/rerun/points.csv"),
             PointsWithoutTimes(one + "/cases/" + std::string(c["id"]) + "/hqp_on/points.csv"));
+}
+
+// A solver that cannot take a case's stack is listed per case and in
+// suite.md, and the other solvers' runs go on (the run stopped at the
+// first refusal, with no suite.json, before).
+TEST(Suite, ARefusedSolverIsListedAndTheRunGoesOn) {
+  RCMIK_REQUIRE_SOLVER("nlopt");
+  const std::string out = TempDir("refusal");
+  SuiteArguments args;
+  args.suite = std::string(RCMIK_TESTS_DIR) + "/suite/refusal_suite.yaml";
+  args.figures = false;
+  args.jobs = 1;
+  args.out = out;
+  std::ostringstream progress;
+  const Json suite = RunSuite(args, progress);
+  ASSERT_EQ(suite["cases"].size(), 1u);
+  const Json& c = suite["cases"][0];
+  ASSERT_EQ(c["runs"].size(), 2u);
+  for (const Json& run : c["runs"]) EXPECT_EQ(run["solver"], "hqp");
+  ASSERT_TRUE(c.contains("refused"));
+  ASSERT_EQ(c["refused"].size(), 2u);
+  for (const Json& r : c["refused"]) {
+    EXPECT_EQ(r["solver"], "nlopt");
+    EXPECT_THAT(r["refused"].get<std::string>(), HasSubstr("6 joints"));
+  }
+  std::ifstream md(out + "/suite.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_THAT(text.str(),
+              HasSubstr("- Refused at setup, not run (not in the tables): `nlopt` on `scara6`, 2 "
+                        "run(s): nlopt: the chain has 6 joints"));
 }
 
 TEST(Suite, BadArgumentsAndAFailedCaseLeaveNoSuiteJson) {
