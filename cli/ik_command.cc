@@ -12,10 +12,10 @@
 
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
-#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/problems/path.h"
 #include "rcmik/solvers/global/global_solvers.h"
 #include "rcmik/solvers/registry.h"
@@ -48,15 +48,9 @@ bool ParseNumber(const std::string& text, double& value) {
   return end == text.c_str() + text.size();
 }
 
-std::string Number(double v) {
-  std::ostringstream out;
-  out << std::setprecision(10) << v;
-  return out.str();
-}
-
 void RequirePositive(double value, const std::string& option) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw UsageError(option + ": must be a finite number > 0 (got " + Number(value) + ")");
+    throw UsageError(option + ": must be a finite number > 0 (got " + FormatNumber(value) + ")");
   }
 }
 
@@ -101,9 +95,8 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
       if (!std::isfinite(q[j])) {
         throw InputError(where + column + "value is not finite");
       }
-      if (q[j] < joint.lower || q[j] > joint.upper) {
-        throw InputError(where + column + "value " + Number(q[j]) + " is outside the limits [" +
-                         Number(joint.lower) + ", " + Number(joint.upper) + "]");
+      if (const std::string outside = OutsideLimits(joint, q[j]); !outside.empty()) {
+        throw InputError(where + column + outside);
       }
     }
     seeds.push_back(std::move(q));
@@ -114,6 +107,12 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
                      std::to_string(targets) + " targets (one seed per target)");
   }
   return seeds;
+}
+
+std::string OutsideLimits(const Joint& joint, double value) {
+  if (value >= joint.lower && value <= joint.upper) return {};
+  return "value " + FormatNumber(value) + " is outside the limits [" + FormatNumber(joint.lower) +
+         ", " + FormatNumber(joint.upper) + "]";
 }
 
 IkRun RunIk(const IkArguments& args) {
@@ -142,18 +141,13 @@ IkRun RunIk(const IkArguments& args) {
   std::vector<VectorX> seeds;
   if (!args.seeds.empty()) seeds = ReadSeedsCsv(args.seeds, model, count);
   const VectorX nominal = NominalConfiguration(model);
-  if (rcm) {
-    // As a scenario file's rcm is checked (at its start): shaft links whose
-    // origins coincide (a fixed joint without offset) leave eqs. 15-17
-    // undefined for every target.
-    Data data(model);
-    ForwardKinematics(model, data, nominal);
-    RcmState state(model);
-    if (!ComputeRcm(model, data, *rcm, state)) {
-      throw UsageError("--shaft-from '" + args.shaft_from + "' and --shaft-to '" + args.shaft_to +
-                       "' have coincident origins at the joint-range midpoints: the shaft line "
-                       "is undefined");
-    }
+  // As a scenario file's rcm is checked (at its start): shaft links whose
+  // origins coincide (a fixed joint without offset) leave eqs. 15-17
+  // undefined for every target.
+  if (rcm && !ShaftDefinedAt(model, *rcm, nominal)) {
+    throw UsageError("--shaft-from '" + args.shaft_from + "' and --shaft-to '" + args.shaft_to +
+                     "' have coincident origins at the joint-range midpoints: the shaft line "
+                     "is undefined");
   }
 
   SolverSettings settings;

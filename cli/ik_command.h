@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rcmik/config.h"
+#include "rcmik/kinematics/model.h"
 #include "rcmik/solvers/solver.h"
 
 namespace rcmik::cli {
@@ -53,6 +54,11 @@ struct IkRun {
 // non-number, a non-finite value or a value outside the joint limits (naming
 // the joint), and for a number of lines other than `targets`.
 std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets);
+
+// "value v is outside the limits [lower, upper]" (the seeds file's message,
+// and the Python Solver's for a seed) if `value` lies outside the joint's
+// limits, else empty.
+std::string OutsideLimits(const Joint& joint, double value);
 
 // Loads the chain, targets and seeds and solves every target. Throws
 // UsageError (bad flag value: budget or tolerance not > 0, unknown solver,

@@ -20,12 +20,12 @@
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/ik_command.h"
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
-#include "rcmik/problems/number.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/settings.h"
 #include "rcmik/solvers/registry.h"
@@ -303,7 +303,6 @@ class PySolver {
     const SolverSettings s =
         settings.is_none() ? SolverSettings{} : SettingsFromDict(py::cast<py::dict>(settings));
     solver_->Setup(*model_, geometry, s);
-    result_.q.resize(model_->num_joints());
   }
 
   std::string name() const { return std::string(solver_->name()); }
@@ -332,20 +331,17 @@ class PySolver {
     // As `rcmik ik` checks a seeds file (the library itself clamps a seed).
     for (int j = 0; j < model_->num_joints(); ++j) {
       const Joint& joint = model_->joints()[static_cast<std::size_t>(j)];
-      if (q0[j] < joint.lower || q0[j] > joint.upper) {
-        Fail("seed[" + std::to_string(j) + "] (joint " + joint.name + "): value " +
-             FormatNumber(q0[j]) + " is outside the limits [" + FormatNumber(joint.lower) + ", " +
-             FormatNumber(joint.upper) + "]");
+      if (const std::string outside = cli::OutsideLimits(joint, q0[j]); !outside.empty()) {
+        Fail("seed[" + std::to_string(j) + "] (joint " + joint.name + "): " + outside);
       }
     }
     SolveResult r;
     {
-      // One solve at a time per solver (it and result_ are its state); the
-      // GIL is released first, so a thread waiting here does not hold it.
+      // One solve at a time per solver (its state); the GIL is released
+      // first, so a thread waiting here does not hold it.
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
-      solver_->Solve(X_BEd, q0, result_);
-      r = result_;
+      solver_->Solve(X_BEd, q0, r);
     }
     py::dict d;
     d["q"] = py::array_t<double>(r.q.size(), r.q.data());
@@ -364,7 +360,6 @@ class PySolver {
  private:
   std::shared_ptr<const Model> model_;
   std::unique_ptr<IkSolver> solver_;
-  SolveResult result_;
   std::mutex mutex_;  // Solve and SetTrocar, from any thread
 };
 

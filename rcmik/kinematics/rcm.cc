@@ -27,6 +27,16 @@ RcmState::RcmState(const Model& model)
   J_post.setZero();
 }
 
+bool ShaftDefinedAt(const Model& model, const RcmGeometry& rcm, const Eigen::Ref<const VectorX>& q,
+                    double* shaft_length) {
+  Data data(model);
+  ForwardKinematics(model, data, q);
+  RcmState state(model);
+  const bool defined = ComputeRcm(model, data, rcm, state, /*with_jacobian=*/false);
+  if (shaft_length != nullptr) *shaft_length = state.shaft_length;
+  return defined;
+}
+
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
                 bool with_jacobian) {
   const Vector3 p_pre = data.X_BF[rcm.pre_frame].translation();

@@ -51,6 +51,13 @@ inline constexpr double kMinShaftLength = 1e-9;  // m
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
                 bool with_jacobian = true);
 
+// Whether the shaft line is defined at q (forward kinematics run here): false
+// when the shaft frames' origins coincide there (ComputeRcm). `shaft_length`
+// (if not null) gets |p_post - p_pre| at q. Allocates: for input checks at
+// set-up, not for a solver's loop.
+bool ShaftDefinedAt(const Model& model, const RcmGeometry& rcm, const Eigen::Ref<const VectorX>& q,
+                    double* shaft_length = nullptr);
+
 // Orthonormal columns u, v spanning the plane perpendicular to the unit shaft
 // direction s, where p_trocar - p_rcm always lies: u is the base axis least
 // aligned with s, made orthogonal to it, and v = s x u. The RCM task on (u, v)

@@ -540,14 +540,13 @@ std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model)
   // shaft line undefined from the first path point on. Without q0 (start:
   // auto) the check is made where the start search begins.
   const bool at_q0 = scenario.start != StartMode::kAuto;
-  Data data(model);
-  ForwardKinematics(model, data, at_q0 ? scenario.q0 : NominalConfiguration(model));
-  RcmState state(model);
-  if (!ComputeRcm(model, data, *geometry, state)) {
+  double shaft_length = 0.0;
+  if (!ShaftDefinedAt(model, *geometry, at_q0 ? scenario.q0 : NominalConfiguration(model),
+                      &shaft_length)) {
     Fail(source, "rcm",
          "the origins of shaft links '" + rcm.shaft_from + "' and '" + rcm.shaft_to +
              "' coincide at " + (at_q0 ? "q0" : "the joint-range midpoints") + " (" +
-             FormatNumber(state.shaft_length) + " m apart): the shaft line is undefined");
+             FormatNumber(shaft_length) + " m apart): the shaft line is undefined");
   }
   return geometry;
 }
