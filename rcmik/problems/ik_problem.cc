@@ -51,6 +51,7 @@ IkEvaluation::IkEvaluation(const IkProblem& problem)
     level_rows_.push_back(std::move(rows));
   }
   for (const StackTask& t : stack().constraints) constraint_rows_.push_back(MakeRows(t));
+  level_error_ratios_.assign(level_rows_.size(), 0.0);
   // The first task of each kind that reports what the accessors do.
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
@@ -149,27 +150,27 @@ void IkEvaluation::Evaluate(const Eigen::Ref<const VectorX>& q, const Pose& X_BE
 }
 
 void IkEvaluation::UpdateErrorRatios() {
-  // max over the blocking tasks of error / tolerance: of level 1, of every
+  // max over the blocking tasks of error / tolerance: of each level, of every
   // task and constraint, of the inequalities alone.
-  top_level_error_ratio_ = 0.0;
   error_ratio_ = 0.0;
   inequality_error_ratio_ = 0.0;
-  auto add = [&](const StackTask& t, const TaskRows& rows, bool top) {
+  auto add = [&](const StackTask& t, const TaskRows& rows, double* level_ratio) {
     if (!t.blocks_convergence()) return;
     const double ratio = rows.error / t.tolerance;
     error_ratio_ = std::max(error_ratio_, ratio);
-    if (top) top_level_error_ratio_ = std::max(top_level_error_ratio_, ratio);
+    if (level_ratio != nullptr) *level_ratio = std::max(*level_ratio, ratio);
     if (t.task->kind() == TaskKind::kInequality) {
       inequality_error_ratio_ = std::max(inequality_error_ratio_, ratio);
     }
   };
   for (std::size_t k = 0; k < level_rows_.size(); ++k) {
+    level_error_ratios_[k] = 0.0;
     for (std::size_t i = 0; i < level_rows_[k].size(); ++i) {
-      add(stack().levels[k][i], level_rows_[k][i], k == 0);
+      add(stack().levels[k][i], level_rows_[k][i], &level_error_ratios_[k]);
     }
   }
   for (std::size_t j = 0; j < constraint_rows_.size(); ++j) {
-    add(stack().constraints[j], constraint_rows_[j], false);
+    add(stack().constraints[j], constraint_rows_[j], nullptr);
   }
 }
 

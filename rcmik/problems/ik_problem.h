@@ -128,9 +128,13 @@ class IkEvaluation {
   // The smallest clearance over the stack's distance tasks and constraints
   // (distance minus min, m; negative: violated), +inf without any.
   double min_clearance() const { return min_clearance_; }
-  // The error of the top level relative to its tolerances: max over its
-  // tasks of error / tolerance (0 if it has no blocking task).
-  double top_level_error_ratio() const { return top_level_error_ratio_; }
+  // The error of level k relative to its tolerances: max over its tasks of
+  // error / tolerance (0 if it has no blocking task).
+  double level_error_ratio(int k) const { return level_error_ratios_[k]; }
+  // The same for the top level (0 without levels).
+  double top_level_error_ratio() const {
+    return level_error_ratios_.empty() ? 0.0 : level_error_ratios_[0];
+  }
   // The same over every task and constraint of the stack.
   double error_ratio() const { return error_ratio_; }
   // The same over the inequality tasks and constraints alone (0 without
@@ -145,7 +149,7 @@ class IkEvaluation {
  private:
   void EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose& X_BEd, bool with_jacobian,
                      bool with_objectives);
-  void UpdateErrorRatios();  // the three ratios above, after EvaluateStack
+  void UpdateErrorRatios();  // the ratios above, after EvaluateStack
   TaskRows MakeRows(const StackTask& t) const;
 
   const IkProblem& problem_;
@@ -170,7 +174,8 @@ class IkEvaluation {
   ManipulabilityWorkspace manipulability_workspace_;
   RcmState own_rcm_state_;
   const RcmState* rcm_state_ = &own_rcm_state_;
-  double top_level_error_ratio_ = 0.0, error_ratio_ = 0.0, inequality_error_ratio_ = 0.0;
+  std::vector<double> level_error_ratios_;  // one per level
+  double error_ratio_ = 0.0, inequality_error_ratio_ = 0.0;
   double pose_error_ = 0.0;
   double manipulability_ = 0.0;
   bool rcm_valid_ = true;

@@ -65,7 +65,13 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   qdot_.setZero(n);
   step_.setZero(n);
   top_step_.setZero(n);
-  soft_step_.setZero(n);
+  level_step_.setZero(n);
+  const int levels = arranged.num_levels();
+  cut_steps_.setZero(n, std::max(levels - 1, 1));
+  cut_.setZero(cut_steps_.cols());
+  cut_levels_.assign(cut_steps_.cols(), 0);
+  num_cuts_ = 0;
+  level_limits_.assign(levels, 0.0);
   q_trial_.setZero(n);
   q_converged_.setZero(n);
   curvature_.Resize(n);
@@ -164,27 +170,44 @@ bool IkSolver::BudgetLeft(const SolveResult& result, double fraction) const {
 }
 
 StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha,
-                                 bool* has_soft) {
+                                 bool cuts) {
   const StepStatus status = DoStep(qdot_);
   ++result.iterations;
-  if (has_soft != nullptr) *has_soft = false;
+  num_cuts_ = 0;
+  cut_.setZero();
   if (status != StepStatus::kOk) return status;
   if (!qdot_.allFinite()) return StepStatus::kNumericalError;
   const double dt = settings().dt;
   const double max_step = settings().max_step;
-  has_top = split && TopLevelStep(top_step_) && top_step_.allFinite();
+  has_top = split && LevelStep(0, top_step_) && top_step_.allFinite();
   max_alpha = 1.0;
   if (!has_top) {
     const double length = dt * qdot_.lpNorm<Eigen::Infinity>();
     step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot_;
     return StepStatus::kOk;
   }
-  // The soft levels' share of the rest (soft_step_ holds the blocking
-  // levels' qdot until it is replaced by the difference).
-  if (has_soft != nullptr && first_soft_level_ > 0 && BlockingLevelsStep(soft_step_) &&
-      soft_step_.allFinite()) {
-    soft_step_ = dt * (qdot_ - soft_step_);
-    *has_soft = soft_step_.lpNorm<Eigen::Infinity>() > 0.0;
+  if (cuts) {
+    // The shares Correct cuts first, from the bottom up: the soft levels'
+    // (qdot minus that of the blocking levels), then each blocking level's
+    // below level 1 (that of levels 0..k minus that of levels 0..k-1).
+    // step_ holds the qdot of the levels above the shares taken so far.
+    step_ = qdot_;
+    auto take_share = [&](int k) {  // levels k and below, out of step_
+      if (!LevelStep(k - 1, level_step_) || !level_step_.allFinite()) return false;
+      auto share = cut_steps_.col(num_cuts_);
+      share = dt * (step_ - level_step_);
+      if (share.lpNorm<Eigen::Infinity>() > 0.0) cut_levels_[num_cuts_++] = k;
+      step_ = level_step_;
+      return true;
+    };
+    const int levels = problem_->stack().num_levels();
+    const int blocking = first_soft_level_;
+    // No soft share if the solver did not solve the soft levels (an
+    // objective while not optimising): qdot is then the blocking levels'.
+    if (blocking > 0 && blocking < levels) take_share(blocking);
+    for (int k = blocking - 1; k >= 2; --k) {
+      if (!take_share(k)) break;
+    }
   }
   // Top level whole (capped by itself), the rest as a share of max_step.
   step_.noalias() = dt * (qdot_ - top_step_);
@@ -192,18 +215,21 @@ StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
   const double top_length = top_step_.lpNorm<Eigen::Infinity>();
   if (top_length > max_step) top_step_ *= max_step / top_length;
   top_capped_ = top_length > max_step;
-  max_alpha = MaxRestFraction(0.0);
+  max_alpha = MaxRestFraction();
   return StepStatus::kOk;
 }
 
-double IkSolver::MaxRestFraction(double soft_cut) const {
+double IkSolver::MaxRestFraction() const {
   if (top_capped_) return 0.0;
   const double max_step = settings().max_step;
   // Largest alpha with |top + alpha rest|_inf <= max_step, per component,
-  // the rest without soft_cut of the soft levels' share.
+  // the rest without the parts cut_ of the cut shares.
   double max_alpha = 1.0;
   for (Eigen::Index i = 0; i < step_.size(); ++i) {
-    const double r = soft_cut > 0.0 ? step_[i] - soft_cut * soft_step_[i] : step_[i];
+    double r = step_[i];
+    for (int j = 0; j < num_cuts_; ++j) {
+      if (cut_[j] > 0.0) r -= cut_[j] * cut_steps_(i, j);
+    }
     if (r == 0.0) continue;
     const double bound = (r > 0.0 ? max_step - top_step_[i] : -max_step - top_step_[i]) / r;
     max_alpha = std::min(max_alpha, std::max(0.0, bound));
@@ -211,16 +237,25 @@ double IkSolver::MaxRestFraction(double soft_cut) const {
   return max_alpha;
 }
 
-bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top, double soft_cut) {
+bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
   const Model& model = problem_->model();
   q_trial_ = q;
   if (with_top) q_trial_ += top_step_;
   q_trial_.noalias() += alpha * step_;
-  if (soft_cut > 0.0) q_trial_.noalias() -= (alpha * soft_cut) * soft_step_;
+  for (int j = 0; j < num_cuts_; ++j) {
+    if (cut_[j] > 0.0) q_trial_.noalias() -= (alpha * cut_[j]) * cut_steps_.col(j);
+  }
   const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
                        ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
   q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
   return clamped;
+}
+
+bool IkSolver::LevelsConverge(int k) const {
+  for (int j = 1; j < k; ++j) {
+    if (evaluation_->level_error_ratio(j) > level_limits_[j]) return false;
+  }
+  return true;
 }
 
 bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_ratio) {
@@ -270,16 +305,24 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       result.message = "the pose and RCM errors stopped falling";
       break;
     }
-    const double top_limit = std::max(evaluation_->top_level_error_ratio(), kPriorityBand);
+    // The guard's bands: the top level's error may not grow beyond
+    // max(its value, kPriorityBand); a level below it (guarded only when
+    // a lower blocking level's share is in the step) must converge as if
+    // alone: to kNewtonProgress of its error, or stay under its tolerance.
+    for (std::size_t k = 0; k < level_limits_.size(); ++k) {
+      const double ratio = evaluation_->level_error_ratio(static_cast<int>(k));
+      level_limits_[k] =
+          k == 0 ? std::max(ratio, kPriorityBand) : std::max(kNewtonProgress * ratio, 1.0);
+    }
     // A step that cuts the largest error ratio to kNewtonProgress of it is
-    // converging: its top-level excursion (under that ratio) is transient.
+    // converging: its excursions of the levels' errors (under that ratio) are transient.
     const double progress_limit = kNewtonProgress * merit;
     if (trial_evaluated) {
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     }
-    bool has_top = false, has_soft = false;
+    bool has_top = false;
     double alpha = 1.0;
-    const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha, &has_soft);
+    const StepStatus step_status = ComputeStep(result, guard_top, has_top, alpha, /*cuts=*/true);
     if (step_status != StepStatus::kOk) {
       result.status = step_status == StepStatus::kInfeasible ? SolveStatus::kInfeasible
                                                              : SolveStatus::kNumericalError;
@@ -289,30 +332,44 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     }
     bool clamped = TrialPoint(result.q, alpha, has_top);
     if (has_top) {
-      // Scale the lower levels' share back until the top level's error stays
-      // under top_limit or the step converges; at worst only the top level's
-      // step is taken. The soft levels' share (a posture) goes first, and
-      // is kept only in a step that converges, so that it never holds back
-      // the correction of the tasks that block convergence.
-      double soft_cut = 0.0;  // the part of the soft share taken out
+      // Cut the rest back until the levels above the lowest share still in
+      // it stay within their bands or the step converges; at worst only the
+      // top level's step is taken. The cut shares go first, from the bottom
+      // up (a soft one is kept only in a step that converges, so that it
+      // never holds back the tasks that block convergence), then the rest
+      // is halved, guarding the top level.
+      int cutting = 0;  // the cut share being halved; num_cuts_: the rest
       for (;;) {
         evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
         const bool converging = evaluation_->error_ratio() <= progress_limit;
-        const bool with_soft = has_soft && soft_cut < 1.0;
-        if (evaluation_->rcm_valid() &&
-            (converging || (!with_soft && evaluation_->top_level_error_ratio() <= top_limit))) {
-          break;
+        // The levels between the top and the lowest share in the step must
+        // converge as if alone (a soft share's lowest blocking level but
+        // one); then the step is taken if it converges or, unless a soft
+        // share is in it, if the top level stays within its band.
+        bool soft = false;
+        int lowest = 1;
+        if (cutting < num_cuts_) {
+          lowest = cut_levels_[cutting];
+          soft = lowest >= first_soft_level_;
         }
-        if (with_soft && alpha > 0.0) {
-          const double kept = 0.5 * (1.0 - soft_cut);
-          soft_cut = kept < kMinStepFraction ? 1.0 : 1.0 - kept;
-          alpha = MaxRestFraction(soft_cut);
+        const bool guarded =
+            LevelsConverge(soft ? lowest - 1 : lowest) &&
+            (converging || (!soft && evaluation_->top_level_error_ratio() <= level_limits_[0]));
+        if (evaluation_->rcm_valid() && guarded) break;
+        if (cutting < num_cuts_ && alpha > 0.0) {
+          const double kept = 0.5 * (1.0 - cut_[cutting]);
+          if (kept < kMinStepFraction) {
+            cut_[cutting++] = 1.0;
+          } else {
+            cut_[cutting] = 1.0 - kept;
+          }
+          alpha = MaxRestFraction();
         } else if (alpha == 0.0) {
           break;
         } else {
           alpha = alpha * 0.5 < kMinStepFraction ? 0.0 : alpha * 0.5;
         }
-        clamped = TrialPoint(result.q, alpha, true, soft_cut);
+        clamped = TrialPoint(result.q, alpha, true);
       }
     }
     result.q = q_trial_;

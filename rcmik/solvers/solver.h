@@ -34,10 +34,14 @@
 // max(its current value, kPriorityBand tolerances) or the step converges (the
 // largest error ratio falls to kNewtonProgress of its value): a lower-priority
 // task that cannot be met (a pose the RCM does not allow) can then not drag
-// the RCM with it, and the point ends `stalled` once the errors stop falling. The
-// share of the soft levels (first_soft_level(), a posture) is cut before the
-// rest and kept only in a step that converges, so that a soft task never
-// holds back the tasks above it (BlockingLevelsStep). A point
+// the RCM with it, and the point ends `stalled` once the errors stop falling.
+// Before that, the rest's lower shares are cut from the bottom up, each
+// halved down to none (LevelStep): the soft levels' (first_soft_level(), a
+// posture), kept only in a step that converges, so that a soft task never
+// holds back the tasks above it; then that of each blocking level k > 1,
+// kept while levels 0..k-1 stay within their bands (max(error ratio,
+// kPriorityBand)), so that a conflict at level k never drags the levels
+// above it. A point
 // that ends unconverged then takes up to kHoldSteps steps of the top level
 // alone, so that its RCM error is back under tolerance where the RCM can be
 // met (such a Solve may overrun max_time_ms by those steps).
@@ -49,6 +53,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "rcmik/problems/ik_problem.h"
 #include "rcmik/solvers/secant_model.h"
@@ -240,15 +245,11 @@ class IkSolver {
   // Capability: the solver reads objective_curvature() (set at the end of
   // Setup, after DoSetup); phase 2 keeps the model only then.
   virtual bool UsesObjectiveCurvature() const { return false; }
-  // After DoStep, a strict solver writes the qdot of its top priority level
-  // alone (the RCM level; the rest of DoStep's qdot lies in its null space)
-  // and returns true; false if it has none (one level, no RCM).
-  virtual bool TopLevelStep(Eigen::Ref<VectorX> /*qdot_top*/) const { return false; }
-  // After DoStep, a strict solver writes the qdot of the levels down to the
-  // last one that holds a task blocking convergence (first_soft_level() - 1;
-  // DoStep's qdot adds the soft levels' share, a posture, in their null
-  // space) and returns true; false if it has no such split.
-  virtual bool BlockingLevelsStep(Eigen::Ref<VectorX> /*qdot_blocking*/) const { return false; }
+  // After DoStep, a strict solver writes the qdot of its levels 0..k alone
+  // (the rest of DoStep's qdot lies in their null space; k = 0: the top,
+  // RCM, level) and returns true; false for k >= the last level it solved
+  // or if it has no such split (one level, soft priorities).
+  virtual bool LevelStep(int /*k*/, Eigen::Ref<VectorX> /*qdot_levels*/) const { return false; }
   // The first of the last levels whose tasks all leave convergence alone (a
   // posture, objectives: StackTask::blocks_convergence()); the number of
   // levels if the last one has a blocking task.
@@ -285,24 +286,35 @@ class IkSolver {
   // `split`, also the top level's part into top_step_ (step_ then holds the
   // rest) and returns in max_alpha the largest share of the rest that keeps
   // the whole step within max_step; false if the solver has no top level.
-  // With has_soft, a strict solver's soft levels' share of the rest goes
-  // into soft_step_ (BlockingLevelsStep) and *has_soft says whether it has one.
+  // With `cuts` as well, the shares of the rest that the guard of Correct
+  // cuts first go into the columns of cut_steps_, in the order they are
+  // cut: the soft levels' (first_soft_level() on) as one, then each
+  // blocking level's below level 1, from the last up (LevelStep).
   StepStatus ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha,
-                         bool* has_soft = nullptr);
-  // After a split ComputeStep: the largest share of the rest, without
-  // soft_cut (in [0, 1]) of the soft levels' share, that keeps the whole
-  // step within max_step (0 if the top level's step alone reaches it).
-  double MaxRestFraction(double soft_cut) const;
-  // q (+ top_step_ if with_top) + alpha (step_ - soft_cut soft_step_),
-  // clamped to the limits, into
-  // q_trial_; true if clamped.
-  bool TrialPoint(const VectorX& q, double alpha, bool with_top = false, double soft_cut = 0.0);
+                         bool cuts = false);
+  // After a split ComputeStep: the largest share of the rest, without the
+  // parts cut_ of the columns of cut_steps_, that keeps the whole step
+  // within max_step (0 if the top level's step alone reaches it).
+  double MaxRestFraction() const;
+  // q (+ top_step_ if with_top) + alpha (step_ - sum_j cut_j cut_steps_.col(j)),
+  // clamped to the limits, into q_trial_; true if clamped.
+  bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
+  // At the last Evaluate, levels 1..k-1 within level_limits_.
+  bool LevelsConverge(int k) const;
   bool BudgetLeft(const SolveResult& result, double fraction) const;
 
   std::unique_ptr<const IkProblem> problem_;
   std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_
   std::optional<Stack> given_stack_;
-  VectorX qdot_, step_, top_step_, soft_step_, q_trial_, q_converged_;
+  VectorX qdot_, step_, top_step_, level_step_, q_trial_, q_converged_;
+  // The guard's shares of the rest (ComputeStep with cuts), one per column,
+  // cut_[j] of each taken out, cut_levels_[j] the first level in it.
+  MatrixX cut_steps_;
+  VectorX cut_;
+  std::vector<int> cut_levels_;
+  int num_cuts_ = 0;
+  // Correct's band for each level's error ratio: max(its value, kPriorityBand).
+  std::vector<double> level_limits_;
   bool top_capped_ = false;  // the last split step's top level reached max_step alone
   int first_soft_level_ = 0;
   bool optimising_ = false;

@@ -2,6 +2,7 @@
 // hostile inputs, checked on the returned q by forward kinematics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -527,6 +528,48 @@ TEST(StrictSolvers, APostureLevelNeverKeepsTheLevelsAboveFromConverging) {
       // The posture did pull: the path stays nearer q0 than without it.
       EXPECT_LT(distance[1], distance[0]) << name << " " << solver_name;
     }
+  }
+}
+
+// A task that conflicts at a lower level never drags the levels above it:
+// on KC-2 with [[rcm], [position], [pose]] and the target turned 120 deg about
+// the tip's y axis (the rotation is reachable only from some points of the
+// path), every point keeps the RCM and the position (IkSolver::Correct cuts
+// each lower level's share of a step while the levels above it do not
+// converge; nsp saturates joints level by level), with default settings.
+// Before, hqp and hqp3 missed the position by 1.3 to 1.6 mm on 20 of 30
+// points, nsp by up to 9.4 mm.
+TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
+  scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  scenario.start = StartMode::kQ0;       // the first point is tracked from q0 as the rest
+  const double angle = 2.0 * std::acos(-1.0) / 3.0;
+  scenario.path.orientation =
+      scenario.path.orientation * Eigen::AngleAxisd(angle, Vector3::UnitY()).toRotationMatrix();
+  const ScenarioInstance instance = InstantiateScenario(scenario, 30);
+  const Scenario& s = instance.scenario;
+  const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
+  TaskSpec rcm, position, pose;
+  rcm.type = "rcm";
+  position.type = "position";
+  pose.type = "pose";
+  Data data(instance.model);
+  for (const char* solver_name : {"hqp", "hqp3", "nsp"}) {
+    auto solver = CreateSolver(solver_name);
+    solver->Setup(instance.model, instance.rcm, s.solver,
+                  BuildStack({{rcm}, {position}, {pose}}, {}, context, s.solver));
+    const TrackResult result = TrackPath(*solver, instance);
+    double max_position_error = 0.0;
+    for (std::size_t i = 0; i < result.points.size(); ++i) {
+      ForwardKinematics(instance.model, data, result.points[i].q);
+      const Vector3 tip = data.X_BF[instance.model.tip_frame()].translation();
+      max_position_error =
+          std::max(max_position_error, (tip - instance.path[i].translation()).norm());
+    }
+    EXPECT_LT(max_position_error, 2.0 * s.solver.max_error) << solver_name;
+    EXPECT_LT(result.summary.max_rcm_error_m, s.solver.rcm_error_max) << solver_name;
+    // The conflict is real: the pose is not met on every point.
+    EXPECT_LT(result.summary.converged, result.summary.points) << solver_name;
   }
 }
 

@@ -666,18 +666,9 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   return StepStatus::kOk;
 }
 
-bool HierarchicalQpSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
-  if (!strict_priorities() || solved_levels_ < 2) return false;
-  qdot_top = level_qdot_[0];
-  return true;
-}
-
-bool HierarchicalQpSolver::BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const {
-  const int last_blocking = first_soft_level() - 1;
-  if (!strict_priorities() || last_blocking < 0 || last_blocking >= solved_levels_ - 1) {
-    return false;
-  }
-  qdot_blocking = level_qdot_[last_blocking];
+bool HierarchicalQpSolver::LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const {
+  if (!strict_priorities() || k < 0 || k >= solved_levels_ - 1) return false;
+  qdot_levels = level_qdot_[k];
   return true;
 }
 

@@ -134,8 +134,7 @@ class HierarchicalQpSolver : public IkSolver {
  protected:
   void DoSetup() override;
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
-  bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
-  bool BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const override;
+  bool LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const override;
   void OnSolveStart() override;
   Stack Arrange(Stack stack) const override;
   // A level of objectives alone (hqp3's last), the only one with objectives.

@@ -59,8 +59,7 @@ void NullSpaceSolver::DoSetup() {
   }
   P_.setZero(n, n);
   x_.setZero(n);
-  x_top_.setZero(n);
-  x_blocking_.setZero(n);
+  x_levels_.assign(stack.num_levels(), VectorX::Zero(n));
   soft_levels_ = first_soft_level() > 0 && first_soft_level() < stack.num_levels();
   a_.setZero(n);
   bound_.setZero(n);
@@ -108,7 +107,7 @@ void NullSpaceSolver::LoadLevel(int k) {
   }
 }
 
-void NullSpaceSolver::Cascade(int end, bool with_objectives) {
+void NullSpaceSolver::Cascade(int end) {
   const IkEvaluation& p = evaluation();
   const int n = p.num_joints();
   P_.setZero();
@@ -116,42 +115,36 @@ void NullSpaceSolver::Cascade(int end, bool with_objectives) {
     x_[i] = saturated_[i] ? bound_[i] : 0.0;
     P_(i, i) = saturated_[i] ? 0.0 : 1.0;
   }
-  // Each level's equality tasks, stacked and weighted by sqrt(K_t), in the
+  for (int k = 0; k < end; ++k) AddLevel(k);
+}
+
+void NullSpaceSolver::AddLevel(int k) {
+  // The level's equality tasks, stacked and weighted by sqrt(K_t), in the
   // null space of the levels above: J = -dc/dq rows, b = -K_r c.
-  for (int k = 0; k < end; ++k) {
-    if (level_A_[k].rows() == 0) continue;
-    LoadLevel(k);
-    PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
-    // The top level's own step: that of the first round, before any joint
-    // was saturated for the lower levels.
-    if (k == 0 && saturated_.count() == 0) x_top_ = x_;
-  }
-  if (with_objectives) ProjectObjectives();
+  if (level_A_[k].rows() == 0) return;
+  LoadLevel(k);
+  PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
 }
 
 void NullSpaceSolver::AddSoftLevels() {
   const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
-  x_blocking_ = x_;
-  for (int k = first_soft_level(); k < stack.num_levels(); ++k) {
-    if (level_A_[k].rows() == 0) continue;
-    LoadLevel(k);
-    PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
-  }
+  const VectorX& x_blocking = x_levels_[first_soft_level() - 1];
+  for (int k = first_soft_level(); k < stack.num_levels(); ++k) AddLevel(k);
   ProjectObjectives();
   // The largest share s in [0, 1] of the soft step within the bounds.
   const VectorX& lo = p.velocity_lower();
   const VectorX& hi = p.velocity_upper();
   double share = 1.0;
   for (Eigen::Index i = 0; i < x_.size(); ++i) {
-    const double d = x_[i] - x_blocking_[i];
-    if (d > 0.0 && x_blocking_[i] + d > hi[i]) {
-      share = std::min(share, std::max(0.0, (hi[i] - x_blocking_[i]) / d));
-    } else if (d < 0.0 && x_blocking_[i] + d < lo[i]) {
-      share = std::min(share, std::max(0.0, (lo[i] - x_blocking_[i]) / d));
+    const double d = x_[i] - x_blocking[i];
+    if (d > 0.0 && x_blocking[i] + d > hi[i]) {
+      share = std::min(share, std::max(0.0, (hi[i] - x_blocking[i]) / d));
+    } else if (d < 0.0 && x_blocking[i] + d < lo[i]) {
+      share = std::min(share, std::max(0.0, (lo[i] - x_blocking[i]) / d));
     }
   }
-  if (share < 1.0) x_ = x_blocking_ + share * (x_ - x_blocking_);
+  if (share < 1.0) x_ = x_blocking + share * (x_ - x_blocking);
 }
 
 void NullSpaceSolver::ProjectObjectives() {
@@ -183,23 +176,35 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   // With soft levels, the joints are saturated for the blocking levels
   // only; the soft ones are added after (AddSoftLevels).
   const int end = soft_levels_ ? first_soft_level() : p.stack().num_levels();
-  for (int round = 0; round <= n; ++round) {
-    Cascade(end, /*with_objectives=*/!soft_levels_);
-    if (!x_.allFinite()) return StepStatus::kNumericalError;
-    // Saturate the free joint that leaves its bounds the most.
-    int worst = -1;
-    double worst_violation = kBoundTolerance;
-    for (int i = 0; i < n; ++i) {
-      if (saturated_[i]) continue;
-      const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
-      if (violation > worst_violation) {
-        worst_violation = violation;
-        worst = i;
+  // Saturation level by level (SNS): level k is added on top of levels
+  // 0..k-1 as they are, and a joint its step drives out of its bounds is
+  // fixed there and levels 0..k solved again; so x_levels_[k], the step of
+  // levels 0..k, never carries a saturation that a lower level caused.
+  P_.setIdentity();
+  x_.setZero();
+  for (int k = 0; k < end; ++k) {
+    const bool last = k == end - 1;
+    AddLevel(k);
+    for (;;) {
+      if (last && !soft_levels_) ProjectObjectives();
+      if (!x_.allFinite()) return StepStatus::kNumericalError;
+      // Saturate the free joint that leaves its bounds the most.
+      int worst = -1;
+      double worst_violation = kBoundTolerance;
+      for (int i = 0; i < n; ++i) {
+        if (saturated_[i]) continue;
+        const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
+        if (violation > worst_violation) {
+          worst_violation = violation;
+          worst = i;
+        }
       }
+      if (worst < 0) break;
+      saturated_[worst] = true;
+      bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+      Cascade(k + 1);
     }
-    if (worst < 0) break;
-    saturated_[worst] = true;
-    bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+    x_levels_[k] = x_;
   }
   if (soft_levels_) AddSoftLevels();
   // Bounds can exclude zero only if q started outside the limits; clamp once more.
@@ -207,16 +212,10 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   return StepStatus::kOk;
 }
 
-bool NullSpaceSolver::BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const {
-  if (!soft_levels_) return false;
-  qdot_blocking =
-      x_blocking_.cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
-  return true;
-}
-
-bool NullSpaceSolver::TopLevelStep(Eigen::Ref<VectorX> qdot_top) const {
-  if (problem().stack().num_levels() < 2) return false;
-  qdot_top = x_top_.cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
+bool NullSpaceSolver::LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const {
+  if (k < 0 || k >= problem().stack().num_levels() - 1) return false;
+  qdot_levels =
+      x_levels_[k].cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
   return true;
 }
 

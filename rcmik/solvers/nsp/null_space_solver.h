@@ -18,10 +18,12 @@
 // unless optimising(). A level of RCM tasks is damped with K_d1. On the
 // paper's stack this is the classic RCM > pose > gradient projection.
 //
-// Joint limits (eq. 17) are kept by saturation: a joint whose velocity would
-// leave its bounds is fixed at the bound, its column removed from every task
-// (its contribution moved into the right-hand sides), and the cascade solved
-// again, at most n times (in the spirit of Flacco et al.'s SNS).
+// Joint limits (eq. 17) are kept by saturation, level by level (in the
+// spirit of Flacco et al.'s SNS): when level k's step would drive a joint
+// out of its bounds, the joint is fixed at the bound, its column removed
+// from every task (its contribution moved into the right-hand sides), and
+// levels 1..k solved again; at most n joints in all. A joint a lower level
+// saturates so never takes a higher level's step (LevelStep).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -42,11 +44,9 @@ class NullSpaceSolver final : public IkSolver {
  protected:
   void DoSetup() override;
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
-  // The RCM level's qdot of the last cascade (saturated joints at their bounds).
-  bool TopLevelStep(Eigen::Ref<VectorX> qdot_top) const override;
-  // The blocking levels' qdot of the last step (saturated joints at their
-  // bounds), when the stack has soft levels.
-  bool BlockingLevelsStep(Eigen::Ref<VectorX> qdot_blocking) const override;
+  // Levels 0..k's qdot of the last step, with the joints that they saturated
+  // (not those the levels below them did) at their bounds.
+  bool LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const override;
 
  private:
   // Scratch space for one task of k rows.
@@ -62,10 +62,11 @@ class NullSpaceSolver final : public IkSolver {
   // with a nearly undamped one, so that P is a true null-space projector.
   void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
                        double damping, Level& level);
-  // The cascade of levels [0, end) with the joints in saturated_ fixed at
-  // x's values, then (with_objectives, while optimising) the objectives'
-  // gradient projection.
-  void Cascade(int end, bool with_objectives);
+  // The cascade of levels [0, end) from scratch, the joints in saturated_
+  // fixed at their bounds.
+  void Cascade(int end);
+  // Level k's step in the null space of the levels above (PrioritisedStep).
+  void AddLevel(int k);
   // The soft levels (IkSolver::first_soft_level()) and then the objectives
   // on top of the blocking levels' x_, as one share scaled back to the
   // velocity bounds: a soft task never saturates a joint, so it never
@@ -81,9 +82,9 @@ class NullSpaceSolver final : public IkSolver {
   std::vector<VectorX> level_b_;       // and targets, -sqrt(K_t) K_r c
   std::vector<double> level_damping_;  // K_d1 for an RCM level, else the pose's
   MatrixX P_;  // n x n: what remains free; saturated joints have zero rows and columns
-  VectorX x_, x_top_, bound_, a_, Pg_;  // a_: the manipulability row A_3^T
-  VectorX x_blocking_;                  // x_ after the blocking levels (soft levels only)
-  bool soft_levels_ = false;            // 0 < first_soft_level() < levels
+  VectorX x_, bound_, a_, Pg_;     // a_: the manipulability row A_3^T
+  std::vector<VectorX> x_levels_;  // x_ after each level of the last cascade
+  bool soft_levels_ = false;       // 0 < first_soft_level() < levels
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_;
 };
 
