@@ -9,6 +9,10 @@
 namespace rcmik {
 namespace {
 
+// Below this |U^T a_E| (sin of the axis angle) the axis error takes its
+// limits at the target and at the opposite axis.
+constexpr double kAxisDegenerate = 1e-12;
+
 struct PoseWorkspace final : TaskWorkspace {
   explicit PoseWorkspace(int n) : J(6, n), A(6, n) {
     J.setZero();
@@ -67,12 +71,41 @@ bool PoseTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen:
     const Vector3 a_E = X_BE.linear() * axis_E_;
     const Vector3 a_d = ctx.X_BEd.linear() * axis_E_;
     const Eigen::Matrix<double, 3, 2> U = ShaftNormalBasis(a_d);
-    value.tail<2>() = U.transpose() * a_E;
+    // v = theta w / |w|, w = U^T a_E (|w| = sin theta, c = a_d . a_E =
+    // cos theta): a_E's geodesic offset from a_d on the unit sphere, in the
+    // basis U. |v| = theta grows to pi at the opposite axis, so a step
+    // always turns the axis toward a_d; w alone vanishes there too and
+    // made the opposite axis an equilibrium the solvers settled on.
+    const Eigen::Vector2d w = U.transpose() * a_E;
+    const double s = w.norm();
+    const double c = a_d.dot(a_E);
+    const double theta = std::atan2(s, c);
+    ws.axis_angle = theta;
+    // dv/da_E = (theta/s) (I - u u^T) U^T + u (c u^T U^T - s a_d^T), u = w/s;
+    // near the target (s -> 0, c -> 1) it tends to U^T, and at the opposite
+    // axis (s = 0, c < 0) u is taken along U's first column, where the
+    // perpendicular part is left out (it is unbounded there).
+    Eigen::Matrix<double, 2, 3> dv;
+    if (s > kAxisDegenerate) {
+      const Eigen::Vector2d u = w / s;
+      const double ratio = theta / s;
+      value.tail<2>() = theta * u;
+      if (ctx.with_jacobian) {
+        dv.noalias() = ratio * ((Eigen::Matrix2d::Identity() - u * u.transpose()) * U.transpose());
+        dv.noalias() += u * (c * (u.transpose() * U.transpose()) - s * a_d.transpose());
+      }
+    } else if (c > 0.0) {
+      value.tail<2>() = w;
+      dv = U.transpose();
+    } else {
+      const Eigen::Vector2d u = Eigen::Vector2d::UnitX();
+      value.tail<2>() = theta * u;
+      dv.noalias() = c * (u * (u.transpose() * U.transpose()));
+    }
     // d a_E / dq = w x a_E = -[a_E]x J_w.
     if (ctx.with_jacobian) {
-      jacobian.bottomRows(2).noalias() = -(U.transpose() * Skew(a_E)) * J.bottomRows(3);
+      jacobian.bottomRows(2).noalias() = -(dv * Skew(a_E)) * J.bottomRows(3);
     }
-    ws.axis_angle = std::atan2(a_E.cross(a_d).norm(), a_E.dot(a_d));
   }
   return value.allFinite();
 }

@@ -5,14 +5,15 @@
 //              dc/dq = -A with A = PoseErrorJacobian (rcmik/kinematics/se3.h);
 //   kPosition: c = p_d - p_E                          (3 rows, base frame),
 //              dc/dq = -J_v;
-//   kAxis:     c = [p_d - p_E; U^T a_E]               (5 rows): the position
+//   kAxis:     c = [p_d - p_E; theta w / |w|]        (5 rows): the position
 //              and the direction a_E = R_BE a of a tool axis a (the tip's z
 //              axis by default) along the target's a_d = R_BEd a; U spans the
-//              plane perpendicular to a_d (ShaftNormalBasis), and
-//              d(U^T a_E)/dq = -U^T [a_E]x J_w.
+//              plane perpendicular to a_d (ShaftNormalBasis), w = U^T a_E and
+//              theta = angle(a_E, a_d): a_E's geodesic offset from a_d in the
+//              basis U, |.| = theta (w alone, sin theta, vanishes at the
+//              opposite axis too, which the solvers then settled on).
 // Error: |e| for kFull (the pose error of every report), |p_d - p_E| for
-// kPosition, sqrt(|p_d - p_E|^2 + angle(a_E, a_d)^2) for kAxis (so that an
-// axis pointing the opposite way, where U^T a_E is also 0, is an error).
+// kPosition, sqrt(|p_d - p_E|^2 + theta^2) for kAxis.
 #pragma once
 
 #include "rcmik/tasks/task.h"

@@ -186,6 +186,43 @@ TEST_P(EverySolver, UnreachableTargetAndInfeasibleTrocarGiveAStatus) {
   }
 }
 
+// An axis task turns the tool axis to the target's from any start but the
+// exactly opposite one: KC-1 without RCM, tasks [[axis]], the target the tip
+// pose at q0 with the orientation turned about the tip's x axis, one Solve
+// from q0 with default settings. Before the axis rows were a_E's geodesic
+// offset (rcmik/tasks/pose_task.h), hqp, nsp and ceres ended at the opposite
+// axis (180 deg) from 91 deg on, and every solver from 179.4 deg.
+TEST_P(EverySolver, AnAxisTaskTurnsTheAxisFromFarOff) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_lissajous"));
+  scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  const Model& model = instance.model;
+  TaskSpec axis;
+  axis.type = "axis";
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(
+      model, std::nullopt, instance.scenario.solver,
+      BuildStack({{axis}}, {}, TaskBuildContext{model, "", ""}, instance.scenario.solver));
+  Data data(model);
+  ForwardKinematics(model, data, scenario.q0);
+  const Pose start = data.X_BF[model.tip_frame()];
+  for (const double degrees : {60.0, 120.0, 150.0, 179.4}) {
+    Pose target = start;
+    target.linear() =
+        start.linear() *
+        Eigen::AngleAxisd(degrees * M_PI / 180.0, Vector3::UnitX()).toRotationMatrix();
+    SolveResult result;
+    solver->Solve(target, scenario.q0, result);
+    ForwardKinematics(model, data, result.q);
+    const Pose& X_BE = data.X_BF[model.tip_frame()];
+    const double angle =
+        std::acos(std::clamp(X_BE.linear().col(2).dot(target.linear().col(2)), -1.0, 1.0));
+    EXPECT_EQ(result.status, SolveStatus::kConverged) << degrees << " deg: " << result.message;
+    EXPECT_LT(angle, scenario.solver.max_error) << degrees << " deg";
+    EXPECT_LT((X_BE.translation() - target.translation()).norm(), scenario.solver.max_error);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 

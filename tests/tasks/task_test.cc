@@ -264,11 +264,14 @@ TEST_F(TaskMeaning, PoseVariantsVanishAtTheirTarget) {
   auto ws_full = full.MakeWorkspace(model_);
   EXPECT_LT(axis.Error(*ws_axis, Evaluate(axis, spun, Vector3::Zero(), *ws_axis)), 1e-12);
   EXPECT_NEAR(full.Error(*ws_full, Evaluate(full, spun, Vector3::Zero(), *ws_full)), 1.0, 1e-12);
-  // The opposite axis has U^T a_E = 0 too, but it is an error of pi.
-  const Pose flipped = X_BE * Pose(Eigen::AngleAxisd(M_PI, Vector3::UnitX()));
-  const VectorX value = Evaluate(axis, flipped, Vector3::Zero(), *ws_axis);
-  EXPECT_LT(value.tail<2>().norm(), 1e-12);
-  EXPECT_NEAR(axis.Error(*ws_axis, value), M_PI, 1e-9);
+  // The axis rows are the axis angle's geodesic offset: their norm is the
+  // angle, up to pi at the opposite axis (where U^T a_E alone vanished).
+  for (const double angle : {0.3, 2.0, 3.1, M_PI}) {
+    const Pose turned = X_BE * Pose(Eigen::AngleAxisd(angle, Vector3::UnitX()));
+    const VectorX value = Evaluate(axis, turned, Vector3::Zero(), *ws_axis);
+    EXPECT_NEAR(value.tail<2>().norm(), angle, 1e-9) << angle;
+    EXPECT_NEAR(axis.Error(*ws_axis, value), angle, 1e-9) << angle;
+  }
 }
 
 TEST_F(TaskMeaning, RcmRowsAreTheRcmResidual) {
