@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -221,6 +222,38 @@ TEST_P(EverySolver, AnAxisTaskTurnsTheAxisFromFarOff) {
     EXPECT_LT(angle, scenario.solver.max_error) << degrees << " deg";
     EXPECT_LT((X_BE.translation() - target.translation()).norm(), scenario.solver.max_error);
   }
+}
+
+// A joint whose limits coincide (the URDF allows lower == upper) stays where
+// it is and the others solve the point: KC-1 without RCM, joint_2 fixed at
+// q0's -0.17 rad, a target 1 mm from the tip at q0. ceres, which refuses a
+// box of zero width, ended every such point `fallback` (5 of 5 in a sweep).
+TEST_P(EverySolver, AJointWithEqualLimitsStaysFixed) {
+  std::ifstream file(std::string(RCMIK_DATA_DIR) + "/urdf/kc1.urdf");
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const std::string limit = R"(<limit lower="-2.41" upper="2.41")";
+  const std::size_t at = urdf.find(limit, urdf.find(R"(<joint name="joint_2")"));
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, limit.size(), R"(<limit lower="-0.17" upper="-0.17")");
+  const Model model = Model::FromUrdfString(urdf, "base_link", "link_ee", "kc1 with joint_2 fixed");
+  ASSERT_EQ(model.lower_limits()[1], model.upper_limits()[1]);
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_lissajous"));
+  SolverSettings settings = scenario.solver;
+  settings.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(model, std::nullopt, settings);
+  Data data(model);
+  ForwardKinematics(model, data, scenario.q0);
+  Pose target = data.X_BF[model.tip_frame()];
+  target.translation() += 1e-3 * Vector3(0.3, -0.2, 0.9).normalized();
+  SolveResult result;
+  solver->Solve(target, scenario.q0, result);
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
+  EXPECT_EQ(result.q[1], -0.17);
+  ForwardKinematics(model, data, result.q);
+  EXPECT_LT(PoseError(data.X_BF[model.tip_frame()], target).norm(), settings.max_error);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),

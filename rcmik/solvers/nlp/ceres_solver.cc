@@ -254,7 +254,9 @@ void CeresSolver::SetupBackend() {
   ceres_problem_ = std::make_unique<ceres::Problem>(options);
   ceres_problem_->AddResidualBlock(residual_.get(), nullptr, q_.data());
   const Model& model = problem().model();
+  fixed_ = model.lower_limits().array() == model.upper_limits().array();
   for (int i = 0; i < n; ++i) {
+    if (fixed_[i]) continue;
     ceres_problem_->SetParameterLowerBound(q_.data(), i, model.lower_limits()[i]);
     ceres_problem_->SetParameterUpperBound(q_.data(), i, model.upper_limits()[i]);
   }
@@ -262,9 +264,10 @@ void CeresSolver::SetupBackend() {
   r_buf_.setZero(rows);
   J_buf_.setZero(rows, n);
   g_buf_.setZero(n);
-  held_.setConstant(n, false);
+  held_ = fixed_;
   held_indices_.reserve(n);
   held_manifold_.reset();
+  if (held_.any()) ApplyHeld();
 }
 
 void CeresSolver::BeginPoint(const Pose& X_BEd) {
@@ -363,8 +366,8 @@ void CeresSolver::ApplyHeld() {
 }
 
 void CeresSolver::ReleaseHeld() {
-  if (held_.any()) {
-    held_.setConstant(false);
+  if ((held_ != fixed_).any()) {
+    held_ = fixed_;
     ApplyHeld();
   }
 }

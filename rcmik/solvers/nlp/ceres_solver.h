@@ -116,6 +116,9 @@ class CeresSolver final : public NlpSolverBase {
   VectorX r_buf_, g_buf_;  // PushesOutOfLimits: residual, gradient J^T r
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_buf_;
   Eigen::Array<bool, Eigen::Dynamic, 1> held_;
+  // Joints whose limits coincide (lower == upper): held always, with no
+  // bounds (Ceres refuses a box of zero width, and the solve failed).
+  Eigen::Array<bool, Eigen::Dynamic, 1> fixed_;
   std::vector<int> held_indices_;
 };
 
