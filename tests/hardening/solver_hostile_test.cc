@@ -5,6 +5,7 @@
 // checks that nothing hangs, not speed: the machine is shared and the test
 // may run under sanitizers; speed is measured in bench/). TrackPath must
 // restart after a failed point from the last converged configuration.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -191,7 +192,8 @@ TEST_P(HostileInputs, CoincidentShaftFramesAreNotConverged) {
 // A chain with fewer joints (6: data/urdf/test_mixed.urdf) than the NLPs
 // have equality constraints with an RCM (6 pose + 2 RCM): Setup may refuse
 // it with an InputError (nlopt: SLSQP needs as many variables as
-// equalities), otherwise Solve must give a status.
+// equalities; ipopt, whose every solve ended with too few degrees of
+// freedom, refuses it as well), otherwise Solve must give a status.
 TEST_P(HostileInputs, ChainWithFewerJointsThanConstraints) {
   const Model model = Model::FromUrdfFile(DataFile("urdf/test_mixed.urdf"), "base", "tip");
   const VectorX q0 = VectorX::Zero(model.num_joints());
@@ -203,12 +205,16 @@ TEST_P(HostileInputs, ChainWithFewerJointsThanConstraints) {
   SolverSettings settings;
   settings.max_time_ms = kBudgetMs;
   auto solver = CreateSolver(GetParam());
+  // nlopt and ipopt refuse it; a solver built on them (race, nlopt_restart) may.
+  const bool refuses = GetParam() == "nlopt" || GetParam() == "ipopt";
   try {
     solver->Setup(model, rcm, settings);
   } catch (const InputError& e) {
-    SUCCEED() << "refused with an InputError: " << e.what();
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(
+                              ": the chain has 6 joints but the point NLP has 8 equality rows"));
     return;
   }
+  EXPECT_FALSE(refuses) << "no InputError at Setup";
   Pose target = data.X_BF[model.tip_frame()];
   target.translation() += Vector3(0.0, 0.0, 0.01);
   SolveResult result;

@@ -218,6 +218,8 @@ void IpoptSolver::SetupBackend() {
   const std::lock_guard<std::mutex> lock(IpoptLock());
   KeepFreedMemory();
   nlp_.Setup(mutable_evaluation());
+  // Ipopt stops every solve with too few degrees of freedom otherwise.
+  RequireJointsForEqualities(nlp_, "ipopt", "Ipopt needs at least as many joints");
   relaxed_nlp_.Setup(mutable_evaluation(), {}, NlpForm::kRelaxed);
   has_relaxed_ = nlp_.num_inequalities() > 0 && relaxed_nlp_.relaxes();
   SetupInstance(impl_->full, nlp_);

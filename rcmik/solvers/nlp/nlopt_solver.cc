@@ -5,8 +5,6 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
-#include "rcmik/kinematics/input_error.h"
-
 namespace rcmik {
 namespace {
 constexpr double kXtolRel = 1e-10;
@@ -19,13 +17,8 @@ NloptSolver::~NloptSolver() = default;
 void NloptSolver::SetupBackend() {
   full_.nlp.Setup(mutable_evaluation());
   const int n = full_.nlp.num_variables();
-  if (full_.nlp.num_equalities() > n) {
-    // SLSQP refuses more equality constraints than variables.
-    throw InputError("nlopt: the chain has " + std::to_string(n) +
-                     " joints but the point NLP has " + std::to_string(full_.nlp.num_equalities()) +
-                     " equality rows (the stack's equality tasks); SLSQP needs at least as many "
-                     "joints");
-  }
+  // SLSQP refuses more equality constraints than variables.
+  RequireJointsForEqualities(full_.nlp, "nlopt", "SLSQP needs at least as many joints");
   SetupInstance(full_);
   relaxed_.nlp.Setup(mutable_evaluation(), {}, NlpForm::kRelaxed);
   has_relaxed_ = full_.nlp.num_inequalities() > 0 && relaxed_.nlp.relaxes();

@@ -1,5 +1,7 @@
 #include "rcmik/solvers/nlp/nlp_solver_base.h"
 
+#include "rcmik/kinematics/input_error.h"
+
 namespace rcmik {
 
 std::string NlpSolverBase::CheckStack(const Stack& stack) const {
@@ -13,6 +15,15 @@ std::string NlpSolverBase::CheckStack(const Stack& stack) const {
     }
   }
   return {};
+}
+
+void NlpSolverBase::RequireJointsForEqualities(const PointNlp& nlp, const std::string& solver,
+                                               const std::string& why) {
+  const int n = nlp.num_variables();
+  if (nlp.num_equalities() <= n) return;
+  throw InputError(solver + ": the chain has " + std::to_string(n) +
+                   " joints but the point NLP has " + std::to_string(nlp.num_equalities()) +
+                   " equality rows (the stack's equality tasks); " + why);
 }
 
 void NlpSolverBase::DoSetup() {

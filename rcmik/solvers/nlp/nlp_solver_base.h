@@ -93,6 +93,12 @@ class NlpSolverBase : public IkSolver {
   const VectorX& seed() const { return seed_; }
   Restoration& restoration() { return restoration_; }
 
+  // Throws InputError (for CheckStack's refusal at set-up) if `nlp` has more
+  // equality rows than joints, which the backend `solver` cannot take
+  // (`why`; the rows may be dependent, as a position and a pose level).
+  static void RequireJointsForEqualities(const PointNlp& nlp, const std::string& solver,
+                                         const std::string& why);
+
  private:
   void SolvePoseNlp(const Pose& X_BEd, SolveResult& result);     // steps 2-3
   void KeepConstraints(const Pose& X_BEd, SolveResult& result);  // step 4
