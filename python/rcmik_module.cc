@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -103,10 +104,27 @@ py::object ToPython(const nlohmann::ordered_json& j, bool arrays) {
   }
 }
 
+// values as a float64 array, or a ValueError naming the argument: numpy's
+// conversion fails on a non-number (ensure() then returns null with a
+// Python error set), and a complex value would lose its imaginary part.
+py::array_t<double> Doubles(const py::handle& values, const std::string& name,
+                            const char* expected) {
+  if (py::isinstance<py::array>(values) &&
+      py::reinterpret_borrow<py::array>(values).dtype().kind() == 'c') {
+    Fail(name + ": expected " + expected + ", got complex values");
+  }
+  auto array = py::array_t<double, py::array::forcecast>::ensure(values);
+  if (!array) {
+    PyErr_Clear();
+    Fail(name + ": expected " + expected);
+  }
+  return array;
+}
+
 VectorX Values(const py::handle& values, const std::string& name, Eigen::Index expected) {
   VectorX v;
   try {
-    v = py::cast<VectorX>(py::array_t<double, py::array::forcecast>::ensure(values));
+    v = py::cast<VectorX>(Doubles(values, name, "a sequence of numbers"));
   } catch (const py::cast_error&) {
     Fail(name + ": expected a sequence of numbers");
   }
@@ -120,6 +138,20 @@ VectorX Values(const py::handle& values, const std::string& name, Eigen::Index e
 
 Vector3 Point(const py::handle& values, const std::string& name) { return Values(values, name, 3); }
 
+// A Python int (not a bool) that fits an int, or a ValueError naming it.
+int Integer(const py::handle& value, const std::string& name) {
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value)) {
+    Fail(name + ": expected an integer, got " + std::string(py::repr(value)));
+  }
+  const long long v = PyLong_AsLongLong(value.ptr());
+  if ((v == -1 && PyErr_Occurred() != nullptr) || v < std::numeric_limits<int>::min() ||
+      v > std::numeric_limits<int>::max()) {
+    PyErr_Clear();
+    Fail(name + ": integer out of range, got " + std::string(py::repr(value)));
+  }
+  return static_cast<int>(v);
+}
+
 Chain LoadChain(const std::string& urdf, const std::string& base, const std::string& tip) {
   return Chain{std::make_shared<const Model>(Model::FromUrdfFile(urdf, base, tip)), urdf, base,
                tip};
@@ -131,7 +163,13 @@ py::dict Kinematics(const Chain& chain, const py::handle& q_values, const py::ob
   std::optional<cli::KinematicsRcm> rcm;
   if (!trocar.is_none()) {
     if (shaft.is_none()) Fail("trocar needs shaft=(shaft_from, shaft_to)");
-    const auto links = py::cast<std::pair<std::string, std::string>>(shaft);
+    std::pair<std::string, std::string> links;
+    try {
+      links = py::cast<std::pair<std::string, std::string>>(shaft);
+    } catch (const py::cast_error&) {
+      Fail("shaft: expected (shaft_from, shaft_to), two link names, got " +
+           std::string(py::repr(shaft)));
+    }
     rcm = cli::KinematicsRcm{Point(trocar, "trocar"), links.first, links.second};
   } else if (!shaft.is_none()) {
     Fail("shaft needs trocar");
@@ -196,7 +234,9 @@ py::dict PointsDict(const TrackResult& result) {
 }
 
 TrackOutput Track(const Scenario& scenario, const std::string& solver,
-                  std::optional<bool> manipulability, std::optional<int> points) {
+                  std::optional<bool> manipulability, const py::object& points_value) {
+  std::optional<int> points;
+  if (!points_value.is_none()) points = Integer(points_value, "points");
   if (points && *points < 1) {
     Fail("points: must be >= 1 (got " + std::to_string(*points) + ")");
   }
@@ -222,10 +262,7 @@ SolverSettings SettingsFromDict(const py::dict& d) {
     return py::cast<double>(v);
   };
   const auto integer = [](const py::handle& v, const std::string& key) {
-    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v)) {
-      Fail("settings." + key + ": expected an integer, got " + std::string(py::repr(v)));
-    }
-    return py::cast<int>(v);
+    return Integer(v, "settings." + key);
   };
   for (const auto& [key_handle, value] : d) {
     const std::string key = py::cast<std::string>(key_handle);
@@ -303,11 +340,13 @@ class PySolver {
     const SolverSettings s =
         settings.is_none() ? SolverSettings{} : SettingsFromDict(py::cast<py::dict>(settings));
     solver_->Setup(*model_, geometry, s);
+    has_rcm_ = geometry.has_value();
   }
 
   std::string name() const { return std::string(solver_->name()); }
 
   void SetTrocar(const py::handle& trocar) {
+    if (!has_rcm_) Fail("set_trocar: the solver was made without an rcm");
     const Vector3 p = Point(trocar, "trocar");
     const std::lock_guard<std::mutex> lock(mutex_);
     solver_->SetTrocar(p);
@@ -318,7 +357,7 @@ class PySolver {
     X_BEd.translation() = Point(position, "target_position");
     Matrix3 R;
     try {
-      R = py::cast<Matrix3>(py::array_t<double, py::array::forcecast>::ensure(rotation));
+      R = py::cast<Matrix3>(Doubles(rotation, "target_rotation", "a 3 x 3 matrix"));
     } catch (const py::cast_error&) {
       Fail("target_rotation: expected a 3 x 3 matrix");
     }
@@ -360,6 +399,7 @@ class PySolver {
  private:
   std::shared_ptr<const Model> model_;
   std::unique_ptr<IkSolver> solver_;
+  bool has_rcm_ = false;
   std::mutex mutex_;  // Solve and SetTrocar, from any thread
 };
 

@@ -225,6 +225,32 @@ def test_bad_input_raises_value_error():
         rcmik.Solver("hqp", chain, settings={"max_time_ms": -1.0})
     with pytest.raises(ValueError, match="solver: "):
         rcmik.Solver("no_such_solver", chain)
+    # Numbers out of an int's range and bools are refused by name (they were
+    # pybind11's RuntimeError / TypeError, or taken as 1).
+    with pytest.raises(ValueError, match="settings.max_iterations: integer out of range"):
+        rcmik.Solver("hqp", chain, settings={"max_iterations": 2**31})
+    with pytest.raises(ValueError, match="points: integer out of range"):
+        rcmik.track(KC2_HELIX, "hqp", points=2**40)
+    with pytest.raises(ValueError, match="points: expected an integer, got True"):
+        rcmik.track(KC2_HELIX, "hqp", points=True)
+    with pytest.raises(ValueError, match=r"shaft: expected \(shaft_from, shaft_to\)"):
+        rcmik.kinematics(chain, Q_KC2, trocar=TROCAR, shaft=("interface_link",))
+    # A non-number inside a vector argument (it segfaulted) or a complex one.
+    for bad in (["a"] * 11, "abc", [1.0, "a"], {"a": 1}, [object()] * 11):
+        with pytest.raises(ValueError, match="q: expected a sequence of numbers"):
+            rcmik.kinematics(chain, bad)
+    with pytest.raises(ValueError, match="q: .* got complex values"):
+        rcmik.kinematics(chain, np.zeros(11) + 1j)
+    solver = rcmik.Solver("hqp", chain)
+    target = rcmik.kinematics(chain, Q_KC2)
+    with pytest.raises(ValueError, match="target_position: expected a sequence of numbers"):
+        solver.solve(["a", "b", "c"], target["rotation"], Q_KC2)
+    with pytest.raises(ValueError, match="target_rotation: expected a 3 x 3 matrix"):
+        solver.solve(target["position"], [["a"] * 3] * 3, Q_KC2)
+    with pytest.raises(ValueError, match="seed: expected a sequence of numbers"):
+        solver.solve(target["position"], target["rotation"], [None, "x"])
+    with pytest.raises(ValueError, match="set_trocar: the solver was made without an rcm"):
+        solver.set_trocar(TROCAR)
 
 
 @pytest.mark.parametrize("name", ["hqp", "nsp", "ceres"])
