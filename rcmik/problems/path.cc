@@ -111,6 +111,7 @@ std::vector<Pose> CsvPath(const std::string& file) {
   std::string line;
   int line_number = 0;
   bool seen_content = false;
+  std::string header;  // the first content line, if taken as a header
   while (std::getline(in, line)) {
     ++line_number;
     const std::string_view content = Trim(line);
@@ -126,7 +127,10 @@ std::vector<Pose> CsvPath(const std::string& file) {
         double unused;
         return ParseNumber(f, unused);
       });
-      if (!any_number) continue;
+      if (!any_number) {
+        header = std::string(content);
+        continue;
+      }
     }
     if (static_cast<int>(fields.size()) != kCsvColumns) {
       throw InputError(where + "expected " + std::to_string(kCsvColumns) +
@@ -144,14 +148,26 @@ std::vector<Pose> CsvPath(const std::string& file) {
       }
     }
     Eigen::Quaterniond q(values[3], values[4], values[5], values[6]);
-    if (!(q.norm() >= kMinQuaternionNorm)) {
-      throw InputError(where + "the quaternion (qw,qx,qy,qz) is zero");
+    // stableNorm: the plain norm overflows to inf for entries near 1e155 and
+    // more, and the quaternion normalised by it became the identity.
+    const double norm = q.coeffs().stableNorm();
+    if (!(norm >= kMinQuaternionNorm)) {
+      throw InputError(where + "the quaternion (qw,qx,qy,qz) has norm " + FormatNumber(norm) +
+                       ", below " + FormatNumber(kMinQuaternionNorm) + ": no rotation");
     }
-    q.normalize();
+    q.coeffs() /= norm;
     path.push_back(MakePose(Vector3(values[0], values[1], values[2]), q.toRotationMatrix()));
   }
   if (in.bad()) throw InputError(file + ": read error");
-  if (path.empty()) throw InputError(file + ": the CSV path has no poses");
+  if (path.empty()) {
+    // A file whose only line has no comma-separated number (another
+    // separator, say) was read as a header: say so.
+    throw InputError(file + ": the CSV path has no poses" +
+                     (header.empty() ? std::string()
+                                     : " (its one line, '" + header.substr(0, 60) +
+                                           "', has no comma-separated number and was read as "
+                                           "the header x,y,z,qw,qx,qy,qz)"));
+  }
   return path;
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rcmik/kinematics/input_error.h"
@@ -144,6 +145,20 @@ TEST(ModelErrorTest, ZeroAxisNamesTheJoint) {
                   <child link="tip"/><axis xyz="0 0 0"/>
                   <limit lower="0" upper="1" effort="0" velocity="1"/></joint>)")),
               AllOf(HasSubstr("j_zero_prismatic"), HasSubstr(kSource)));
+}
+
+// An axis is normalised without overflow or underflow: 1e200 1e200 0 is
+// (1, 1, 0) / sqrt(2) (its plain norm overflowed and the joint was dead), and
+// 1e-160 0 0 is x (it was reported as zero).
+TEST(ModelTest, HugeAndTinyAxesKeepTheirDirection) {
+  for (const auto& [xyz, expected] :
+       {std::pair<std::string, Vector3>{"1e200 1e200 0", Vector3(1, 1, 0).normalized()},
+        std::pair<std::string, Vector3>{"1e-160 0 0", Vector3::UnitX()}}) {
+    const Model model =
+        Model::FromUrdfString(UrdfWithJoint(RevoluteJoint("j", xyz)), "base", "tip", kSource);
+    const Vector3& axis = model.frames()[model.joints()[0].frame].axis_J;
+    EXPECT_LE((axis - expected).norm(), 1e-15) << xyz << ": " << axis.transpose();
+  }
 }
 
 TEST(ModelErrorTest, NonFiniteAxisOrOriginIsRejected) {

@@ -241,11 +241,27 @@ TEST_F(CsvPathTest, ErrorsNameTheFileAndTheLine) {
   EXPECT_THAT(CsvError("1,2,1e999,1,0,0,0\n"),
               HasSubstr("bad.csv:1: column 3 (z): value is not finite ('1e999')"));
   EXPECT_THAT(CsvError("# header next\nx,y,z,qw,qx,qy,qz\n1,2,3,0,0,0,0\n"),
-              HasSubstr("bad.csv:3: the quaternion (qw,qx,qy,qz) is zero"));
+              HasSubstr("bad.csv:3: the quaternion (qw,qx,qy,qz) has norm 0, below 1e-09"));
+  EXPECT_THAT(CsvError("1,2,3,1e-300,0,0,0\n"),
+              HasSubstr("bad.csv:1: the quaternion (qw,qx,qy,qz) has norm 1e-300, below 1e-09"));
+}
+
+// A quaternion is normalised without overflow: (1e300, 1e300, 0, 0) is 90 deg
+// about x (its plain norm overflowed and the pose became the identity).
+TEST_F(CsvPathTest, HugeQuaternionsKeepTheirRotation) {
+  const std::vector<Pose> path =
+      CsvPath(Write("huge.csv", "1,2,3,1e300,1e300,0,0\n1,2,3,0,0,1e200,0\n"));
+  ASSERT_EQ(path.size(), 2u);
+  ExpectRotation(path[0], Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix());
+  ExpectRotation(path[1], Eigen::AngleAxisd(M_PI, Vector3::UnitY()).toRotationMatrix());
 }
 
 TEST_F(CsvPathTest, AFileWithoutPosesIsAnError) {
   EXPECT_THAT(CsvError(""), HasSubstr("bad.csv: the CSV path has no poses"));
+  // Another separator: the one line reads as a header, and the message says so.
+  EXPECT_THAT(CsvError("0.4;0;0.3;1;0;0;0\n"),
+              HasSubstr("bad.csv: the CSV path has no poses (its one line, '0.4;0;0.3;1;0;0;0', "
+                        "has no comma-separated number"));
   EXPECT_THAT(CsvError("x,y,z,qw,qx,qy,qz\n\n# nothing\n"),
               HasSubstr("bad.csv: the CSV path has no poses"));
   const std::string missing = (dir_ / "missing.csv").string();
