@@ -186,7 +186,10 @@ StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
     step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot_;
     return StepStatus::kOk;
   }
-  if (cuts) {
+  const int levels = problem_->stack().num_levels();
+  const int blocking = first_soft_level_;
+  // Only a soft level or a third blocking one gives a share to cut.
+  if (cuts && ((blocking > 0 && blocking < levels) || blocking > 2)) {
     // The shares Correct cuts first, from the bottom up: the soft levels'
     // (qdot minus that of the blocking levels), then each blocking level's
     // below level 1 (that of levels 0..k minus that of levels 0..k-1).
@@ -200,8 +203,6 @@ StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
       step_ = level_step_;
       return true;
     };
-    const int levels = problem_->stack().num_levels();
-    const int blocking = first_soft_level_;
     // No soft share if the solver did not solve the soft levels (an
     // objective while not optimising): qdot is then the blocking levels'.
     if (blocking > 0 && blocking < levels) take_share(blocking);

@@ -204,7 +204,8 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
       Cascade(k + 1);
     }
-    x_levels_[k] = x_;
+    // The stack's last level's is qdot itself (LevelStep gives none).
+    if (k < p.stack().num_levels() - 1) x_levels_[k] = x_;
   }
   if (soft_levels_) AddSoftLevels();
   // Bounds can exclude zero only if q started outside the limits; clamp once more.
