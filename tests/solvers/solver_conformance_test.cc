@@ -198,12 +198,8 @@ TEST_P(EverySolver, AnAxisTaskTurnsTheAxisFromFarOff) {
   scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
   const ScenarioInstance instance = InstantiateScenario(scenario, 2);
   const Model& model = instance.model;
-  TaskSpec axis;
-  axis.type = "axis";
   auto solver = CreateSolver(GetParam());
-  solver->Setup(
-      model, std::nullopt, instance.scenario.solver,
-      BuildStack({{axis}}, {}, TaskBuildContext{model, "", ""}, instance.scenario.solver));
+  solver->Setup(model, std::nullopt, instance.scenario.solver, Levels(instance, {{"axis"}}));
   Data data(model);
   ForwardKinematics(model, data, scenario.q0);
   const Pose start = data.X_BF[model.tip_frame()];
@@ -607,8 +603,8 @@ TEST(StrictSolvers, APostureLevelNeverKeepsTheLevelsAboveFromConverging) {
 // path), every point keeps the RCM and the position (IkSolver::Correct cuts
 // each lower level's share of a step while the levels above it do not
 // converge; nsp saturates joints level by level), with default settings.
-// Before, hqp and hqp3 missed the position by 1.3 to 1.6 mm on 20 of 30
-// points, nsp by up to 9.4 mm.
+// Before (ecee210), hqp and hqp3 missed the position by up to 1.6 mm and
+// converged on 10 of 30 points, nsp missed it by 8.4 mm.
 TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
   Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
   scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
@@ -618,16 +614,11 @@ TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
       scenario.path.orientation * Eigen::AngleAxisd(angle, Vector3::UnitY()).toRotationMatrix();
   const ScenarioInstance instance = InstantiateScenario(scenario, 30);
   const Scenario& s = instance.scenario;
-  const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
-  TaskSpec rcm, position, pose;
-  rcm.type = "rcm";
-  position.type = "position";
-  pose.type = "pose";
   Data data(instance.model);
   for (const char* solver_name : {"hqp", "hqp3", "nsp"}) {
     auto solver = CreateSolver(solver_name);
     solver->Setup(instance.model, instance.rcm, s.solver,
-                  BuildStack({{rcm}, {position}, {pose}}, {}, context, s.solver));
+                  Levels(instance, {{"rcm"}, {"position"}, {"pose"}}));
     const TrackResult result = TrackPath(*solver, instance);
     double max_position_error = 0.0;
     for (std::size_t i = 0; i < result.points.size(); ++i) {
