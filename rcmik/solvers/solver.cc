@@ -72,6 +72,8 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   cut_levels_.assign(cut_steps_.cols(), 0);
   num_cuts_ = 0;
   level_limits_.assign(levels, 0.0);
+  level_ratios_.assign(levels, 0.0);
+  best_level_ratios_.assign(levels, 0.0);
   q_trial_.setZero(n);
   q_converged_.setZero(n);
   curvature_.Resize(n);
@@ -252,8 +254,23 @@ bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
   return clamped;
 }
 
-bool IkSolver::LevelsConverge(int k) const {
+bool IkSolver::LevelsConvergeAlone(int k) const {
   for (int j = 1; j < k; ++j) {
+    const double ratio = evaluation_->level_error_ratio(j);
+    if (ratio > 1.0 && ratio > kNewtonProgress * level_ratios_[j]) return false;
+  }
+  return true;
+}
+
+bool IkSolver::LevelsNear(int k) const {
+  for (int j = 1; j < k; ++j) {
+    if (evaluation_->level_error_ratio(j) > kPriorityBand) return false;
+  }
+  return true;
+}
+
+bool IkSolver::LevelsWithinBands(int k, int from) const {
+  for (int j = from; j < k; ++j) {
     if (evaluation_->level_error_ratio(j) > level_limits_[j]) return false;
   }
   return true;
@@ -266,6 +283,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   optimising_ = false;
   double best_merit = std::numeric_limits<double>::infinity();
   int steps_since_best = 0;
+  std::fill(best_level_ratios_.begin(), best_level_ratios_.end(),
+            std::numeric_limits<double>::infinity());
   // After a guarded step, the evaluation holds the values (no Jacobians) of
   // the accepted trial, result.q: the tests before the next step need no
   // more, so a point that converges or hands over there skips the Jacobians.
@@ -298,22 +317,33 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       break;
     }
     const double merit = evaluation_->error_ratio();
-    if (merit < (1.0 - kStallProgress) * best_merit) {
-      best_merit = merit;
+    // Progress: the largest error ratio falls, or that of a level between
+    // the top and the lowest blocking one while it is above its tolerance
+    // (its correction goes on under a conflict below it, which holds the
+    // largest ratio).
+    bool progress = merit < (1.0 - kStallProgress) * best_merit;
+    if (progress) best_merit = merit;
+    for (int k = 1; k + 1 < first_soft_level_; ++k) {
+      const double ratio = evaluation_->level_error_ratio(k);
+      if (ratio > 1.0 && ratio < (1.0 - kStallProgress) * best_level_ratios_[k]) {
+        best_level_ratios_[k] = ratio;
+        progress = true;
+      }
+    }
+    if (progress) {
       steps_since_best = 0;
     } else if (++steps_since_best >= kStallWindow) {
       result.status = SolveStatus::kStalled;
       result.message = "the pose and RCM errors stopped falling";
       break;
     }
-    // The guard's bands: the top level's error may not grow beyond
-    // max(its value, kPriorityBand); a level below it (guarded only when
-    // a lower blocking level's share is in the step) must converge as if
-    // alone: to kNewtonProgress of its error, or stay under its tolerance.
+    // The guard's bands, for the share of a level below: the top level's
+    // error ratio may not grow beyond max(its value, kPriorityBand); a
+    // level between must fall (by kStallProgress) until it is in that band.
     for (std::size_t k = 0; k < level_limits_.size(); ++k) {
-      const double ratio = evaluation_->level_error_ratio(static_cast<int>(k));
-      level_limits_[k] =
-          k == 0 ? std::max(ratio, kPriorityBand) : std::max(kNewtonProgress * ratio, 1.0);
+      level_ratios_[k] = evaluation_->level_error_ratio(static_cast<int>(k));
+      level_limits_[k] = std::max(
+          k == 0 ? level_ratios_[k] : (1.0 - kStallProgress) * level_ratios_[k], kPriorityBand);
     }
     // A step that cuts the largest error ratio to kNewtonProgress of it is
     // converging: its excursions of the levels' errors (under that ratio) are transient.
@@ -343,19 +373,24 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       for (;;) {
         evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
         const bool converging = evaluation_->error_ratio() <= progress_limit;
-        // The levels between the top and the lowest share in the step must
-        // converge as if alone (a soft share's lowest blocking level but
-        // one); then the step is taken if it converges or, unless a soft
-        // share is in it, if the top level stays within its band.
-        bool soft = false;
-        int lowest = 1;
-        if (cutting < num_cuts_) {
-          lowest = cut_levels_[cutting];
-          soft = lowest >= first_soft_level_;
+        // The levels above the lowest share in the step stay within their
+        // bands (a soft share: the levels between the top and the lowest
+        // blocking one); then the step is taken if it converges or, for the
+        // rest, if the top level stays within its band, or, for a blocking
+        // level k's share, if the levels between converge as if alone, or
+        // are near their tolerances while level k's error falls (else its
+        // step only drags the levels above, a conflict: the share is cut).
+        bool guarded = false;
+        if (cutting == num_cuts_) {
+          guarded = converging || LevelsWithinBands(1);
+        } else if (const int lowest = cut_levels_[cutting]; lowest >= first_soft_level_) {
+          guarded = converging && LevelsWithinBands(lowest - 1, /*from=*/1);
+        } else {
+          guarded = LevelsWithinBands(lowest) &&
+                    (converging || LevelsConvergeAlone(lowest) ||
+                     (evaluation_->level_error_ratio(lowest) < level_ratios_[lowest] &&
+                      LevelsNear(lowest)));
         }
-        const bool guarded =
-            LevelsConverge(soft ? lowest - 1 : lowest) &&
-            (converging || (!soft && evaluation_->top_level_error_ratio() <= level_limits_[0]));
         if (evaluation_->rcm_valid() && guarded) break;
         if (cutting < num_cuts_ && alpha > 0.0) {
           const double kept = 0.5 * (1.0 - cut_[cutting]);
@@ -381,7 +416,43 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   return false;
 }
 
+void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
+  const int upper = first_soft_level_ - 2;  // levels 0..upper: the blocking ones but the lowest
+  if (upper < 1) return;
+  const double dt = settings().dt;
+  const double max_step = settings().max_step;
+  const auto worst_ratio = [&] {
+    double worst = 0.0;
+    for (int j = 0; j <= upper; ++j) worst = std::max(worst, evaluation_->level_error_ratio(j));
+    return worst;
+  };
+  for (int k = 0; k < kHoldSteps; ++k) {
+    evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
+    if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) return;
+    const double before = worst_ratio();
+    if (before < 0.5) return;
+    const StepStatus status = DoStep(qdot_);
+    ++result.iterations;
+    if (status != StepStatus::kOk || !LevelStep(upper, level_step_) || !level_step_.allFinite()) {
+      return;
+    }
+    const double length = dt * level_step_.lpNorm<Eigen::Infinity>();
+    q_trial_ = result.q + ((length > max_step ? max_step / length : 1.0) * dt) * level_step_;
+    const Model& model = problem_->model();
+    const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
+                         ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
+    q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+    evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+    // Only while these levels agree: a step that does not lower their
+    // largest error ratio is not taken.
+    if (!evaluation_->rcm_valid() || !(worst_ratio() < before)) return;
+    result.q = q_trial_;
+    result.limit_clamps += clamped ? 1 : 0;
+  }
+}
+
 void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
+  HoldUpperLevels(X_BEd, result);
   for (int k = 0; k < kHoldSteps; ++k) {
     evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     if ((evaluation_->has_rcm() && !evaluation_->rcm_valid()) ||

@@ -39,10 +39,12 @@
 // halved down to none (LevelStep): the soft levels' (first_soft_level(), a
 // posture), kept only in a step that converges, so that a soft task never
 // holds back the tasks above it; then that of each blocking level k > 1,
-// kept while levels 0..k-1 stay within their bands (max(error ratio,
-// kPriorityBand)), so that a conflict at level k never drags the levels
-// above it. A point
-// that ends unconverged then takes up to kHoldSteps steps of the top level
+// kept while the levels above it stay in their bands and converge as if
+// alone or, near their tolerances, while level k's own error falls, so that
+// a conflict at level k never drags the levels above it (docs/
+// manipulability.md, "Levels below level 2"). A point
+// that ends unconverged then takes up to kHoldSteps steps of the blocking
+// levels but the lowest (with three or more), then as many of the top level
 // alone, so that its RCM error is back under tolerance where the RCM can be
 // met (such a Solve may overrun max_time_ms by those steps).
 #pragma once
@@ -262,8 +264,12 @@ class IkSolver {
   // most handover_ratio (> 0), with the inequalities met and the RCM defined.
   bool Correct(const Pose& X_BEd, SolveResult& result, double handover_ratio = 0.0);
   // Steps of the top level alone until the RCM error is under half its
-  // tolerance (at most kHoldSteps).
+  // tolerance (at most kHoldSteps), after HoldUpperLevels.
   void HoldTopLevel(const Pose& X_BEd, SolveResult& result);
+  // With three or more blocking levels: steps of the blocking levels but the
+  // lowest (LevelStep) until each is under half its tolerance, while each
+  // step lowers their largest error ratio (at most kHoldSteps).
+  void HoldUpperLevels(const Pose& X_BEd, SolveResult& result);
   // The stack the solver runs: a given one as the solver arranges it.
   virtual Stack Arrange(Stack stack) const { return stack; }
   // Phase 2's next trial fraction after the trial at `alpha` was rejected
@@ -299,8 +305,13 @@ class IkSolver {
   // q (+ top_step_ if with_top) + alpha (step_ - sum_j cut_j cut_steps_.col(j)),
   // clamped to the limits, into q_trial_; true if clamped.
   bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
-  // At the last Evaluate, levels 1..k-1 within level_limits_.
-  bool LevelsConverge(int k) const;
+  // At the last Evaluate, levels from..k-1 within level_limits_.
+  bool LevelsWithinBands(int k, int from = 0) const;
+  // At the last Evaluate, levels 1..k-1 each under its tolerance or at
+  // kNewtonProgress of its error ratio at the step's start (as if alone).
+  bool LevelsConvergeAlone(int k) const;
+  // At the last Evaluate, levels 1..k-1 each within kPriorityBand tolerances.
+  bool LevelsNear(int k) const;
   bool BudgetLeft(const SolveResult& result, double fraction) const;
 
   std::unique_ptr<const IkProblem> problem_;
@@ -313,9 +324,11 @@ class IkSolver {
   VectorX cut_;
   std::vector<int> cut_levels_;
   int num_cuts_ = 0;
-  // Correct's band for each level's error ratio: max(its value, kPriorityBand).
-  std::vector<double> level_limits_;
-  bool top_capped_ = false;  // the last split step's top level reached max_step alone
+  // Correct's band for each level's error ratio, max(its value,
+  // kPriorityBand), and the value, at the start of a step.
+  std::vector<double> level_limits_, level_ratios_;
+  std::vector<double> best_level_ratios_;  // Correct's stall test, per level
+  bool top_capped_ = false;                // the last split step's top level reached max_step alone
   int first_soft_level_ = 0;
   bool optimising_ = false;
   double objective_scale_ = 1.0;

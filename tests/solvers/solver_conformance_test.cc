@@ -601,10 +601,11 @@ TEST(StrictSolvers, APostureLevelNeverKeepsTheLevelsAboveFromConverging) {
 // on KC-2 with [[rcm], [position], [pose]] and the target turned 120 deg about
 // the tip's y axis (the rotation is reachable only from some points of the
 // path), every point keeps the RCM and the position (IkSolver::Correct cuts
-// each lower level's share of a step while the levels above it do not
-// converge; nsp saturates joints level by level), with default settings.
-// Before (ecee210), hqp and hqp3 missed the position by up to 1.6 mm and
-// converged on 10 of 30 points, nsp missed it by 8.4 mm.
+// a lower level's share of a step that drags the levels above it; nsp
+// solves those levels with their own saturations), with default settings,
+// and hqp reaches the pose on most points. Before (ecee210), hqp and hqp3
+// missed the position by up to 1.6 mm and converged on 10 of 30 points,
+// nsp missed it by 8.4 mm; now 26 of 30 converge.
 TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
   Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
   scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
@@ -631,6 +632,9 @@ TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
     EXPECT_LT(result.summary.max_rcm_error_m, s.solver.rcm_error_max) << solver_name;
     // The conflict is real: the pose is not met on every point.
     EXPECT_LT(result.summary.converged, result.summary.points) << solver_name;
+    if (std::string(solver_name) != "nsp") {
+      EXPECT_GE(result.summary.converged, 20) << solver_name;
+    }
   }
 }
 

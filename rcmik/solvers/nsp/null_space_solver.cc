@@ -59,6 +59,8 @@ void NullSpaceSolver::DoSetup() {
   }
   P_.setZero(n, n);
   x_.setZero(n);
+  x_top_.setZero(n);
+  x_blocking_.setZero(n);
   x_levels_.assign(stack.num_levels(), VectorX::Zero(n));
   soft_levels_ = first_soft_level() > 0 && first_soft_level() < stack.num_levels();
   a_.setZero(n);
@@ -115,7 +117,40 @@ void NullSpaceSolver::Cascade(int end) {
     x_[i] = saturated_[i] ? bound_[i] : 0.0;
     P_(i, i) = saturated_[i] ? 0.0 : 1.0;
   }
-  for (int k = 0; k < end; ++k) AddLevel(k);
+  for (int k = 0; k < end; ++k) {
+    AddLevel(k);
+    // The top level's own step: that of the first round, before any joint
+    // was saturated for the levels below.
+    if (k == 0 && saturated_.count() == 0) x_top_ = x_;
+  }
+}
+
+bool NullSpaceSolver::SaturatingCascade(int end, bool with_objectives) {
+  const IkEvaluation& p = evaluation();
+  const int n = p.num_joints();
+  const VectorX& lo = p.velocity_lower();
+  const VectorX& hi = p.velocity_upper();
+  saturated_.setConstant(false);
+  for (int round = 0; round <= n; ++round) {
+    Cascade(end);
+    if (with_objectives) ProjectObjectives();
+    if (!x_.allFinite()) return false;
+    // Saturate the free joint that leaves its bounds the most.
+    int worst = -1;
+    double worst_violation = kBoundTolerance;
+    for (int i = 0; i < n; ++i) {
+      if (saturated_[i]) continue;
+      const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
+      if (violation > worst_violation) {
+        worst_violation = violation;
+        worst = i;
+      }
+    }
+    if (worst < 0) break;
+    saturated_[worst] = true;
+    bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+  }
+  return true;
 }
 
 void NullSpaceSolver::AddLevel(int k) {
@@ -129,7 +164,7 @@ void NullSpaceSolver::AddLevel(int k) {
 void NullSpaceSolver::AddSoftLevels() {
   const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
-  const VectorX& x_blocking = x_levels_[first_soft_level() - 1];
+  x_blocking_ = x_;
   for (int k = first_soft_level(); k < stack.num_levels(); ++k) AddLevel(k);
   ProjectObjectives();
   // The largest share s in [0, 1] of the soft step within the bounds.
@@ -137,14 +172,14 @@ void NullSpaceSolver::AddSoftLevels() {
   const VectorX& hi = p.velocity_upper();
   double share = 1.0;
   for (Eigen::Index i = 0; i < x_.size(); ++i) {
-    const double d = x_[i] - x_blocking[i];
-    if (d > 0.0 && x_blocking[i] + d > hi[i]) {
-      share = std::min(share, std::max(0.0, (hi[i] - x_blocking[i]) / d));
-    } else if (d < 0.0 && x_blocking[i] + d < lo[i]) {
-      share = std::min(share, std::max(0.0, (lo[i] - x_blocking[i]) / d));
+    const double d = x_[i] - x_blocking_[i];
+    if (d > 0.0 && x_blocking_[i] + d > hi[i]) {
+      share = std::min(share, std::max(0.0, (hi[i] - x_blocking_[i]) / d));
+    } else if (d < 0.0 && x_blocking_[i] + d < lo[i]) {
+      share = std::min(share, std::max(0.0, (lo[i] - x_blocking_[i]) / d));
     }
   }
-  if (share < 1.0) x_ = x_blocking + share * (x_ - x_blocking);
+  if (share < 1.0) x_ = x_blocking_ + share * (x_ - x_blocking_);
 }
 
 void NullSpaceSolver::ProjectObjectives() {
@@ -169,54 +204,33 @@ void NullSpaceSolver::ProjectObjectives() {
 
 StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   const IkEvaluation& p = evaluation();
-  const int n = p.num_joints();
-  const VectorX& lo = p.velocity_lower();
-  const VectorX& hi = p.velocity_upper();
-  saturated_.setConstant(false);
+  // Between the top and the last blocking level, each level's own step,
+  // levels 0..k with the joints saturated for them alone (LevelStep): the
+  // step below saturates joints for every level, and a joint a conflicting
+  // lower level drives to its bound took the levels above it with it.
+  for (int k = 1; k + 1 < first_soft_level(); ++k) {
+    if (!SaturatingCascade(k + 1, /*with_objectives=*/false)) return StepStatus::kNumericalError;
+    x_levels_[k] = x_;
+  }
   // With soft levels, the joints are saturated for the blocking levels
   // only; the soft ones are added after (AddSoftLevels).
   const int end = soft_levels_ ? first_soft_level() : p.stack().num_levels();
-  // Saturation level by level (SNS): level k is added on top of levels
-  // 0..k-1 as they are, and a joint its step drives out of its bounds is
-  // fixed there and levels 0..k solved again; so x_levels_[k], the step of
-  // levels 0..k, never carries a saturation that a lower level caused.
-  P_.setIdentity();
-  x_.setZero();
-  for (int k = 0; k < end; ++k) {
-    const bool last = k == end - 1;
-    AddLevel(k);
-    for (;;) {
-      if (last && !soft_levels_) ProjectObjectives();
-      if (!x_.allFinite()) return StepStatus::kNumericalError;
-      // Saturate the free joint that leaves its bounds the most.
-      int worst = -1;
-      double worst_violation = kBoundTolerance;
-      for (int i = 0; i < n; ++i) {
-        if (saturated_[i]) continue;
-        const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
-        if (violation > worst_violation) {
-          worst_violation = violation;
-          worst = i;
-        }
-      }
-      if (worst < 0) break;
-      saturated_[worst] = true;
-      bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
-      Cascade(k + 1);
-    }
-    // The stack's last level's is qdot itself (LevelStep gives none).
-    if (k < p.stack().num_levels() - 1) x_levels_[k] = x_;
+  if (!SaturatingCascade(end, /*with_objectives=*/!soft_levels_)) {
+    return StepStatus::kNumericalError;
   }
   if (soft_levels_) AddSoftLevels();
   // Bounds can exclude zero only if q started outside the limits; clamp once more.
-  qdot = x_.cwiseMax(lo).cwiseMin(hi);
+  qdot = x_.cwiseMax(p.velocity_lower()).cwiseMin(p.velocity_upper());
   return StepStatus::kOk;
 }
 
 bool NullSpaceSolver::LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const {
-  if (k < 0 || k >= problem().stack().num_levels() - 1) return false;
-  qdot_levels =
-      x_levels_[k].cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
+  const int last_blocking = first_soft_level() - 1;
+  if (k < 0 || k >= problem().stack().num_levels() - 1 || k > last_blocking) return false;
+  // The top's and the levels' between it and the last blocking one (their
+  // own saturations), or the blocking levels' of the step (soft levels).
+  const VectorX& x = k == 0 ? x_top_ : k < last_blocking ? x_levels_[k] : x_blocking_;
+  qdot_levels = x.cwiseMax(evaluation().velocity_lower()).cwiseMin(evaluation().velocity_upper());
   return true;
 }
 

@@ -18,12 +18,12 @@
 // unless optimising(). A level of RCM tasks is damped with K_d1. On the
 // paper's stack this is the classic RCM > pose > gradient projection.
 //
-// Joint limits (eq. 17) are kept by saturation, level by level (in the
-// spirit of Flacco et al.'s SNS): when level k's step would drive a joint
-// out of its bounds, the joint is fixed at the bound, its column removed
-// from every task (its contribution moved into the right-hand sides), and
-// levels 1..k solved again; at most n joints in all. A joint a lower level
-// saturates so never takes a higher level's step (LevelStep).
+// Joint limits (eq. 17) are kept by saturation: a joint whose velocity would
+// leave its bounds is fixed at the bound, its column removed from every task
+// (its contribution moved into the right-hand sides), and the cascade solved
+// again, at most n times (in the spirit of Flacco et al.'s SNS). The steps of
+// the upper levels alone that the guard of IkSolver::Correct needs
+// (LevelStep) saturate joints for those levels only.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -44,8 +44,10 @@ class NullSpaceSolver final : public IkSolver {
  protected:
   void DoSetup() override;
   StepStatus DoStep(Eigen::Ref<VectorX> qdot) override;
-  // Levels 0..k's qdot of the last step, with the joints that they saturated
-  // (not those the levels below them did) at their bounds.
+  // Levels 0..k's qdot of the last step: the top's of the first round,
+  // before any joint was saturated for the levels below; a level's between
+  // the top and the last blocking one with the joints saturated for levels
+  // 0..k alone; the blocking levels' of the step when soft levels follow.
   bool LevelStep(int k, Eigen::Ref<VectorX> qdot_levels) const override;
 
  private:
@@ -65,6 +67,10 @@ class NullSpaceSolver final : public IkSolver {
   // The cascade of levels [0, end) from scratch, the joints in saturated_
   // fixed at their bounds.
   void Cascade(int end);
+  // The cascade of levels [0, end), then (with_objectives, while optimising)
+  // the objectives, again with the free joint that leaves its bounds the
+  // most saturated, until none does (at most n times); false if not finite.
+  bool SaturatingCascade(int end, bool with_objectives);
   // Level k's step in the null space of the levels above (PrioritisedStep).
   void AddLevel(int k);
   // The soft levels (IkSolver::first_soft_level()) and then the objectives
@@ -82,9 +88,10 @@ class NullSpaceSolver final : public IkSolver {
   std::vector<VectorX> level_b_;       // and targets, -sqrt(K_t) K_r c
   std::vector<double> level_damping_;  // K_d1 for an RCM level, else the pose's
   MatrixX P_;  // n x n: what remains free; saturated joints have zero rows and columns
-  VectorX x_, bound_, a_, Pg_;     // a_: the manipulability row A_3^T
-  std::vector<VectorX> x_levels_;  // x_ after each level of the last cascade
-  bool soft_levels_ = false;       // 0 < first_soft_level() < levels
+  VectorX x_, x_top_, bound_, a_, Pg_;  // a_: the manipulability row A_3^T
+  VectorX x_blocking_;                  // x_ after the blocking levels (soft levels only)
+  std::vector<VectorX> x_levels_;       // levels 0..k's own step, 0 < k < the last blocking
+  bool soft_levels_ = false;            // 0 < first_soft_level() < levels
   Eigen::Array<bool, Eigen::Dynamic, 1> saturated_;
 };
 
