@@ -310,6 +310,8 @@ SolverSettings SettingsFromDict(const py::dict& d) {
   return s;
 }
 
+py::array_t<double> Array(const VectorX& v) { return py::array_t<double>(v.size(), v.data()); }
+
 // A solver set up once for a chain, for control loops.
 class PySolver {
  public:
@@ -383,7 +385,7 @@ class PySolver {
       solver_->Solve(X_BEd, q0, r);
     }
     py::dict d;
-    d["q"] = py::array_t<double>(r.q.size(), r.q.data());
+    d["q"] = Array(r.q);
     d["status"] = std::string(ToString(r.status));
     d["iterations"] = r.iterations;
     d["pose_error"] = r.pose_error;
@@ -402,8 +404,6 @@ class PySolver {
   bool has_rcm_ = false;
   std::mutex mutex_;  // Solve and SetTrocar, from any thread
 };
-
-py::array_t<double> Array(const VectorX& v) { return py::array_t<double>(v.size(), v.data()); }
 
 }  // namespace
 }  // namespace rcmik::python

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
 
 namespace rcmik {
 namespace {
@@ -133,11 +134,7 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
       if (uj->mimic) throw InputError(where + ": mimic joints are not supported");
       const Vector3 axis(uj->axis.x, uj->axis.y, uj->axis.z);
       if (!axis.allFinite()) throw InputError(where + ": <axis> has a non-finite value");
-      // stableNorm: the plain norm overflows for entries near 1e155 and more
-      // (the axis normalised by it became zero, the joint dead).
-      const double axis_norm = axis.stableNorm();
-      if (!(axis_norm > 0.0)) throw InputError(where + ": <axis> is zero");
-      frame.axis_J = axis / axis_norm;
+      if (!UnitDirection(axis, 0.0, frame.axis_J)) throw InputError(where + ": <axis> is zero");
       for (int a = 0; a < 3; ++a) {
         const int b = (a + 1) % 3, c = (a + 2) % 3;
         if (frame.axis_J[b] == 0.0 && frame.axis_J[c] == 0.0 && std::abs(frame.axis_J[a]) == 1.0) {

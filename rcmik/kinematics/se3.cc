@@ -66,6 +66,14 @@ Matrix3 Skew(const Vector3& v) {
   return S;
 }
 
+bool UnitDirection(const Vector3& v, double min_norm, Vector3& unit) {
+  if (!v.allFinite()) return false;
+  const double norm = v.stableNorm();
+  if (!(norm > 0.0 && norm >= min_norm)) return false;
+  unit = v / norm;
+  return true;
+}
+
 Vector3 Log3(const Matrix3& R) {
   const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
   const Vector3 s = 0.5 * Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));

@@ -13,6 +13,12 @@ namespace rcmik {
 
 Matrix3 Skew(const Vector3& v);
 
+// A given direction (a URDF joint axis, a tool axis, a plane normal) as a
+// unit vector: false if it is not finite, zero, or of a norm below
+// min_norm. The norm is Eigen's stableNorm: the plain one overflows for
+// entries near 1e155 and more, and a vector divided by it became zero.
+bool UnitDirection(const Vector3& v, double min_norm, Vector3& unit);
+
 Vector3 Log3(const Matrix3& R);
 Matrix3 Exp3(const Vector3& w);
 Vector6 Log6(const Pose& X);

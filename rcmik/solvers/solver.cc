@@ -184,8 +184,7 @@ StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top,
   has_top = split && LevelStep(0, top_step_) && top_step_.allFinite();
   max_alpha = 1.0;
   if (!has_top) {
-    const double length = dt * qdot_.lpNorm<Eigen::Infinity>();
-    step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot_;
+    CappedStep(qdot_);
     return StepStatus::kOk;
   }
   const int levels = problem_->stack().num_levels();
@@ -240,14 +239,25 @@ double IkSolver::MaxRestFraction() const {
   return max_alpha;
 }
 
+void IkSolver::CappedStep(const VectorX& qdot) {
+  const double dt = settings().dt;
+  const double max_step = settings().max_step;
+  const double length = dt * qdot.lpNorm<Eigen::Infinity>();
+  step_.noalias() = ((length > max_step ? max_step / length : 1.0) * dt) * qdot;
+}
+
 bool IkSolver::TrialPoint(const VectorX& q, double alpha, bool with_top) {
-  const Model& model = problem_->model();
   q_trial_ = q;
   if (with_top) q_trial_ += top_step_;
   q_trial_.noalias() += alpha * step_;
   for (int j = 0; j < num_cuts_; ++j) {
     if (cut_[j] > 0.0) q_trial_.noalias() -= (alpha * cut_[j]) * cut_steps_.col(j);
   }
+  return ClampTrial();
+}
+
+bool IkSolver::ClampTrial() {
+  const Model& model = problem_->model();
   const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
                        ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
   q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
@@ -419,8 +429,6 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
 void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
   const int upper = first_soft_level_ - 2;  // levels 0..upper: the blocking ones but the lowest
   if (upper < 1) return;
-  const double dt = settings().dt;
-  const double max_step = settings().max_step;
   const auto worst_ratio = [&] {
     double worst = 0.0;
     for (int j = 0; j <= upper; ++j) worst = std::max(worst, evaluation_->level_error_ratio(j));
@@ -436,12 +444,9 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     if (status != StepStatus::kOk || !LevelStep(upper, level_step_) || !level_step_.allFinite()) {
       return;
     }
-    const double length = dt * level_step_.lpNorm<Eigen::Infinity>();
-    q_trial_ = result.q + ((length > max_step ? max_step / length : 1.0) * dt) * level_step_;
-    const Model& model = problem_->model();
-    const bool clamped = ((model.lower_limits() - q_trial_).maxCoeff() > kLimitSlack) ||
-                         ((q_trial_ - model.upper_limits()).maxCoeff() > kLimitSlack);
-    q_trial_ = q_trial_.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
+    CappedStep(level_step_);
+    q_trial_ = result.q + step_;
+    const bool clamped = ClampTrial();
     evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
     // Only while these levels agree: a step that does not lower their
     // largest error ratio is not taken.

@@ -305,6 +305,10 @@ class IkSolver {
   // q (+ top_step_ if with_top) + alpha (step_ - sum_j cut_j cut_steps_.col(j)),
   // clamped to the limits, into q_trial_; true if clamped.
   bool TrialPoint(const VectorX& q, double alpha, bool with_top = false);
+  // q_trial_ clamped to the joint limits; true if it left them (kLimitSlack).
+  bool ClampTrial();
+  // qdot dt, capped by max_step (infinity norm), into step_.
+  void CappedStep(const VectorX& qdot);
   // At the last Evaluate, levels from..k-1 within level_limits_.
   bool LevelsWithinBands(int k, int from = 0) const;
   // At the last Evaluate, levels 1..k-1 each under its tolerance or at

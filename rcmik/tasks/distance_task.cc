@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
 
 namespace rcmik {
 namespace {
@@ -46,11 +47,12 @@ DistanceTask DistanceTask::ToHalfSpace(const Model& model, const std::string& fr
                                        double min) {
   DistanceTask task(model, frame_a, frame_b, min);
   if (!plane.point_B.allFinite()) throw InputError("distance.plane.point: must be finite");
-  if (!plane.normal_B.allFinite() || plane.normal_B.norm() < 1e-9) {
+  Vector3 normal;
+  if (!UnitDirection(plane.normal_B, 1e-9, normal)) {
     throw InputError("distance.plane.normal: must be a finite non-zero vector");
   }
   task.obstacle_ = Obstacle::kHalfSpace;
-  task.plane_ = {plane.point_B, plane.normal_B.normalized()};
+  task.plane_ = {plane.point_B, normal};
   return task;
 }
 

@@ -12,6 +12,8 @@ namespace {
 // Below this |U^T a_E| (sin of the axis angle) the axis error takes its
 // limits at the target and at the opposite axis.
 constexpr double kAxisDegenerate = 1e-12;
+// A tool axis shorter than this is taken for zero.
+constexpr double kMinAxisNorm = 1e-9;
 
 struct PoseWorkspace final : TaskWorkspace {
   explicit PoseWorkspace(int n) : J(6, n), A(6, n) {
@@ -26,10 +28,9 @@ struct PoseWorkspace final : TaskWorkspace {
 
 PoseTask::PoseTask(const Model& model, PoseVariant variant, const Vector3& axis_E)
     : variant_(variant), axis_E_(axis_E), tip_frame_(model.tip_frame()) {
-  if (!axis_E.allFinite() || axis_E.norm() < 1e-9) {
+  if (!UnitDirection(axis_E, kMinAxisNorm, axis_E_)) {
     throw InputError("pose: axis must be a finite non-zero vector");
   }
-  axis_E_.normalize();
 }
 
 std::string_view PoseTask::type() const {

@@ -272,6 +272,13 @@ TEST_F(TaskMeaning, PoseVariantsVanishAtTheirTarget) {
     EXPECT_NEAR(value.tail<2>().norm(), angle, 1e-9) << angle;
     EXPECT_NEAR(axis.Error(*ws_axis, value), angle, 1e-9) << angle;
   }
+  // A tool axis given as (0, 0, 1e200) is the tip's z (its plain norm
+  // overflowed, and the axis became zero).
+  PoseTask huge(model_, PoseVariant::kAxis, Vector3(0.0, 0.0, 1e200));
+  auto ws_huge = huge.MakeWorkspace(model_);
+  const Pose turned = X_BE * Pose(Eigen::AngleAxisd(2.0, Vector3::UnitX()));
+  EXPECT_EQ(Evaluate(huge, turned, Vector3::Zero(), *ws_huge),
+            Evaluate(axis, turned, Vector3::Zero(), *ws_axis));
 }
 
 TEST_F(TaskMeaning, RcmRowsAreTheRcmResidual) {
@@ -294,6 +301,11 @@ TEST_F(TaskMeaning, DistanceIsTheClearanceLeft) {
       model_, "link_ee", "", {p - Vector3(0, 0, 0.005), Vector3(0, 0, 2.0)}, 0.002);
   auto ws = plane.MakeWorkspace(model_);
   EXPECT_NEAR(Evaluate(plane, Pose::Identity(), Vector3::Zero(), *ws)[0], 0.003, 1e-12);
+  // A normal given as (0, 0, 2e200) is the same plane (its plain norm overflowed).
+  DistanceTask huge = DistanceTask::ToHalfSpace(
+      model_, "link_ee", "", {p - Vector3(0, 0, 0.005), Vector3(0, 0, 2e200)}, 0.002);
+  auto ws_huge = huge.MakeWorkspace(model_);
+  EXPECT_NEAR(Evaluate(huge, Pose::Identity(), Vector3::Zero(), *ws_huge)[0], 0.003, 1e-12);
   // A sphere of radius 1 cm centred 3 cm beside the tip: 2 cm - min.
   DistanceTask sphere =
       DistanceTask::ToSphere(model_, "link_ee", "", {p + Vector3(0.03, 0, 0), 0.01}, 0.004);
