@@ -109,9 +109,10 @@ void NullSpaceSolver::LoadLevel(int k) {
   }
 }
 
-void NullSpaceSolver::Cascade(int end) {
+void NullSpaceSolver::Cascade(int end, bool record_levels) {
   const IkEvaluation& p = evaluation();
   const int n = p.num_joints();
+  const int last_blocking = first_soft_level() - 1;
   P_.setZero();
   for (int i = 0; i < n; ++i) {
     x_[i] = saturated_[i] ? bound_[i] : 0.0;
@@ -122,33 +123,39 @@ void NullSpaceSolver::Cascade(int end) {
     // The top level's own step: that of the first round, before any joint
     // was saturated for the levels below.
     if (k == 0 && saturated_.count() == 0) x_top_ = x_;
+    if (record_levels && k > 0 && k < last_blocking) x_levels_[k] = x_;
   }
 }
 
-bool NullSpaceSolver::SaturatingCascade(int end, bool with_objectives) {
+int NullSpaceSolver::WorstViolation(const VectorX& x) const {
+  const VectorX& lo = evaluation().velocity_lower();
+  const VectorX& hi = evaluation().velocity_upper();
+  int worst = -1;
+  double worst_violation = kBoundTolerance;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (saturated_[i]) continue;
+    const double violation = std::max(lo[i] - x[i], x[i] - hi[i]);
+    if (violation > worst_violation) {
+      worst_violation = violation;
+      worst = static_cast<int>(i);
+    }
+  }
+  return worst;
+}
+
+bool NullSpaceSolver::SaturatingCascade(int end, bool with_objectives, bool record_levels) {
   const IkEvaluation& p = evaluation();
   const int n = p.num_joints();
-  const VectorX& lo = p.velocity_lower();
-  const VectorX& hi = p.velocity_upper();
   saturated_.setConstant(false);
   for (int round = 0; round <= n; ++round) {
-    Cascade(end);
+    Cascade(end, record_levels && round == 0);
     if (with_objectives) ProjectObjectives();
     if (!x_.allFinite()) return false;
     // Saturate the free joint that leaves its bounds the most.
-    int worst = -1;
-    double worst_violation = kBoundTolerance;
-    for (int i = 0; i < n; ++i) {
-      if (saturated_[i]) continue;
-      const double violation = std::max(lo[i] - x_[i], x_[i] - hi[i]);
-      if (violation > worst_violation) {
-        worst_violation = violation;
-        worst = i;
-      }
-    }
+    const int worst = WorstViolation(x_);
     if (worst < 0) break;
     saturated_[worst] = true;
-    bound_[worst] = std::clamp(x_[worst], lo[worst], hi[worst]);
+    bound_[worst] = std::clamp(x_[worst], p.velocity_lower()[worst], p.velocity_upper()[worst]);
   }
   return true;
 }
@@ -204,23 +211,30 @@ void NullSpaceSolver::ProjectObjectives() {
 
 StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   const IkEvaluation& p = evaluation();
-  // Between the top and the last blocking level, each level's own step,
-  // levels 0..k with the joints saturated for them alone (LevelStep): the
-  // step below saturates joints for every level, and a joint a conflicting
-  // lower level drives to its bound took the levels above it with it.
-  for (int k = 1; k + 1 < first_soft_level(); ++k) {
-    if (!SaturatingCascade(k + 1, /*with_objectives=*/false)) return StepStatus::kNumericalError;
-    x_levels_[k] = x_;
-  }
   // With soft levels, the joints are saturated for the blocking levels
-  // only; the soft ones are added after (AddSoftLevels).
+  // only; the soft ones are added after (AddSoftLevels). The first round
+  // records levels 0..k's prefix for each level k between the top and the
+  // last blocking one.
   const int end = soft_levels_ ? first_soft_level() : p.stack().num_levels();
-  if (!SaturatingCascade(end, /*with_objectives=*/!soft_levels_)) {
+  if (!SaturatingCascade(end, /*with_objectives=*/!soft_levels_, /*record_levels=*/true)) {
     return StepStatus::kNumericalError;
   }
   if (soft_levels_) AddSoftLevels();
   // Bounds can exclude zero only if q started outside the limits; clamp once more.
   qdot = x_.cwiseMax(p.velocity_lower()).cwiseMin(p.velocity_upper());
+  // Between the top and the last blocking level, each level's own step,
+  // levels 0..k with the joints saturated for them alone (LevelStep): the
+  // step above saturates joints for every level, and a joint a conflicting
+  // lower level drives to its bound took the levels above it with it. A
+  // prefix within the bounds is that step (the first round of its own
+  // cascade, which would saturate nothing); the others are solved again.
+  saturated_.setConstant(false);
+  for (int k = 1; k + 1 < first_soft_level(); ++k) {
+    if (x_levels_[k].allFinite() && WorstViolation(x_levels_[k]) < 0) continue;
+    if (!SaturatingCascade(k + 1, /*with_objectives=*/false)) return StepStatus::kNumericalError;
+    x_levels_[k] = x_;
+    saturated_.setConstant(false);
+  }
   return StepStatus::kOk;
 }
 

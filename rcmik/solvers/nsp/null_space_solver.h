@@ -65,12 +65,18 @@ class NullSpaceSolver final : public IkSolver {
   void PrioritisedStep(const Eigen::Ref<const MatrixX>& J, const Eigen::Ref<const VectorX>& b,
                        double damping, Level& level);
   // The cascade of levels [0, end) from scratch, the joints in saturated_
-  // fixed at their bounds.
-  void Cascade(int end);
+  // fixed at their bounds. With record_levels, x after each level k with
+  // 0 < k < the last blocking one goes to x_levels_[k].
+  void Cascade(int end, bool record_levels);
   // The cascade of levels [0, end), then (with_objectives, while optimising)
   // the objectives, again with the free joint that leaves its bounds the
   // most saturated, until none does (at most n times); false if not finite.
-  bool SaturatingCascade(int end, bool with_objectives);
+  // With record_levels, its first round (no joint saturated) records the
+  // levels' prefixes (Cascade).
+  bool SaturatingCascade(int end, bool with_objectives, bool record_levels = false);
+  // The index of the free joint whose velocity x leaves its bounds the most
+  // (by more than kBoundTolerance), or -1.
+  int WorstViolation(const VectorX& x) const;
   // Level k's step in the null space of the levels above (PrioritisedStep).
   void AddLevel(int k);
   // The soft levels (IkSolver::first_soft_level()) and then the objectives
