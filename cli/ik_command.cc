@@ -12,11 +12,13 @@
 
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
+#include "cli/track_command.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
 #include "rcmik/problems/number.h"
 #include "rcmik/problems/path.h"
+#include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/global/global_solvers.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
@@ -154,9 +156,17 @@ IkRun RunIk(const IkArguments& args) {
   settings.max_time_ms = args.max_time_ms;
   settings.max_error = args.tolerance;
   settings.rcm_error_max = args.tolerance;
-  settings.manipulability = false;
+  settings.manipulability = ParseOnOff(args.manipulability, "--manipulability").value_or(false);
+  // The stack: the flags' values read as a scenario file's keys.
+  std::optional<Stack> stack;
   try {
-    solver->Setup(model, rcm, settings);
+    stack = StackFromYaml(args.tasks, args.constraints, {model, args.shaft_from, args.shaft_to},
+                          settings, solver->default_layout(), "--tasks", "--constraints");
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+  try {
+    solver->Setup(model, rcm, settings, stack);
   } catch (const InputError& e) {
     throw UsageError(std::string("--solver ") + args.solver + ": " + e.what());
   }

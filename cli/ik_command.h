@@ -31,7 +31,12 @@ struct IkArguments {
   double tolerance = 1e-5;            // pose error |log6| and, with a trocar, RCM error (m)
   std::optional<std::string> trocar;  // "x,y,z" in the base frame, metres
   std::string shaft_from, shaft_to;   // links of p_pre and p_post
-  std::string out;                    // directory for results.csv ("" = none)
+  // The task stack and constraints as a scenario file's `tasks:` and
+  // `constraints:` values (YAML, e.g. "[[rcm], [position]]"; "" = the
+  // solver's arrangement of the paper's tasks), and "on"/"off" for the
+  // manipulability optimisation ("" = off).
+  std::string tasks, constraints, manipulability;
+  std::string out;  // directory for results.csv ("" = none)
 };
 
 struct IkRecord {
@@ -62,7 +67,9 @@ std::string OutsideLimits(const Joint& joint, double value);
 
 // Loads the chain, targets and seeds and solves every target. Throws
 // UsageError (bad flag value: budget or tolerance not > 0, unknown solver,
-// trocar without shaft links) or InputError (URDF, CSV files).
+// trocar without shaft links, a stack the solver cannot take) or InputError
+// (URDF, CSV files, --tasks / --constraints entries, a seed at which the
+// shaft frames coincide).
 IkRun RunIk(const IkArguments& args);
 
 // The summary `rcmik ik` prints: solver, targets, solved (converged or

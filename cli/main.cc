@@ -79,6 +79,12 @@ int main(int argc, char** argv) {
   ik->add_option("--trocar", ik_args.trocar, "trocar x,y,z in the base frame (m): RCM constraint");
   ik->add_option("--shaft-from", ik_args.shaft_from, "link whose origin is p_pre");
   ik->add_option("--shaft-to", ik_args.shaft_to, "link whose origin is p_post");
+  ik->add_option("--tasks", ik_args.tasks,
+                 "task stack as a scenario file's tasks: value, e.g. '[[rcm], [position]]'");
+  ik->add_option("--constraints", ik_args.constraints,
+                 "inequalities held at every level, as a scenario file's constraints: value");
+  ik->add_option("--manipulability", ik_args.manipulability,
+                 "on|off: manipulability optimisation (default off)");
   ik->add_option("--out", ik_args.out, "directory for results.csv");
 
   rcmik::suite::SuiteArguments suite_args;

@@ -315,8 +315,10 @@ py::array_t<double> Array(const VectorX& v) { return py::array_t<double>(v.size(
 // A solver set up once for a chain, for control loops.
 class PySolver {
  public:
+  // tasks, constraints: YAML text of a scenario file's keys of those names
+  // ("" = none; rcmik.Solver writes lists as YAML).
   PySolver(const std::string& name, const Chain& chain, const py::object& rcm,
-           const py::object& settings)
+           const py::object& settings, const std::string& tasks, const std::string& constraints)
       : model_(chain.model) {
     try {
       solver_ = CreateSolver(name);
@@ -324,6 +326,7 @@ class PySolver {
       Fail(std::string("solver: ") + e.what());
     }
     std::optional<RcmGeometry> geometry;
+    std::string shaft_from, shaft_to;
     if (!rcm.is_none()) {
       const py::dict r = py::cast<py::dict>(rcm);
       for (const auto& [key, value] : r) {
@@ -335,13 +338,18 @@ class PySolver {
       for (const char* k : {"trocar", "shaft_from", "shaft_to"}) {
         if (!r.contains(k)) Fail(std::string("rcm: missing key ") + k);
       }
-      geometry = RcmGeometry::FromLinks(*model_, py::cast<std::string>(r["shaft_from"]),
-                                        py::cast<std::string>(r["shaft_to"]),
-                                        Point(r["trocar"], "rcm.trocar"));
+      shaft_from = py::cast<std::string>(r["shaft_from"]);
+      shaft_to = py::cast<std::string>(r["shaft_to"]);
+      geometry =
+          RcmGeometry::FromLinks(*model_, shaft_from, shaft_to, Point(r["trocar"], "rcm.trocar"));
     }
     const SolverSettings s =
         settings.is_none() ? SolverSettings{} : SettingsFromDict(py::cast<py::dict>(settings));
-    solver_->Setup(*model_, geometry, s);
+    // As `rcmik ik --tasks / --constraints` reads them.
+    const std::optional<Stack> stack =
+        StackFromYaml(tasks, constraints, {*model_, shaft_from, shaft_to}, s,
+                      solver_->default_layout(), "Solver tasks", "Solver constraints");
+    solver_->Setup(*model_, geometry, s, stack);
     has_rcm_ = geometry.has_value();
   }
 
@@ -468,10 +476,11 @@ PYBIND11_MODULE(_rcmik, m) {
   m.def("_track", &Track, py::arg("scenario"), py::arg("solver"),
         py::arg("manipulability") = py::none(), py::arg("points") = py::none());
 
-  py::class_<PySolver>(m, "Solver", "One solver set up for a chain, for control loops")
-      .def(py::init<const std::string&, const Chain&, const py::object&, const py::object&>(),
+  py::class_<PySolver>(m, "_Solver", "One solver set up for a chain (rcmik.Solver)")
+      .def(py::init<const std::string&, const Chain&, const py::object&, const py::object&,
+                    const std::string&, const std::string&>(),
            py::arg("name"), py::arg("chain"), py::arg("rcm") = py::none(),
-           py::arg("settings") = py::none())
+           py::arg("settings") = py::none(), py::arg("tasks") = "", py::arg("constraints") = "")
       .def_property_readonly("name", &PySolver::name)
       .def("set_trocar", &PySolver::SetTrocar, py::arg("trocar"))
       .def("solve", &PySolver::Solve, py::arg("target_position"), py::arg("target_rotation"),

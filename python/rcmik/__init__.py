@@ -7,7 +7,7 @@ The functions mirror the command line (README.md, "Python"):
     rcmik.solvers()                                  # [(name, description), ...]
     scenario = rcmik.load_scenario(path)             # or rcmik.scenario_from_dict(d)
     result = rcmik.track(scenario, "hqp")            # .summary (`rcmik track`), .points
-    solver = rcmik.Solver("hqp", chain, rcm=None, settings=None)
+    solver = rcmik.Solver("hqp", chain, rcm=None, settings=None, tasks=None, constraints=None)
     solver.solve(target_position, target_rotation, seed)
 
 Bad input (files, keys, links, sizes) raises ValueError with the command
@@ -16,7 +16,8 @@ line's message.
 
 import os
 
-from ._rcmik import Chain, Scenario, Solver, TrackResult, kinematics, load_chain, solvers
+from ._rcmik import Chain, Scenario, TrackResult, kinematics, load_chain, solvers
+from ._rcmik import _Solver
 from ._rcmik import load_scenario as _load_scenario
 from ._rcmik import _scenario_from_yaml, _track
 
@@ -66,6 +67,36 @@ def track(scenario, solver, manipulability=None, points=None):
     if isinstance(scenario, (str, os.PathLike)):
         scenario = load_scenario(scenario)
     return _track(scenario, solver, manipulability, points)
+
+
+class Solver(_Solver):
+    """One solver set up for a chain, for control loops.
+
+    `rcm`: None or {"trocar": [x, y, z], "shaft_from": link, "shaft_to":
+    link}; `settings`: a dict of SolverSettings fields (docs/scenarios.md
+    "solver"); `tasks` and `constraints`: what a scenario file's keys of
+    those names hold, as lists (e.g. [["rcm"], ["position"]]) or YAML text;
+    None: the solver's arrangement of the paper's tasks (`rcmik ik --tasks`
+    reads the same). solve(target_position, target_rotation, seed) returns
+    a dict: q, status, iterations, errors, m, solve_time_us, message.
+    """
+
+    def __init__(self, name, chain, rcm=None, settings=None, tasks=None, constraints=None):
+        super().__init__(name, chain, rcm, settings, _yaml_text(tasks, "tasks"),
+                         _yaml_text(constraints, "constraints"))
+
+
+def _yaml_text(value, key):
+    """A stack argument of Solver as the YAML text of a scenario file's value."""
+    if value is None:
+        return ""
+    if isinstance(value, str):
+        return value
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"Solver {key}: expected a list (or YAML text), got {type(value).__name__}")
+    import yaml  # python3-yaml
+
+    return yaml.safe_dump(_plain(value), default_flow_style=True)
 
 
 def _plain(value):

@@ -288,6 +288,65 @@ def test_solver_object(name, kc2_helix):
         solver.solve(target["position"], target["rotation"], outside)
 
 
+def test_solver_with_a_stack_matches_command_line(tmp_path):
+    """Solver(tasks=...) takes a scenario file's stack, as `rcmik ik --tasks`.
+
+    On KC-2 with the RCM, a tip position 1 cm off q0's with the identity
+    rotation: the paper's stack stalls on the rotation (measured: position
+    1.7 cm off, pose error 0.017), [[rcm], [position]] converges with the position and RCM
+    met by forward kinematics; the list, the YAML text and the command line
+    give the same q.
+    """
+    chain = rcmik.load_chain(KC2, "base_link", "link_ee")
+    rcm = {"trocar": TROCAR, "shaft_from": "interface_link", "shaft_to": "pitch_link_1"}
+    shaft = (rcm["shaft_from"], rcm["shaft_to"])
+    q0 = np.array(Q_KC2)
+    position = np.array(rcmik.kinematics(chain, q0)["position"]) + [0.01, 0.0, -0.01]
+    rotation = np.eye(3)
+    settings = {"manipulability": False, "max_time_ms": 1000.0}  # as the ik run below
+    paper = rcmik.Solver("hqp", chain, rcm, settings).solve(position, rotation, q0)
+    assert paper["status"] != "converged"
+    as_list = rcmik.Solver("hqp", chain, rcm, settings, tasks=[["rcm"], ["position"]]).solve(
+        position, rotation, q0)
+    as_text = rcmik.Solver("hqp", chain, rcm, settings, tasks="[[rcm], [position]]").solve(
+        position, rotation, q0)
+    assert as_list["status"] == "converged", as_list
+    check = rcmik.kinematics(chain, as_list["q"], trocar=TROCAR, shaft=shaft)
+    assert np.linalg.norm(np.array(check["position"]) - position) < 1e-5
+    assert check["rcm"]["error"] < 1e-5
+    assert as_list["pose_error"] > 0.1  # the rotation is not a task
+    np.testing.assert_array_equal(as_text["q"], as_list["q"])
+
+    targets = tmp_path / "targets.csv"
+    targets.write_text("%.17g,%.17g,%.17g,1,0,0,0\n" % tuple(position))
+    seeds = tmp_path / "seeds.csv"
+    seeds.write_text(",".join("%.17g" % v for v in q0) + "\n")
+    run_cli("ik", "--urdf", KC2, "--base", "base_link", "--tip", "link_ee", "--targets",
+            str(targets), "--seeds", str(seeds), "--solver", "hqp", "--max-time-ms", "1000",
+            "--trocar", ",".join(map(str, TROCAR)), "--shaft-from", shaft[0], "--shaft-to",
+            shaft[1], "--tasks", "[[rcm], [position]]", "--out", str(tmp_path))
+    with open(tmp_path / "results.csv") as f:
+        row = next(csv.DictReader(f))
+    assert row["status"] == as_list["status"]
+    np.testing.assert_array_equal([float(row[f"q_{i + 1}"]) for i in range(chain.n)],
+                                  as_list["q"])
+
+    with pytest.raises(ValueError, match=r"Solver tasks: tasks\[1\]\[0\]: unknown task type "
+                                         r"'bogus'"):
+        rcmik.Solver("hqp", chain, rcm, tasks=[["rcm"], ["bogus"]])
+    with pytest.raises(ValueError, match=r"Solver tasks: tasks\[0\]\[0\]: rcm: no RCM is given"):
+        rcmik.Solver("hqp", chain, tasks=[["rcm"], ["position"]])
+    with pytest.raises(ValueError, match="Solver tasks: expected a list"):
+        rcmik.Solver("hqp", chain, rcm, tasks=3)
+    plane = {"type": "distance", "frame": "link_ee", "plane": {"point": [0, 0, 0],
+                                                               "normal": [0, 0, 1]}}
+    with pytest.raises(ValueError, match="nsp: constraints\\[0\\] 'distance' is an inequality"):
+        rcmik.Solver("nsp", chain, rcm, constraints=[plane])
+    with pytest.raises(ValueError, match=r"Solver constraints: constraints\[0\]: distance.frame: "
+                                         r"link 'nowhere'"):
+        rcmik.Solver("hqp", chain, rcm, constraints=[dict(plane, frame="nowhere")])
+
+
 # Run in a fresh interpreter, so that the threads are the first to make
 # numpy arrays (pybind11 initialises numpy's C API lazily) and a crash of
 # the linear solver (MUMPS, under ipopt) fails the test instead of pytest.

@@ -557,27 +557,50 @@ void CheckSolver(const Scenario& scenario) {
   }
 }
 
+// YAML text as a node; a syntax error names `source`, line and column.
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null()) {
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    }
+    throw InputError(source + ": YAML syntax error" + where + ": " + e.msg);
+  }
+}
+
 // Everything but the model: returns the validated model and RCM geometry.
 struct Checked {
   Model model;
   std::optional<RcmGeometry> rcm;
 };
 
-std::optional<Stack> BuildScenarioStack(const Scenario& scenario, const Model& model,
-                                        StackLayout layout) {
-  if (scenario.tasks.empty() && scenario.constraints.empty()) return std::nullopt;
-  const TaskBuildContext context{model, scenario.rcm ? scenario.rcm->shaft_from : "",
-                                 scenario.rcm ? scenario.rcm->shaft_to : ""};
+// The stack of `tasks` and `constraints` (scenario.h ScenarioStack), messages
+// prefixed with `source`.
+std::optional<Stack> BuildStackFromSpecs(const std::vector<std::vector<TaskSpec>>& tasks,
+                                         const std::vector<TaskSpec>& constraints,
+                                         const TaskBuildContext& context,
+                                         const SolverSettings& settings, StackLayout layout,
+                                         const std::string& source) {
+  if (tasks.empty() && constraints.empty()) return std::nullopt;
   try {
-    if (!scenario.tasks.empty()) {
-      return BuildStack(scenario.tasks, scenario.constraints, context, scenario.solver);
-    }
-    Stack stack = PaperStack(model, context.shaft_from, context.shaft_to, scenario.solver, layout);
-    stack.constraints = BuildStack({}, scenario.constraints, context, scenario.solver).constraints;
+    if (!tasks.empty()) return BuildStack(tasks, constraints, context, settings);
+    Stack stack = PaperStack(context.model, context.shaft_from, context.shaft_to, settings, layout);
+    stack.constraints = BuildStack({}, constraints, context, settings).constraints;
     return stack;
   } catch (const InputError& e) {
-    throw InputError(SourceName(scenario) + ": " + e.what());
+    throw InputError(source + ": " + e.what());
   }
+}
+
+std::optional<Stack> BuildScenarioStack(const Scenario& scenario, const Model& model,
+                                        StackLayout layout) {
+  const TaskBuildContext context{model, scenario.rcm ? scenario.rcm->shaft_from : "",
+                                 scenario.rcm ? scenario.rcm->shaft_to : ""};
+  return BuildStackFromSpecs(scenario.tasks, scenario.constraints, context, scenario.solver, layout,
+                             SourceName(scenario));
 }
 
 Checked CheckScenario(const Scenario& scenario) {
@@ -605,17 +628,7 @@ Scenario LoadScenario(const std::string& file) {
 
 Scenario ScenarioFromYaml(const std::string& text, const std::string& file,
                           const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null()) {
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
-              std::to_string(e.mark.column + 1);
-    }
-    throw InputError(file + ": YAML syntax error" + where + ": " + e.msg);
-  }
+  const YAML::Node root = ParseYaml(text, file);
   if (!root.IsDefined() || root.IsNull()) {
     throw InputError(file + ": the file is empty (expected at least the keys chain and path)");
   }
@@ -693,6 +706,35 @@ Vector3 RcmSpec::TrocarAt(int i) const {
 
 std::optional<Stack> ScenarioStack(const ScenarioInstance& instance, StackLayout layout) {
   return BuildScenarioStack(instance.scenario, instance.model, layout);
+}
+
+std::optional<Stack> StackFromYaml(const std::string& tasks, const std::string& constraints,
+                                   const TaskBuildContext& context, const SolverSettings& settings,
+                                   StackLayout layout, const std::string& tasks_source,
+                                   const std::string& constraints_source) {
+  // Each text is read and built apart, so that a message names its source.
+  std::optional<Stack> stack;
+  if (!tasks.empty()) {
+    const YAML::Node node = ParseYaml(tasks, tasks_source);
+    if (!node.IsNull()) {
+      stack = BuildStackFromSpecs(ReadTasks(Reader(tasks_source, fs::path()), node), {}, context,
+                                  settings, layout, tasks_source);
+    }
+  }
+  if (!constraints.empty()) {
+    const YAML::Node node = ParseYaml(constraints, constraints_source);
+    if (!node.IsNull()) {
+      const std::vector<TaskSpec> specs =
+          ReadConstraints(Reader(constraints_source, fs::path()), node);
+      if (!specs.empty()) {
+        std::optional<Stack> constrained =
+            BuildStackFromSpecs({}, specs, context, settings, layout, constraints_source);
+        if (!stack) return constrained;  // the paper's tasks with them
+        stack->constraints = std::move(constrained->constraints);
+      }
+    }
+  }
+  return stack;
 }
 
 ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override) {

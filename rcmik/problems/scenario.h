@@ -108,6 +108,18 @@ struct ScenarioInstance {
 // `layout` plus the constraints. Throws InputError naming the file and entry.
 std::optional<Stack> ScenarioStack(const ScenarioInstance& instance, StackLayout layout);
 
+// The same stack from YAML text: `tasks` and `constraints` are what a
+// scenario file's keys of those names hold (e.g. "[[rcm], [position]]"; an
+// empty text gives none), built for context's chain and shaft links (empty
+// without an RCM) with the gains and tolerances of `settings`; `layout` as
+// in ScenarioStack. For the command line's `ik --tasks / --constraints` and
+// the Python Solver. Throws InputError with the scenario file's messages,
+// naming the text's source and the entry (e.g. "--tasks: tasks[1][0]: ...").
+std::optional<Stack> StackFromYaml(const std::string& tasks, const std::string& constraints,
+                                   const TaskBuildContext& context, const SolverSettings& settings,
+                                   StackLayout layout, const std::string& tasks_source,
+                                   const std::string& constraints_source);
+
 // Loads the model, builds the RCM geometry and the path (MakePath with
 // `points_override`). Validates the scenario again (it may have been built or
 // edited in code), with the same InputError messages as LoadScenario.

@@ -16,7 +16,7 @@ namespace {
 using Factory = std::function<std::unique_ptr<Task>(const TaskSpec&, const TaskBuildContext&)>;
 
 std::unique_ptr<Task> MakeRcm(const TaskSpec& /*spec*/, const TaskBuildContext& c) {
-  if (c.shaft_from.empty()) throw InputError("rcm: the scenario has no rcm section");
+  if (c.shaft_from.empty()) throw InputError("rcm: no RCM is given (a trocar and the shaft links)");
   return std::make_unique<RcmTask>(c.model, c.shaft_from, c.shaft_to);
 }
 

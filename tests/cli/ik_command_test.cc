@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
@@ -152,6 +153,69 @@ TEST_F(IkCommand, BadFlags) {
   ExpectError(Rcmik(Ik("--shaft-from interface_link")), kUsage, "need --trocar");
   ExpectError(Rcmik(Ik("--trocar 0.4,0 --shaft-from interface_link --shaft-to pitch_link")), kUsage,
               "--trocar");
+}
+
+// --tasks / --constraints take a scenario file's `tasks:` / `constraints:`
+// values: with [[position]] the tip reaches the targets' positions (by
+// forward kinematics of results.csv's q) and leaves their rotations free,
+// here the identity, which neither target has (pose errors above 0.1).
+TEST_F(IkCommand, ATaskStackFromTheCommandLine) {
+  const Model model = Model::FromUrdfFile(kUrdf, "base_link", "link_ee");
+  Data data(model);
+  std::vector<Vector3> positions;
+  {
+    std::ifstream in(targets_);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::stringstream fields(line);
+      Vector3 p;
+      char comma = 0;
+      fields >> p.x() >> comma >> p.y() >> comma >> p.z();
+      positions.push_back(p);
+    }
+  }
+  ASSERT_EQ(positions.size(), 2u);
+  std::ostringstream csv;
+  csv << std::setprecision(17);
+  for (const Vector3& p : positions) csv << p.x() << ',' << p.y() << ',' << p.z() << ",1,0,0,0\n";
+  const std::string targets = Write("positions.csv", csv.str());
+  const CliRun run = Rcmik(
+      Ik("--solver hqp --max-time-ms 2000 --tasks '[[position]]' --out " + (dir_ / "out").string(),
+         targets));
+  ASSERT_EQ(run.exit_code, kOk) << run.err;
+  std::ifstream results(dir_ / "out" / "results.csv");
+  std::string line;
+  std::getline(results, line);  // header: index,status,solve_us,restarts,pose_error,...
+  for (const Vector3& target : positions) {
+    ASSERT_TRUE(std::getline(results, line));
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    ASSERT_EQ(fields.size(), 7u + 9u) << line;
+    EXPECT_EQ(fields[1], "converged") << line;
+    EXPECT_GT(std::stod(fields[4]), 0.1) << "the rotation is not a task: " << line;
+    VectorX q(9);
+    for (int j = 0; j < 9; ++j) q[j] = std::stod(fields[static_cast<std::size_t>(7 + j)]);
+    ForwardKinematics(model, data, q);
+    const Pose& X = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+    EXPECT_LT((X.translation() - target).norm(), 1e-5) << line;
+  }
+
+  ExpectError(Rcmik(Ik("--tasks '[[position], [bogus]]'")), kUsage,
+              "--tasks: tasks[1][0]: unknown task type 'bogus'");
+  ExpectError(Rcmik(Ik("--tasks '[[rcm], [position]]'")), kUsage,
+              "--tasks: tasks[0][0]: rcm: no RCM is given");
+  ExpectError(Rcmik(Ik("--tasks '[[position]'")), kUsage, "--tasks: YAML syntax error");
+  const std::string plane =
+      "'[{type: distance, frame: link_ee, plane: {point: [0, 0, 0], normal: "
+      "[0, 0, 1]}}]'";
+  ExpectError(Rcmik(Ik("--solver nsp --constraints " + plane)), kUsage,
+              "--solver nsp: nsp: constraints[0] 'distance' is an inequality");
+  ExpectError(Rcmik(Ik("--constraints '[{type: distance, frame: nowhere, plane: {point: [0, 0, "
+                       "0], normal: [0, 0, 1]}}]'")),
+              kUsage, "--constraints: constraints[0]: distance.frame: link 'nowhere'");
+  ExpectError(Rcmik(Ik("--manipulability maybe")), kUsage, "--manipulability");
 }
 
 // Shaft links whose origins coincide (a joint without offset between them)

@@ -384,7 +384,7 @@ TEST(TaskRegistry, BuildsEveryTypeAndNamesBadInput) {
   EXPECT_EQ(InputErrorMessage([&] {
               MakeTask(no_rcm, TaskBuildContext{model, "", ""}, "tasks[0][0]");
             }),
-            "tasks[0][0]: rcm: the scenario has no rcm section");
+            "tasks[0][0]: rcm: no RCM is given (a trocar and the shaft links)");
 }
 
 }  // namespace
