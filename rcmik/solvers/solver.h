@@ -66,7 +66,9 @@ enum class SolveStatus {
   kConverged,       // pose error < max_error and RCM error < rcm_error_max
   kMaxIterations,   // iteration budget spent
   kTimeBudget,      // max_time_ms spent
-  kInfeasible,      // a QP or NLP was infeasible
+  kInfeasible,      // the step QP was proven infeasible (a certificate), or an NLP
+                    // backend ended at a local minimum of its constraint violation:
+                    // an unreachable target, or one reachable only from another start
   kNumericalError,  // non-finite values, singular shaft, solver breakdown
   kStalled,         // no progress for a while: a local minimum of a lower-priority
                     // task (e.g. a pose the RCM does not allow); not converged

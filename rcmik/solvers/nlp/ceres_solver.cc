@@ -410,13 +410,14 @@ void CeresSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
   Outcome outcome = MinimiseWithinLimits(X_BEd, optimise, result);
   p.Evaluate(result.q, X_BEd, /*with_tasks=*/false);
   bool reached = p.Converged();
-  if (optimise && outcome == Outcome::kSettled && !reached) {
-    // Correction: the objectives' pull's minimum is a compromise with
-    // the equality rows (their residuals ~ K_t3 log(m_ref / m) |grad log m|
-    // / sigma^2); on a chain whose m keeps rising into a joint limit that
-    // can exceed the tolerances. Solve the pose and RCM rows alone from
-    // there (the equality rows alone), damped toward that point, as the
-    // differential solvers' phase 3.
+  if (outcome == Outcome::kSettled && !reached) {
+    // Correction: the minimum is a compromise of the equality rows with the
+    // objectives' pull (residuals ~ K_t3 log(m_ref / m) |grad log m| /
+    // sigma^2; on a chain whose m keeps rising into a joint limit that can
+    // exceed the tolerances) and with the damping toward the seed (~ K_d2
+    // |q - seed| / sigma^2, above a tolerance of 1e-10 from seeds 0.3 rad
+    // off: CeresToleranceTest). Solve the equality rows alone from there,
+    // damped toward that point, as the differential solvers' phase 3.
     residual_->Reset(X_BEd, result.q, /*optimise=*/false);
     outcome = MinimiseWithinLimits(X_BEd, /*optimise=*/false, result);
     p.Evaluate(result.q, X_BEd, /*with_tasks=*/false);
@@ -429,7 +430,9 @@ void CeresSolver::RunBackend(const Pose& X_BEd, SolveResult& result) {
         result.status = SolveStatus::kConverged;
       } else {
         result.status = SolveStatus::kInfeasible;
-        result.message = "the least-squares minimum does not reach the target (unreachable)";
+        result.message =
+            "the least-squares minimum from this start does not reach the target (a local "
+            "minimum: the target is unreachable, or reachable only from another start)";
       }
       return;
     // A budget stop is never a convergence, even where the point meets the

@@ -26,10 +26,12 @@
 // target), fixed during the solve. Its pull on the equality rows is K_t3
 // log(m_ref / m) |grad m| / m, scale-free; with m_ref - m (before) it grew
 // with m^2 and kept the pose and RCM errors near 1e-4 on the 12-joint iiwa
-// (m ~ 3). Where the pull's minimum still misses the tolerances, a
-// correction solve of the equality rows alone follows from it (RunBackend).
-// The damping uses the scenario's K_d2 (1e-9): it only fixes the
-// self-motion when there is no objective.
+// (m ~ 3). The damping uses the scenario's K_d2 (1e-9): it only fixes the
+// self-motion when there is no objective. Where the minimum misses the
+// tolerances (the pull's or the damping's compromise, K_d2 |q - seed| /
+// sigma^2, which tolerances near 1e-10 do not allow), a correction solve
+// of the equality rows alone, damped toward that minimum, follows from it
+// (RunBackend); an unreachable target ends there as kInfeasible.
 //
 // Joint limits: parameter bounds, which Ceres enforces by clamping each
 // step; at a limit that the descent points out of, LM then stalls with

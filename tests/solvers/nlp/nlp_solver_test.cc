@@ -3,10 +3,12 @@
 // the registry) so that each backend is tested on its own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
 
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/solvers/nlp/ceres_solver.h"
 #include "rcmik/solvers/nlp/ipopt_solver.h"
@@ -234,6 +236,47 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpFallbackTest, ::testing::Values("nlopt", "ceres", "ipopt"));
+
+// A tolerance tighter than the damping's compromise: ceres' least squares
+// damp toward the seed (sqrt(K_d2) (q - seed)), so their minimum misses the
+// pose by ~ K_d2 |q - seed| / sigma^2, above 1e-10 from seeds 0.3 rad off:
+// before the correction from the minimum, damped toward it, also ran
+// without an objective, each of these solves ended `fallback` (the
+// restored point; 0 of 6 converged at 761d51c). Targets by forward
+// kinematics of configurations inside the limits, so reachable.
+TEST(CeresToleranceTest, ATightToleranceIsReachedNotLeftToTheFallback) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_lissajous"));
+  UseTestBudgets(scenario);
+  scenario.solver.manipulability = false;
+  scenario.solver.max_error = 1e-10;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  const Model& model = instance.model;
+  CeresSolver solver;
+  solver.Setup(model, instance.rcm, instance.scenario.solver);
+  Data data(model);
+  const int n = model.num_joints();
+  const VectorX lo = model.lower_limits(), hi = model.upper_limits();
+  int converged = 0;
+  constexpr int kTargets = 6;
+  for (int k = 0; k < kTargets; ++k) {
+    // Deterministic configurations in the middle of the ranges, seeds 0.3 rad off.
+    VectorX q(n), seed(n);
+    for (int j = 0; j < n; ++j) {
+      const double t = 0.5 + 0.3 * std::sin(1.7 * (j + 1) + 2.3 * k);
+      q[j] = lo[j] + t * (hi[j] - lo[j]);
+      seed[j] = std::clamp(q[j] + 0.3 * std::cos(0.9 * (j + 1) + 1.1 * k), lo[j], hi[j]);
+    }
+    ForwardKinematics(model, data, q);
+    const Pose target = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+    SolveResult result;
+    solver.Solve(target, seed, result);
+    converged += result.status == SolveStatus::kConverged;
+    EXPECT_TRUE(result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback)
+        << k << ": " << ToString(result.status) << " " << result.message;
+    EXPECT_LT(result.pose_error, 1e-10) << k;
+  }
+  EXPECT_EQ(converged, kTargets);
+}
 
 // A chain whose manipulability optimum sits on a prismatic joint's bound:
 // on the 12-joint iiwa with its insertion stage (0 .. 0.15 m, docs/chains.md)
