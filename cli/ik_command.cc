@@ -58,7 +58,15 @@ void RequirePositive(double value, const std::string& option) {
 
 }  // namespace
 
-std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets) {
+std::string UndefinedShaftAt(const Model& model, const std::optional<RcmGeometry>& rcm,
+                             const VectorX& q) {
+  if (!rcm || ShaftDefinedAt(model, *rcm, q)) return {};
+  return "the shaft frames' origins coincide at this seed: the RCM (the shaft line) is undefined "
+         "there";
+}
+
+std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets,
+                                  const std::optional<RcmGeometry>& rcm) {
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open seeds CSV file");
   const int n = model.num_joints();
@@ -101,6 +109,9 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
         throw InputError(where + column + outside);
       }
     }
+    if (const std::string undefined = UndefinedShaftAt(model, rcm, q); !undefined.empty()) {
+      throw InputError(where + undefined);
+    }
     seeds.push_back(std::move(q));
   }
   if (in.bad()) throw InputError(file + ": read error");
@@ -141,7 +152,7 @@ IkRun RunIk(const IkArguments& args) {
   const std::vector<Pose> targets = CsvPath(args.targets);
   const int count = static_cast<int>(targets.size());
   std::vector<VectorX> seeds;
-  if (!args.seeds.empty()) seeds = ReadSeedsCsv(args.seeds, model, count);
+  if (!args.seeds.empty()) seeds = ReadSeedsCsv(args.seeds, model, count, rcm);
   const VectorX nominal = NominalConfiguration(model);
   // As a scenario file's rcm is checked (at its start): shaft links whose
   // origins coincide (a fixed joint without offset) leave eqs. 15-17

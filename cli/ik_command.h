@@ -11,6 +11,7 @@
 
 #include "rcmik/config.h"
 #include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/rcm.h"
 #include "rcmik/solvers/solver.h"
 
 namespace rcmik::cli {
@@ -56,9 +57,18 @@ struct IkRun {
 // Reads the seeds CSV: one line of `model.num_joints()` values per target
 // (a first line without numbers is a header; blank and '#' lines skipped).
 // Throws InputError naming the file and line for a wrong count, a
-// non-number, a non-finite value or a value outside the joint limits (naming
-// the joint), and for a number of lines other than `targets`.
-std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets);
+// non-number, a non-finite value, a value outside the joint limits (naming
+// the joint) or, with `rcm`, a seed at which the shaft frames coincide (the
+// RCM undefined there: no solver could take a step), and for a number of
+// lines other than `targets`.
+std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets,
+                                  const std::optional<RcmGeometry>& rcm = std::nullopt);
+
+// "the shaft frames' origins coincide at this seed ..." if `rcm` is given
+// and its shaft line is undefined at q (the seeds file's message, and the
+// Python Solver's), else empty.
+std::string UndefinedShaftAt(const Model& model, const std::optional<RcmGeometry>& rcm,
+                             const VectorX& q);
 
 // "value v is outside the limits [lower, upper]" (the seeds file's message,
 // and the Python Solver's for a seed) if `value` lies outside the joint's

@@ -350,13 +350,13 @@ class PySolver {
         StackFromYaml(tasks, constraints, {*model_, shaft_from, shaft_to}, s,
                       solver_->default_layout(), "Solver tasks", "Solver constraints");
     solver_->Setup(*model_, geometry, s, stack);
-    has_rcm_ = geometry.has_value();
+    geometry_ = geometry;
   }
 
   std::string name() const { return std::string(solver_->name()); }
 
   void SetTrocar(const py::handle& trocar) {
-    if (!has_rcm_) Fail("set_trocar: the solver was made without an rcm");
+    if (!geometry_) Fail("set_trocar: the solver was made without an rcm");
     const Vector3 p = Point(trocar, "trocar");
     const std::lock_guard<std::mutex> lock(mutex_);
     solver_->SetTrocar(p);
@@ -384,6 +384,10 @@ class PySolver {
         Fail("seed[" + std::to_string(j) + "] (joint " + joint.name + "): " + outside);
       }
     }
+    if (const std::string undefined = cli::UndefinedShaftAt(*model_, geometry_, q0);
+        !undefined.empty()) {
+      Fail("seed: " + undefined);
+    }
     SolveResult r;
     {
       // One solve at a time per solver (its state); the GIL is released
@@ -409,8 +413,8 @@ class PySolver {
  private:
   std::shared_ptr<const Model> model_;
   std::unique_ptr<IkSolver> solver_;
-  bool has_rcm_ = false;
-  std::mutex mutex_;  // Solve and SetTrocar, from any thread
+  std::optional<RcmGeometry> geometry_;  // its shaft frames: the seed check
+  std::mutex mutex_;                     // Solve and SetTrocar, from any thread
 };
 
 }  // namespace

@@ -347,6 +347,33 @@ def test_solver_with_a_stack_matches_command_line(tmp_path):
         rcmik.Solver("hqp", chain, rcm, constraints=[dict(plane, frame="nowhere")])
 
 
+INSERTION_URDF = """<robot name="insertion">
+  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+  <joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0.2" effort="0" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
+    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/>
+    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+</robot>"""
+
+
+def test_seed_where_the_shaft_vanishes(tmp_path):
+    """A seed at which the shaft frames coincide is refused, as in `rcmik ik`."""
+    urdf = tmp_path / "insertion.urdf"
+    urdf.write_text(INSERTION_URDF)
+    chain = rcmik.load_chain(str(urdf), "base", "tip")
+    solver = rcmik.Solver("hqp", chain, {"trocar": [0, 0, 0.4], "shaft_from": "a",
+                                         "shaft_to": "b"})
+    with pytest.raises(ValueError, match="seed: the shaft frames' origins coincide at this seed"):
+        solver.solve([0.1, 0, 0.5], np.eye(3), [0.0, 0.0, 0.0])
+    result = solver.solve([0.1, 0, 0.5], np.eye(3), [0.0, 0.05, 0.0])
+    assert np.isfinite(result["rcm_error"])
+
+
 # Run in a fresh interpreter, so that the threads are the first to make
 # numpy arrays (pybind11 initialises numpy's C API lazily) and a crash of
 # the linear solver (MUMPS, under ipopt) fails the test instead of pytest.
