@@ -638,5 +638,49 @@ TEST(StrictSolvers, AConflictBelowNeverDragsTheLevelsAboveIt) {
   }
 }
 
+// An axis level whose target is the opposite of the tool axis at q0, under
+// the RCM and a position level ([[rcm], [position], [axis]], KC-1's RCM
+// helix, each point's target axis the reverse of q0's): near the opposite
+// axis the axis rows grow to ~1e4 and two of them become nearly parallel,
+// so the gram matrix of nsp's level (JP JP^T, entries ~1e8) has a pivot
+// that rounding makes negative under the absolute regularisation; nsp then
+// factorises again with a floor relative to its scale. Without that second
+// factorisation the first point ended numerical_error after 2 iterations.
+// The strict solvers keep the levels above the axis at every point.
+TEST(StrictSolvers, AnOppositeAxisBelowTheRcmAndPosition) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  scenario.start = StartMode::kQ0;
+  {
+    const ScenarioInstance as_is = InstantiateScenario(scenario, 2);
+    Data data(as_is.model);
+    ForwardKinematics(as_is.model, data, scenario.q0);
+    scenario.path.orientation =
+        data.X_BF[as_is.model.tip_frame()].linear() *
+        Eigen::AngleAxisd(std::acos(-1.0), Vector3::UnitX()).toRotationMatrix();
+  }
+  const ScenarioInstance instance = InstantiateScenario(scenario, 6);
+  const Scenario& s = instance.scenario;
+  Data data(instance.model);
+  for (const char* solver_name : {"hqp", "hqp3", "nsp"}) {
+    auto solver = CreateSolver(solver_name);
+    solver->Setup(instance.model, instance.rcm, s.solver,
+                  Levels(instance, {{"rcm"}, {"position"}, {"axis"}}));
+    const TrackResult result = TrackPath(*solver, instance);
+    for (std::size_t i = 0; i < result.points.size(); ++i) {
+      const PointRecord& p = result.points[i];
+      EXPECT_NE(p.status, SolveStatus::kNumericalError) << solver_name << " point " << i;
+      ForwardKinematics(instance.model, data, p.q);
+      const Vector3 tip = data.X_BF[instance.model.tip_frame()].translation();
+      EXPECT_LT((tip - instance.path[i].translation()).norm(), 2.0 * s.solver.max_error)
+          << solver_name << " point " << i;
+      EXPECT_LT(p.rcm_error_m, s.solver.rcm_error_max) << solver_name << " point " << i;
+    }
+    if (std::string(solver_name) == "nsp") {
+      EXPECT_EQ(result.summary.converged, result.summary.points);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rcmik

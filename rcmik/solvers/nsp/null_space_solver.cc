@@ -1,6 +1,9 @@
 #include "rcmik/solvers/nsp/null_space_solver.h"
 
 #include <cmath>
+#include <limits>
+
+#include "rcmik/solvers/qp/dense_cholesky.h"
 
 namespace rcmik {
 namespace {
@@ -9,14 +12,18 @@ constexpr double kBoundTolerance = 1e-12;
 // Regularisation of the null-space projectors: tiny against the squared
 // singular values of the task Jacobians (rad, m), only guarding the inverse.
 constexpr double kProjectorRegularisation = 1e-12;
+// Relative to the largest diagonal entry of a level's gram matrix: the
+// regularisation of a second factorisation where the first meets a
+// non-positive pivot (Level::Pinv); 1e4 times the rounding of the gram.
+constexpr double kRelativeRegularisation = 1e-12;
 }  // namespace
 
 void NullSpaceSolver::Level::Resize(int k, int n) {
   JP.setZero(k, n);
-  JPpinv.setZero(n, k);
+  JPpinvT.setZero(k, n);
   gram.setZero(k, k);
+  factor.setZero(k, k);
   residual.setZero(k);
-  llt.compute(MatrixX::Identity(k, k));
 }
 
 std::string NullSpaceSolver::CheckStack(const Stack& stack) const {
@@ -70,27 +77,43 @@ void NullSpaceSolver::DoSetup() {
 }
 
 void NullSpaceSolver::Level::Pinv(double regularisation) {
-  gram.noalias() = JP * JP.transpose();
-  gram.diagonal().array() += regularisation;
-  llt.compute(gram);
-  // JPpinv = (J P)^T gram^-1, via the transposed solve.
-  JPpinv = JP.transpose();
-  llt.matrixL().solveInPlace(JPpinv.transpose());
-  llt.matrixU().solveInPlace(JPpinv.transpose());
+  const int k = static_cast<int>(JP.rows());
+  factor = gram;
+  factor.diagonal().array() += regularisation;
+  if (!CholeskyInPlace(factor, k, 0.0)) {
+    // Rows that are nearly dependent at a large scale (an axis task's rows
+    // near the opposite axis reach 1e4) leave pivots that rounding can make
+    // negative under the absolute regularisation: a second try adds a
+    // floor relative to the gram's scale.
+    factor = gram;
+    factor.diagonal().array() +=
+        regularisation + kRelativeRegularisation * gram.diagonal().maxCoeff();
+    if (!CholeskyInPlace(factor, k, 0.0)) {
+      JPpinvT.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+  }
+  JPpinvT = JP;
+  for (Eigen::Index j = 0; j < JPpinvT.cols(); ++j) {
+    double* column = JPpinvT.col(j).data();
+    ForwardSubstitute(factor, k, column);
+    BackSubstitute(factor, k, column);
+  }
 }
 
 void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
                                       const Eigen::Ref<const VectorX>& b, double damping,
                                       Level& level) {
   level.JP.noalias() = J * P_;
+  level.gram.noalias() = level.JP * level.JP.transpose();
   level.Pinv(damping);
   level.residual = b;
   level.residual.noalias() -= J * x_;
-  x_.noalias() += level.JPpinv * level.residual;
+  x_.noalias() += level.JPpinvT.transpose() * level.residual;
   // The projector from the damped inverse would let lower levels leak a
   // share K_d / (sigma^2 + K_d) into this task; build it nearly undamped.
   level.Pinv(kProjectorRegularisation);
-  P_.noalias() -= level.JPpinv * level.JP;
+  P_.noalias() -= level.JPpinvT.transpose() * level.JP;
 }
 
 void NullSpaceSolver::LoadLevel(int k) {

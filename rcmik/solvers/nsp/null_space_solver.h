@@ -26,7 +26,6 @@
 // (LevelStep) saturate joints for those levels only.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <string>
 #include <vector>
 
@@ -54,11 +53,15 @@ class NullSpaceSolver final : public IkSolver {
   // Scratch space for one task of k rows.
   struct Level {
     void Resize(int k, int n);
-    // JPpinv = JP^T (JP JP^T + regularisation I)^-1.
+    // JPpinvT = (gram + regularisation I)^-1 JP, the transposed damped
+    // inverse, by the Cholesky factor of the regularised gram = JP JP^T
+    // (the QP backend's small-matrix kernels, rcmik/solvers/qp/dense_cholesky.h:
+    // at k x k = 2 x 2 .. 6 x 6 Eigen's dynamic-size factorisation and
+    // triangular solves cost several times the arithmetic). NaN if that is
+    // not positive definite even with a floor relative to its scale.
     void Pinv(double regularisation);
-    MatrixX JP, JPpinv, gram;  // k x n, n x k, k x k
-    VectorX residual;          // k
-    Eigen::LLT<MatrixX> llt;
+    MatrixX JP, JPpinvT, gram, factor;  // k x n, k x n, k x k, k x k
+    VectorX residual;                   // k
   };
   // x += (J P)^# (b - J x) with the damped inverse, then P <- P - (J P)^+ (J P)
   // with a nearly undamped one, so that P is a true null-space projector.
