@@ -249,6 +249,17 @@ TaskSpec ReadTaskSpec(const Reader& r, const YAML::Node& node, const std::string
              {"type", "weight", "damper", "frame", "segment", "sphere", "plane", "min", "reference",
               "axis"});
   spec.type = r.String(r.Require(node, key, "type"), key + ".type");
+  // A key of another task type would be ignored: refused, naming the type's keys.
+  if (const std::vector<std::string> keys = TaskKeys(spec.type); !keys.empty()) {
+    for (const auto& entry : node) {
+      const std::string& name = entry.first.Scalar();
+      if (std::find(keys.begin(), keys.end(), name) != keys.end()) continue;
+      std::string list;
+      for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+      r.Fail(entry.first, key + "." + name,
+             "does not apply to a '" + spec.type + "' task (its keys: " + list + ")");
+    }
+  }
   if (const YAML::Node v = node["weight"]; v.IsDefined())
     spec.weight = r.Number(v, key + ".weight");
   if (const YAML::Node v = node["damper"]; v.IsDefined())

@@ -1,6 +1,7 @@
 #include "rcmik/problems/stack.h"
 
 #include <limits>
+#include <map>
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/tasks/manipulability_task.h"
@@ -106,6 +107,17 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const SolverSettings& settings) {
   Stack stack;
   bool objective_above = false;  // an objective in a higher level
+  // Where each task type without parameters was first given: a second one
+  // is the same task twice (its rows repeated: dependent equality rows).
+  std::map<std::string, std::string> first_at;
+  const auto once = [&](const TaskSpec& spec, const std::string& where) {
+    if (TaskKeys(spec.type).size() > 2) return;  // type and weight only
+    const auto [it, inserted] = first_at.emplace(spec.type, where);
+    if (!inserted) {
+      throw InputError(where + ": a second '" + spec.type + "' (the first is " + it->second +
+                       "): the task has no parameters, so it would be the same task twice");
+    }
+  };
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const std::string level_where = "tasks[" + std::to_string(k) + "]";
     if (levels[k].empty()) throw InputError(level_where + ": a level needs at least one task");
@@ -114,6 +126,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
       const std::string where = level_where + "[" + std::to_string(i) + "]";
       const TaskSpec& spec = levels[k][i];
       std::shared_ptr<const Task> task = MakeTask(spec, context, where);
+      once(spec, where);
       if (task->kind() != TaskKind::kObjective && objective_above) {
         // An objective never stops asking: a task below it would get nothing.
         throw InputError(where + ": '" + spec.type +
@@ -128,6 +141,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const std::string where = "constraints[" + std::to_string(i) + "]";
     std::shared_ptr<const Task> task = MakeTask(constraints[i], context, where);
+    once(constraints[i], where);
     if (task->kind() != TaskKind::kInequality) {
       throw InputError(where + ": '" + constraints[i].type +
                        "' is not an inequality; constraints are inequalities (put tasks in "

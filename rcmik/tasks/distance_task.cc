@@ -28,6 +28,10 @@ DistanceTask::DistanceTask(const Model& model, const std::string& frame_a,
       frame_b_(frame_b.empty() ? -1 : TaskFrame(model, "distance.segment", frame_b)),
       min_(min) {
   if (!std::isfinite(min)) throw InputError("distance.min: must be a finite number");
+  if (frame_b_ == frame_a_) {
+    throw InputError("distance.segment: both ends are link '" + frame_a +
+                     "' (a point: give frame: " + frame_a + ")");
+  }
 }
 
 DistanceTask DistanceTask::ToSphere(const Model& model, const std::string& frame_a,

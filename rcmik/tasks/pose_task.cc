@@ -29,7 +29,7 @@ struct PoseWorkspace final : TaskWorkspace {
 PoseTask::PoseTask(const Model& model, PoseVariant variant, const Vector3& axis_E)
     : variant_(variant), axis_E_(axis_E), tip_frame_(model.tip_frame()) {
   if (!UnitDirection(axis_E, kMinAxisNorm, axis_E_)) {
-    throw InputError("pose: axis must be a finite non-zero vector");
+    throw InputError("axis: the tool axis must be a finite non-zero vector");
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <initializer_list>
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/tasks/joint_limit_task.h"
@@ -32,41 +33,50 @@ std::unique_ptr<Task> MakeDistance(const TaskSpec& s, const TaskBuildContext& c)
       DistanceTask::ToHalfSpace(c.model, s.frame, s.segment_end, *s.plane, s.min));
 }
 
-// One line per task type.
+// One line per task type: its name, the spec keys it reads besides type and
+// weight (TaskKeys), its factory.
 const struct {
   const char* type;
+  std::initializer_list<const char*> keys;
   Factory make;
 } kTasks[] = {
-    {"rcm", MakeRcm},
+    {"rcm", {}, MakeRcm},
     {"pose",
+     {},
      [](const TaskSpec&, const TaskBuildContext& c) {
        return std::make_unique<PoseTask>(c.model, PoseVariant::kFull);
      }},
     {"position",
+     {},
      [](const TaskSpec&, const TaskBuildContext& c) {
        return std::make_unique<PoseTask>(c.model, PoseVariant::kPosition);
      }},
     {"axis",
+     {"axis"},
      [](const TaskSpec& s, const TaskBuildContext& c) {
        return std::make_unique<PoseTask>(c.model, PoseVariant::kAxis, s.axis_E);
      }},
     {"manipulability",
+     {},
      [](const TaskSpec&, const TaskBuildContext& c) {
        return std::make_unique<ManipulabilityTask>(c.model, ManipulabilityKind::kFull);
      }},
     {"translational_manipulability",
+     {},
      [](const TaskSpec&, const TaskBuildContext& c) {
        return std::make_unique<ManipulabilityTask>(c.model, ManipulabilityKind::kTranslational);
      }},
     {"joint_limits",
+     {"damper"},
      [](const TaskSpec&, const TaskBuildContext& c) {
        return std::make_unique<JointLimitTask>(c.model);
      }},
     {"posture",
+     {"reference"},
      [](const TaskSpec& s, const TaskBuildContext& c) {
        return std::make_unique<PostureTask>(c.model, s.reference);
      }},
-    {"distance", MakeDistance},
+    {"distance", {"damper", "frame", "segment", "sphere", "plane", "min"}, MakeDistance},
 };
 
 }  // namespace
@@ -90,6 +100,16 @@ std::unique_ptr<Task> MakeTask(const TaskSpec& spec, const TaskBuildContext& con
   std::string known;
   for (const auto& entry : kTasks) known += (known.empty() ? "" : ", ") + std::string(entry.type);
   throw InputError(where + ": unknown task type '" + spec.type + "' (known: " + known + ")");
+}
+
+std::vector<std::string> TaskKeys(const std::string& type) {
+  for (const auto& entry : kTasks) {
+    if (type != entry.type) continue;
+    std::vector<std::string> keys = {"type", "weight"};
+    keys.insert(keys.end(), entry.keys.begin(), entry.keys.end());
+    return keys;
+  }
+  return {};
 }
 
 std::vector<std::string> TaskTypes() {

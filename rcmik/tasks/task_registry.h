@@ -44,4 +44,9 @@ std::unique_ptr<Task> MakeTask(const TaskSpec& spec, const TaskBuildContext& con
 // The registered type names, in registry order.
 std::vector<std::string> TaskTypes();
 
+// The keys a task entry of `type` may have in a scenario file (type, weight
+// and the fields its task reads: axis for axis, reference for posture,
+// damper and the obstacle for distance, ...); empty for an unknown type.
+std::vector<std::string> TaskKeys(const std::string& type);
+
 }  // namespace rcmik

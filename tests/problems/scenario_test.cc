@@ -762,6 +762,22 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
       {base + "constraints:\n  - {type: distance, frame: link_ee, plane: {point: [0, 0, 0.2], "
               "normal: [0, 0, 0]}}\n",
        "constraints[0]: distance.plane.normal: must be a finite non-zero vector"},
+      // A key another task type reads would be ignored: refused.
+      {base + "tasks:\n  - [rcm]\n  - [{type: position, frame: link_ee}]\n",
+       "tasks[1][0].frame: does not apply to a 'position' task (its keys: type, weight)"},
+      {base + "tasks:\n  - [{type: rcm, reference: [0, 0]}]\n  - [pose]\n",
+       "tasks[0][0].reference: does not apply to a 'rcm' task"},
+      {base + "constraints:\n  - {type: distance, frame: link_ee, " + plane +
+           ", axis: [0, 0, 1]}\n",
+       "constraints[0].axis: does not apply to a 'distance' task (its keys: type, weight, damper, "
+       "frame, segment, sphere, plane, min)"},
+      // The same parameterless task twice; a segment from a link to itself.
+      {base + "tasks:\n  - [rcm]\n  - [rcm, position]\n",
+       "tasks[1][0]: a second 'rcm' (the first is tasks[0][0])"},
+      {base + "constraints:\n  - {type: distance, segment: [link_ee, link_ee], " + plane + "}\n",
+       "constraints[0]: distance.segment: both ends are link 'link_ee'"},
+      {base + "tasks:\n  - [rcm]\n  - [{type: axis, axis: [0, 0, 0]}]\n",
+       "tasks[1][0]: axis: the tool axis must be a finite non-zero vector"},
       {Edit({{"  shaft_to: pitch_link\n",
               "  shaft_to: pitch_link\n  motion: {amplitude: [0, 0, 0.005], period: 0}\n"}}),
        "rcm.motion.period: must be > 0 (path points)"},

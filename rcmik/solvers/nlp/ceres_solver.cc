@@ -104,6 +104,9 @@ class CeresSolver::Residual final : public ceres::CostFunction {
           term.rows = term.use == Use::kRcm ? 3 : t.task->rows();
           break;
         case TaskKind::kObjective:
+          // Not with the optimisation off (solver.manipulability false), as
+          // in the differential solvers.
+          if (!problem.settings().manipulability) continue;
           term.use = Use::kObjective;
           term.rows = 1;
           term.manipulability = dynamic_cast<const ManipulabilityTask*>(t.task.get()) != nullptr;

@@ -60,7 +60,9 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm f
         inequalities_.push_back(std::move(term));
         return;
       case TaskKind::kObjective:
-        if (relaxed) return;  // no objective in the relaxed form
+        // No objective in the relaxed form, nor with the optimisation off
+        // (solver.manipulability false), as in the differential solvers.
+        if (relaxed || !problem.settings().manipulability) return;
         term.weight = weights_.w_m * (t.weight / K_t3);
         term.paper_manipulability = t.task->type() == "manipulability";
         objectives_.push_back(std::move(term));

@@ -636,5 +636,35 @@ TEST_P(NlpCustomStackTest, RcmThenPositionConverges) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpCustomStackTest, ::testing::Values("nlopt", "ipopt"));
 
+// With the optimisation off (solver.manipulability false) a stack's
+// objectives are left alone, as the differential solvers do: at a seed that
+// already meets [[pose, manipulability]] (KC-1, the tip's pose at q0), every
+// backend returns the seed converged. Before, the NLP backends kept the
+// objective in the program and moved q by 0.3-0.7 rad toward a higher m
+// (found by a sweep).
+class NlpObjectiveOffTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpObjectiveOffTest, AStackObjectiveIsLeftAloneWithTheOptimisationOff) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_lissajous"));
+  UseTestBudgets(scenario);
+  scenario.solver.manipulability = false;
+  TaskSpec pose, manipulability;
+  pose.type = "pose";
+  manipulability.type = "manipulability";
+  scenario.tasks = {{pose, manipulability}};
+  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  Data data(instance.model);
+  ForwardKinematics(instance.model, data, scenario.q0);
+  SolveResult result;
+  solver->Solve(data.X_BF[instance.model.tip_frame()], scenario.q0, result);
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << GetParam() << ": " << result.message;
+  EXPECT_LT((result.q - scenario.q0).lpNorm<Eigen::Infinity>(), 1e-9) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpObjectiveOffTest,
+                         ::testing::Values("nlopt", "ceres", "ipopt"));
+
 }  // namespace
 }  // namespace rcmik
