@@ -58,6 +58,14 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
       return;
     }
     result.q = seed_;
+    if (TimeBudgetExceeded()) {
+      // The restoration was cut by the clock: nothing is known about the
+      // point (not an infeasibility).
+      result.iterations = iterations;
+      result.status = SolveStatus::kTimeBudget;
+      result.message = "the time budget ran out in the restoration; the seed is returned";
+      return;
+    }
     if (RelaxedNlp() != nullptr) {
       // With inequalities, hard rows the LM cannot meet are most likely a
       // pose the constraints do not allow: the relaxed NLP next (step 4),

@@ -10,7 +10,8 @@
 //      `ceres`) and the seed violates the hard rows by more than
 //      Restoration::kFarStart, the Restoration (rcmik/solvers/restoration.h) runs
 //      first and the backend solves from the restored point (kFallback at
-//      the restored point if that solve does not converge); if the
+//      the restored point if that solve does not converge); if the clock
+//      cuts the restoration, the seed is returned as kTimeBudget; if the
 //      restoration fails on a stack with inequalities, step 4 follows at
 //      once (hard rows the LM cannot meet from there are most likely a pose
 //      the constraints do not allow; the full NLP would spend the budget on

@@ -174,6 +174,33 @@ TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpTimeBudgetTest, ::testing::Values("nlopt", "ceres", "ipopt"));
 
+// The same with a distance constraint (nlopt, ipopt): the restoration from
+// the far seed is cut by the clock, which is a time budget, not an
+// infeasibility (before, such points ended `infeasible`, the restoration's
+// failure read as a pose the constraints do not allow; found by a sweep).
+class NlpConstrainedTimeBudgetTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpConstrainedTimeBudgetTest, TinyBudgetIsATimeBudgetNotAnInfeasibility) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
+  scenario.solver.max_time_ms = 0.05;
+  TaskSpec plane;
+  plane.type = "distance";
+  plane.frame = "link_ee";
+  plane.plane = HalfSpace{Vector3(0.0, 0.0, 0.0), Vector3::UnitZ()};  // far below the path
+  scenario.constraints = {plane};
+  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  auto solver = MakeBackend(GetParam());
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  SolveResult result;
+  solver->Solve(instance.path[0], instance.scenario.q0, result);
+  EXPECT_TRUE(result.status == SolveStatus::kTimeBudget ||
+              result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback)
+      << ToString(result.status) << " " << result.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpConstrainedTimeBudgetTest,
+                         ::testing::Values("nlopt", "ipopt"));
+
 // The restoration fallback (rcmik/solvers/restoration.h) is kFallback, never
 // kConverged: with an iteration budget of 1 no backend finishes its own solve
 // of the first Lissajous point from q0 (manipulability on; on the helices,
