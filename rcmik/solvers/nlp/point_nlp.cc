@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "rcmik/tasks/manipulability_task.h"
+#include "rcmik/tasks/pose_task.h"
 #include "rcmik/tasks/rcm_task.h"
 
 namespace rcmik {
@@ -31,6 +33,29 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm f
     if (std::any_of(stack.levels[k].begin(), stack.levels[k].end(), hard)) hard_level = k;
   }
   const bool relaxed = form == NlpForm::kRelaxed;
+  // The pose tasks among the constraint equalities: position is implied by
+  // an axis or pose task (of the same tip and target), axis by a pose task;
+  // the implied rows are left out, as repeated rows would make the
+  // constraint Jacobian rank-deficient (LICQ) and count against the joints.
+  const auto variant = [](const StackTask& t) -> std::optional<PoseVariant> {
+    const auto* pose = dynamic_cast<const PoseTask*>(t.task.get());
+    if (pose == nullptr) return std::nullopt;
+    return pose->variant();
+  };
+  bool has_axis = false, has_pose = false;
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    if (relaxed && k != hard_level) continue;
+    for (const StackTask& t : stack.levels[k]) {
+      if (!hard(t)) continue;
+      has_axis |= variant(t) == PoseVariant::kAxis;
+      has_pose |= variant(t) == PoseVariant::kFull;
+    }
+  }
+  const auto implied = [&](const StackTask& t) {
+    const std::optional<PoseVariant> v = variant(t);
+    return (v == PoseVariant::kPosition && (has_axis || has_pose)) ||
+           (v == PoseVariant::kAxis && has_pose);
+  };
   auto add = [&](const StackTask& t, int level, int index) {
     Term term;
     term.level = level;
@@ -48,6 +73,7 @@ void PointNlp::Setup(IkEvaluation& problem, const NlpWeights& weights, NlpForm f
           relaxed_.push_back(std::move(term));
           return;
         }
+        if (implied(t)) return;
         term.rcm = t.task->type() == "rcm";
         term.row = m_eq_;
         m_eq_ += term.rows;

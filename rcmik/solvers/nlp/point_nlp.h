@@ -22,6 +22,12 @@
 // s: the soft equalities (equality tasks with an infinite tolerance: the
 // posture), weighted by their task weight w_s.
 //
+// Rows one task implies are left out: a `position` task's where an `axis`
+// or `pose` task is also a constraint (the axis task's rows hold the
+// position's), an `axis` task's where a `pose` task is; repeated rows would
+// make the constraint Jacobian rank-deficient and count against the joints
+// (num_equalities()). The convergence test still checks every task.
+//
 // No priorities: every equality of every level is a constraint, so levels
 // that conflict (a pose the RCM does not allow) make the NLP infeasible,
 // which the backend reports (kInfeasible, or a budget status); the strict

@@ -661,6 +661,38 @@ TEST_P(NlpCustomStackTest, RcmThenPositionConverges) {
   }
 }
 
+// [[rcm], [position], [axis]] on KC-1's 9 joints: the axis task's rows hold
+// the position's, so the NLP leaves the position's out (2 + 5 equality rows,
+// not 10, which both backends refused as more rows than joints).
+TEST_P(NlpCustomStackTest, RcmPositionAxisOnNineJoints) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  UseTestBudgets(scenario);
+  scenario.solver.manipulability = false;
+  TaskSpec rcm, position, axis;
+  rcm.type = "rcm";
+  position.type = "position";
+  axis.type = "axis";
+  scenario.tasks = {{rcm}, {position}, {axis}};
+  const ScenarioInstance instance = InstantiateScenario(scenario, 10);
+  std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  const TrackResult result = TrackPath(*solver, instance);
+  const Model& model = instance.model;
+  Data data(model);
+  for (const PointRecord& p : result.points) {
+    EXPECT_EQ(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
+    EXPECT_LT(p.rcm_error_m, scenario.solver.rcm_error_max) << "point " << p.index;
+    ForwardKinematics(model, data, p.q);
+    const Pose& X = data.X_BF[model.tip_frame()];
+    const Pose& target = instance.path[p.index];
+    EXPECT_LT((X.translation() - target.translation()).norm(), scenario.solver.max_error)
+        << GetParam() << " point " << p.index;
+    const double cosine = X.linear().col(2).dot(target.linear().col(2));
+    EXPECT_LT(std::acos(std::clamp(cosine, -1.0, 1.0)), scenario.solver.max_error)
+        << GetParam() << " point " << p.index;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, NlpCustomStackTest, ::testing::Values("nlopt", "ipopt"));
 
 // With the optimisation off (solver.manipulability false) a stack's
