@@ -210,9 +210,12 @@ void RaceSolver::DoSetup() {
   const IkProblem& p = problem();
   const int n = p.num_joints();
   for (Member& m : members_) {
+    m.racing = !given_stack() || m.solver->CheckStack(*given_stack()).empty();
+    m.result.q.setZero(n);
+    m.result.status = SolveStatus::kNumericalError;  // a member that sits out finds nothing
+    if (!m.racing) continue;
     m.solver->Setup(p.model(), p.rcm(), settings(), given_stack());
     m.solver->ShareBudget(this, &stop_);
-    m.result.q.setZero(n);
   }
   start_.setZero(n);
   step_.Setup(evaluation());
@@ -225,15 +228,19 @@ void RaceSolver::DoSetup() {
 }
 
 std::string RaceSolver::CheckStack(const Stack& stack) const {
+  std::string objections;
   for (const Member& m : members_) {
-    std::string why = m.solver->CheckStack(stack);
-    if (!why.empty()) return why;
+    const std::string why = m.solver->CheckStack(stack);
+    if (why.empty()) return {};
+    objections += (objections.empty() ? "" : "; ") + why;
   }
-  return {};
+  return "no member of " + name_ + " takes the stack: " + objections;
 }
 
 void RaceSolver::OnTrocar(const Vector3& p_trocar_B) {
-  for (Member& m : members_) m.solver->SetTrocar(p_trocar_B);
+  for (Member& m : members_) {
+    if (m.racing) m.solver->SetTrocar(p_trocar_B);
+  }
 }
 
 StepStatus RaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
@@ -242,6 +249,7 @@ StepStatus RaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
 
 void RaceSolver::RunMember(std::size_t i) {
   Member& m = members_[i];
+  if (!m.racing) return;
   m.solver->Solve(*target_, start_, m.result);
   if (Found(m.result.status)) {
     m.order = order_.fetch_add(1);
@@ -315,10 +323,11 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   if (best < 0) {
     // No answer: the closest member's point, with the budget that ended it.
     double best_merit = std::numeric_limits<double>::infinity();
-    best = 0;
+    best = -1;
     for (std::size_t i = 0; i < members_.size(); ++i) {
+      if (!members_[i].racing) continue;
       const double merit = Merit(members_[i].result, s, has_rcm);
-      if (merit < best_merit) {
+      if (best < 0 || merit < best_merit) {
         best_merit = merit;
         best = static_cast<int>(i);
       }

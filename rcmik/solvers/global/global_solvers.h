@@ -144,7 +144,8 @@ class RaceSolver final : public IkSolver {
   RaceSolver(const RaceSolver&) = delete;
   RaceSolver& operator=(const RaceSolver&) = delete;
   std::string_view name() const override { return name_; }
-  // The first member's objection, if any.
+  // A member that cannot take the stack sits the race out; the objection
+  // (each member's, named) only when none can.
   std::string CheckStack(const Stack& stack) const override;
   StackLayout default_layout() const override { return members_.front().solver->default_layout(); }
 
@@ -164,7 +165,8 @@ class RaceSolver final : public IkSolver {
   struct Member {
     std::unique_ptr<RestartSolver> solver;
     SolveResult result;
-    int order = 0;  // finishing order among the members that found an answer
+    int order = 0;       // finishing order among the members that found an answer
+    bool racing = true;  // false: it cannot take the stack (Setup), so it sits out
   };
   void StopThreads();
   void Work(std::size_t i, std::uint64_t seen);  // thread of member i >= 1

@@ -181,6 +181,41 @@ TEST(Race, StopsAtItsBudgetOnAnUnreachableTarget) {
   }
 }
 
+// A member that cannot take the stack sits the race out: race:ceres+hqp on
+// a stack with a distance constraint (ceres takes no inequalities) races
+// hqp alone, and its answer keeps the plane; a race none of whose members
+// takes the stack is refused with each member's objection. Before, the
+// first objection refused every race with a ceres member (found by a sweep).
+TEST(Race, AMemberThatCannotTakeTheStackSitsOut) {
+  RCMIK_REQUIRE_SOLVER("ceres");
+  Scenario scenario =
+      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc2_helix_tissue_plane.yaml");
+  scenario.solver = IkSettings(kNoClock, 20000);
+  const ScenarioInstance instance = InstantiateScenario(scenario, 20);
+  const std::optional<Stack> stack = ScenarioStack(instance, StackLayout::kTwoLevel);
+  ASSERT_TRUE(stack && !stack->constraints.empty());
+  auto race = CreateSolver("race:ceres+hqp");
+  race->Setup(instance.model, instance.rcm, instance.scenario.solver, stack);
+  Data data(instance.model);
+  SolveResult result;
+  // Point 19 of the 20 lies above the plane: reachable.
+  race->Solve(instance.path[19], instance.scenario.q0, result);
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
+  EXPECT_EQ(dynamic_cast<const RaceSolver&>(*race).winner(), 1);  // hqp, the one racing
+  EXPECT_GE(result.min_clearance, -1e-5);
+
+  auto none = CreateSolver("race:ceres+nsp");
+  try {
+    none->Setup(instance.model, instance.rcm, instance.scenario.solver, stack);
+    ADD_FAILURE() << "race:ceres+nsp took a stack neither member takes";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("no member of race:ceres+nsp takes the stack"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("null-space projection"), std::string::npos) << message;
+  }
+}
+
 TEST(Race, ModesAndNames) {
   RCMIK_REQUIRE_SOLVER("race");
   RCMIK_REQUIRE_SOLVER("ipopt");
