@@ -4,6 +4,7 @@
 #include <map>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/tasks/manipulability_task.h"
 #include "rcmik/tasks/pose_task.h"
 #include "rcmik/tasks/rcm_task.h"
@@ -39,6 +40,22 @@ StackTask Configure(std::shared_ptr<const Task> task, double weight, double damp
   }
   t.task = std::move(task);
   return t;
+}
+
+// The paper's weight of a task type (Table I: K_t1 RCM, K_t2 the pose and
+// its variants, K_t3 the objectives), 1 for the rest: a stack entry's
+// `weight` multiplies it, so that [[rcm], [pose, manipulability]] written
+// out is PaperStack's stack.
+struct PaperWeight {
+  double value;
+  const char* gain;  // its key, "" for 1
+};
+PaperWeight PaperWeightOf(const Task& task, const TaskGains& g) {
+  const std::string_view type = task.type();
+  if (type == "rcm") return {g.K_t1, "solver.gains.K_t1"};
+  if (type == "pose" || type == "position" || type == "axis") return {g.K_t2, "solver.gains.K_t2"};
+  if (task.kind() == TaskKind::kObjective) return {g.K_t3, "solver.gains.K_t3"};
+  return {1.0, ""};
 }
 
 }  // namespace
@@ -133,7 +150,13 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                          "' is below an objective (manipulability); objectives go in the last "
                          "levels");
       }
-      level.push_back(Configure(std::move(task), spec.weight, spec.damper, settings));
+      const PaperWeight paper = PaperWeightOf(*task, settings.gains);
+      if (!(paper.value > 0.0)) {
+        throw InputError(where + ": the weight of '" + spec.type + "' multiplies " + paper.gain +
+                         ", which is " + FormatNumber(paper.value) +
+                         " (a task of weight 0: leave it out)");
+      }
+      level.push_back(Configure(std::move(task), spec.weight * paper.value, spec.damper, settings));
     }
     for (const StackTask& t : level) objective_above |= t.task->kind() == TaskKind::kObjective;
     stack.levels.push_back(std::move(level));

@@ -42,6 +42,48 @@ std::vector<Stack> Stacks(const ScenarioInstance& instance) {
   return stacks;
 }
 
+// The paper's stack written out as a `tasks:` stack is PaperStack's, in
+// each layout: the same types, weights (an entry's weight multiplies the
+// type's K_t), gains and tolerances, so the solvers take the same steps
+// (before, the written-out manipulability weighed 1 instead of K_t3).
+TEST(Stacks, ThePaperStackWrittenOutIsThePaperStack) {
+  for (const char* name : {"kc2_helix_rcm", "kc1_helix_rcm"}) {
+    const ScenarioInstance instance = InstantiateScenario(LoadScenario(ScenarioFile(name)), 2);
+    const Scenario& s = instance.scenario;
+    const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
+    auto spec = [](const char* type) {
+      TaskSpec t;
+      t.type = type;
+      return t;
+    };
+    const struct {
+      StackLayout layout;
+      std::vector<std::vector<TaskSpec>> levels;
+    } cases[] = {
+        {StackLayout::kTwoLevel, {{spec("rcm")}, {spec("pose"), spec("manipulability")}}},
+        {StackLayout::kThreeLevel, {{spec("rcm")}, {spec("pose")}, {spec("manipulability")}}},
+        {StackLayout::kWeighted, {{spec("rcm"), spec("pose"), spec("manipulability")}}},
+    };
+    for (const auto& c : cases) {
+      const Stack paper =
+          PaperStack(instance.model, s.rcm->shaft_from, s.rcm->shaft_to, s.solver, c.layout);
+      const Stack written = BuildStack(c.levels, {}, context, s.solver);
+      ASSERT_EQ(written.num_levels(), paper.num_levels()) << name;
+      for (int k = 0; k < paper.num_levels(); ++k) {
+        ASSERT_EQ(written.levels[k].size(), paper.levels[k].size()) << name;
+        for (std::size_t i = 0; i < paper.levels[k].size(); ++i) {
+          const StackTask& a = written.levels[k][i];
+          const StackTask& b = paper.levels[k][i];
+          EXPECT_EQ(a.task->type(), b.task->type()) << name;
+          EXPECT_EQ(a.weight, b.weight) << name << " " << b.task->type();
+          EXPECT_EQ(a.gain, b.gain) << name << " " << b.task->type();
+          EXPECT_EQ(a.tolerance, b.tolerance) << name << " " << b.task->type();
+        }
+      }
+    }
+  }
+}
+
 TEST(IkEvaluation, ReportsWhatTheKinematicsLayerComputes) {
   for (const char* name : {"kc2_helix_rcm", "iiwa_insertion_helix_rcm"}) {
     const Scenario scenario = LoadScenario(ScenarioFile(name));
