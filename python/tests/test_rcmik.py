@@ -347,25 +347,13 @@ def test_solver_with_a_stack_matches_command_line(tmp_path):
         rcmik.Solver("hqp", chain, rcm, constraints=[dict(plane, frame="nowhere")])
 
 
-INSERTION_URDF = """<robot name="insertion">
-  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
-    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
-    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-  <joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
-    <origin xyz="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="0" upper="0.2" effort="0" velocity="1"/></joint>
-  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
-    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/>
-    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-</robot>"""
+INSERTION_URDF = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data",
+                              "insertion_shaft_vanishes.urdf")
 
 
-def test_seed_where_the_shaft_vanishes(tmp_path):
+def test_seed_where_the_shaft_vanishes():
     """A seed at which the shaft frames coincide is refused, as in `rcmik ik`."""
-    urdf = tmp_path / "insertion.urdf"
-    urdf.write_text(INSERTION_URDF)
-    chain = rcmik.load_chain(str(urdf), "base", "tip")
+    chain = rcmik.load_chain(INSERTION_URDF, "base", "tip")
     solver = rcmik.Solver("hqp", chain, {"trocar": [0, 0, 0.4], "shaft_from": "a",
                                          "shaft_to": "b"})
     with pytest.raises(ValueError, match="seed: the shaft frames' origins coincide at this seed"):

@@ -239,24 +239,14 @@ TEST_F(IkCommand, CoincidentShaftLinks) {
               kUsage, "--shaft-from 'a' and --shaft-to 'b' have coincident origins");
 }
 
-// A prismatic joint between the shaft frames whose origin makes them
-// coincide at 0: the nominal configuration (0.1) has a shaft, a seed at 0
-// has none, and no solver can take a step there (hqp, hqp3, wqp, nsp and
-// ceres ended this target numerical_error with an infinite RCM error at
+// tests/data/insertion_shaft_vanishes.urdf: a prismatic joint between the
+// shaft frames whose origin makes them coincide at 0: the nominal
+// configuration (0.1) has a shaft, a seed at 0 has none, and no solver can take a step there (hqp,
+// hqp3, wqp, nsp and ceres ended this target numerical_error with an infinite RCM error at
 // f4d52ef): the seeds file is refused, naming its line.
 TEST_F(IkCommand, ASeedWhereTheShaftVanishes) {
-  const std::string urdf = Write("insertion.urdf", R"(<robot name="insertion">
-  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
-    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
-    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-  <joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
-    <origin xyz="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="0" upper="0.2" effort="0" velocity="1"/></joint>
-  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
-    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/>
-    <limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-</robot>)");
+  const std::string urdf =
+      std::string(RCMIK_DATA_DIR) + "/../tests/data/insertion_shaft_vanishes.urdf";
   const std::string one_target = Write("one.csv", "0.1,0,0.5,1,0,0,0\n");
   const std::string rcm = " --trocar 0,0,0.4 --shaft-from a --shaft-to b";
   const std::string at_zero = Write("zero.csv", "q1,insert,q3\n0,0,0\n");

@@ -21,16 +21,18 @@ std::string ScenarioFile(const std::string& name) {
   return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
 }
 
+TaskSpec Spec(const char* type) {
+  TaskSpec t;
+  t.type = type;
+  return t;
+}
+
 // The stacks: the paper's (rcm, pose and manipulability tasks read), one
 // without any of them (all computed here), and one of reduced variants.
 std::vector<Stack> Stacks(const ScenarioInstance& instance) {
   const Scenario& s = instance.scenario;
   const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
-  auto spec = [](const char* type) {
-    TaskSpec t;
-    t.type = type;
-    return t;
-  };
+  const auto spec = Spec;
   std::vector<Stack> stacks;
   stacks.push_back(PaperStack(instance.model, s.rcm->shaft_from, s.rcm->shaft_to, s.solver));
   TaskSpec posture = spec("posture");
@@ -51,11 +53,7 @@ TEST(Stacks, ThePaperStackWrittenOutIsThePaperStack) {
     const ScenarioInstance instance = InstantiateScenario(LoadScenario(ScenarioFile(name)), 2);
     const Scenario& s = instance.scenario;
     const TaskBuildContext context{instance.model, s.rcm->shaft_from, s.rcm->shaft_to};
-    auto spec = [](const char* type) {
-      TaskSpec t;
-      t.type = type;
-      return t;
-    };
+    const auto spec = Spec;
     const struct {
       StackLayout layout;
       std::vector<std::vector<TaskSpec>> levels;

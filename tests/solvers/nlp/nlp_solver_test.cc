@@ -636,7 +636,30 @@ TEST(NlpDistanceConstraintRefusalTest, CeresAndNspRefuseNamingTheTask) {
 
 // An equality-only custom stack, [[rcm], [position]]: every equality of
 // every level is a constraint of the NLP, and each point converges on it.
-class NlpCustomStackTest : public ::testing::TestWithParam<std::string> {};
+class NlpCustomStackTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  // Every point converged, the RCM met and, by forward kinematics, the
+  // tip's position (and with axis_too its z axis) on the target's.
+  static void ExpectEveryPointConverged(const TrackResult& result, const ScenarioInstance& instance,
+                                        bool axis_too) {
+    const Model& model = instance.model;
+    const SolverSettings& s = instance.scenario.solver;
+    Data data(model);
+    for (const PointRecord& p : result.points) {
+      EXPECT_EQ(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
+      EXPECT_LT(p.rcm_error_m, s.rcm_error_max) << "point " << p.index;
+      ForwardKinematics(model, data, p.q);
+      const Pose& X = data.X_BF[model.tip_frame()];
+      const Pose& target = instance.path[p.index];
+      EXPECT_LT((X.translation() - target.translation()).norm(), s.max_error)
+          << GetParam() << " point " << p.index;
+      if (!axis_too) continue;
+      const double cosine = X.linear().col(2).dot(target.linear().col(2));
+      EXPECT_LT(std::acos(std::clamp(cosine, -1.0, 1.0)), s.max_error)
+          << GetParam() << " point " << p.index;
+    }
+  }
+};
 
 TEST_P(NlpCustomStackTest, RcmThenPositionConverges) {
   Scenario scenario = LoadScenario(ScenarioFile("kc2_helix_rcm"));
@@ -648,17 +671,7 @@ TEST_P(NlpCustomStackTest, RcmThenPositionConverges) {
   const ScenarioInstance instance = InstantiateScenario(scenario);
   std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
   SetupForScenario(*solver, instance, instance.scenario.solver);
-  const TrackResult result = TrackPath(*solver, instance);
-  const Model& model = instance.model;
-  Data data(model);
-  for (const PointRecord& p : result.points) {
-    EXPECT_EQ(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
-    EXPECT_LT(p.rcm_error_m, scenario.solver.rcm_error_max) << "point " << p.index;
-    ForwardKinematics(model, data, p.q);
-    const double position_error =
-        (data.X_BF[model.tip_frame()].translation() - instance.path[p.index].translation()).norm();
-    EXPECT_LT(position_error, scenario.solver.max_error) << GetParam() << " point " << p.index;
-  }
+  ExpectEveryPointConverged(TrackPath(*solver, instance), instance, /*axis_too=*/false);
 }
 
 // [[rcm], [position], [axis]] on KC-1's 9 joints: the axis task's rows hold
@@ -676,21 +689,7 @@ TEST_P(NlpCustomStackTest, RcmPositionAxisOnNineJoints) {
   const ScenarioInstance instance = InstantiateScenario(scenario, 10);
   std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
   SetupForScenario(*solver, instance, instance.scenario.solver);
-  const TrackResult result = TrackPath(*solver, instance);
-  const Model& model = instance.model;
-  Data data(model);
-  for (const PointRecord& p : result.points) {
-    EXPECT_EQ(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
-    EXPECT_LT(p.rcm_error_m, scenario.solver.rcm_error_max) << "point " << p.index;
-    ForwardKinematics(model, data, p.q);
-    const Pose& X = data.X_BF[model.tip_frame()];
-    const Pose& target = instance.path[p.index];
-    EXPECT_LT((X.translation() - target.translation()).norm(), scenario.solver.max_error)
-        << GetParam() << " point " << p.index;
-    const double cosine = X.linear().col(2).dot(target.linear().col(2));
-    EXPECT_LT(std::acos(std::clamp(cosine, -1.0, 1.0)), scenario.solver.max_error)
-        << GetParam() << " point " << p.index;
-  }
+  ExpectEveryPointConverged(TrackPath(*solver, instance), instance, /*axis_too=*/true);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpCustomStackTest, ::testing::Values("nlopt", "ipopt"));
