@@ -13,6 +13,7 @@
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
 #include "cli/track_command.h"
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
@@ -185,6 +186,8 @@ IkRun RunIk(const IkArguments& args) {
   IkRun run;
   run.solver = args.solver;
   SolveResult result;
+  Data data(model);
+  RcmState rcm_state(model);
   for (int i = 0; i < count; ++i) {
     const VectorX& seed = seeds.empty() ? nominal : seeds[static_cast<std::size_t>(i)];
     solver->Solve(targets[static_cast<std::size_t>(i)], seed, result);
@@ -196,6 +199,12 @@ IkRun RunIk(const IkArguments& args) {
     record.pose_error = result.pose_error;
     record.rcm_error_m = result.rcm_error;
     record.manipulability = result.manipulability;
+    if (rcm && result.q.allFinite()) {
+      ForwardKinematics(model, data, result.q);
+      if (ComputeRcm(model, data, *rcm, rcm_state, /*with_jacobian=*/false)) {
+        record.shaft_fraction = rcm_state.shaft_fraction;
+      }
+    }
     record.q = result.q;
     run.records.push_back(std::move(record));
   }
@@ -240,13 +249,14 @@ nlohmann::ordered_json IkSummaryJson(const IkRun& run) {
 }
 
 void WriteIkResultsCsv(const IkRun& run, std::ostream& out) {
-  out << "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability";
+  out << "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction";
   const Eigen::Index n = run.records.empty() ? 0 : run.records.front().q.size();
   for (Eigen::Index i = 0; i < n; ++i) out << ",q_" << i + 1;
   out << "\n" << std::setprecision(17);
   for (const IkRecord& r : run.records) {
     out << r.index << ',' << ToString(r.status) << ',' << r.solve_us << ',' << r.restarts << ','
-        << r.pose_error << ',' << r.rcm_error_m << ',' << r.manipulability;
+        << r.pose_error << ',' << r.rcm_error_m << ',' << r.manipulability << ',';
+    if (std::isfinite(r.shaft_fraction)) out << r.shaft_fraction;  // empty without a trocar
     for (Eigen::Index i = 0; i < r.q.size(); ++i) out << ',' << r.q[i];
     out << "\n";
   }

@@ -4,6 +4,7 @@
 // in a build without Ceres).
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -46,6 +47,10 @@ struct IkRecord {
   double solve_us = 0.0;
   int restarts = 0;
   double pose_error = 0.0, rcm_error_m = 0.0, manipulability = 0.0;
+  // Where the RCM lies on the shaft (0 at p_pre, 1 at p_post; outside [0, 1]
+  // beyond the shaft's ends, which no task constrains), by forward
+  // kinematics of q; NaN without a trocar or where the shaft is undefined.
+  double shaft_fraction = std::numeric_limits<double>::quiet_NaN();
   VectorX q;
 };
 
@@ -89,7 +94,7 @@ IkRun RunIk(const IkArguments& args);
 nlohmann::ordered_json IkSummaryJson(const IkRun& run);
 
 // results.csv: index,status,solve_us,restarts,pose_error,rcm_error_m,
-// manipulability,q_1..q_n.
+// manipulability,shaft_fraction (empty without a trocar),q_1..q_n.
 void WriteIkResultsCsv(const IkRun& run, std::ostream& out);
 
 }  // namespace rcmik::cli

@@ -78,7 +78,8 @@ class Solver(_Solver):
     those names hold, as lists (e.g. [["rcm"], ["position"]]) or YAML text;
     None: the solver's arrangement of the paper's tasks (`rcmik ik --tasks`
     reads the same). solve(target_position, target_rotation, seed) returns
-    a dict: q, status, iterations, errors, m, solve_time_us, message.
+    a dict: q, status, iterations, errors, m, shaft_fraction (NaN without an
+    rcm), solve_time_us, message.
     """
 
     def __init__(self, name, chain, rcm=None, settings=None, tasks=None, constraints=None):

@@ -274,6 +274,7 @@ def test_solver_object(name, kc2_helix):
                              shaft=("interface_link", "pitch_link_1"))
     np.testing.assert_allclose(check["position"], target["position"], atol=1e-5)
     assert check["rcm"]["error"] == pytest.approx(result["rcm_error"], abs=1e-12)
+    assert result["shaft_fraction"] == pytest.approx(check["rcm"]["shaft_fraction"], abs=1e-12)
     assert result["manipulability"] == pytest.approx(check["manipulability"], rel=1e-9)
     assert result["solve_time_us"] > 0 and result["iterations"] >= 0
     with pytest.raises(ValueError, match="target_rotation: not a rotation"):
@@ -360,6 +361,8 @@ def test_seed_where_the_shaft_vanishes():
         solver.solve([0.1, 0, 0.5], np.eye(3), [0.0, 0.0, 0.0])
     result = solver.solve([0.1, 0, 0.5], np.eye(3), [0.0, 0.05, 0.0])
     assert np.isfinite(result["rcm_error"])
+    assert np.isnan(rcmik.Solver("hqp", chain).solve([0.1, 0, 0.5], np.eye(3),
+                                                     [0.0, 0.05, 0.0])["shaft_fraction"])
 
 
 # Run in a fresh interpreter, so that the threads are the first to make

@@ -120,13 +120,15 @@ TEST_F(IkCommand, SolvesEveryTargetAndWritesResults) {
   std::ifstream csv(dir_ / "out" / "results.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header,
-            "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,q_1,q_2,q_3,q_4,"
-            "q_5,q_6,q_7,q_8,q_9");
+  EXPECT_EQ(
+      header,
+      "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction,q_1,"
+      "q_2,q_3,q_4,q_5,q_6,q_7,q_8,q_9");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 15) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
+    EXPECT_NE(line.find(",,"), std::string::npos) << "no shaft_fraction without --trocar: " << line;
   }
   EXPECT_EQ(rows, 2);
 }
@@ -136,11 +138,35 @@ TEST_F(IkCommand, NominalSeedAndRcmWithAnotherSolver) {
   // first target's pose with the RCM as a constraint.
   const CliRun run =
       Rcmik(Ik("--solver hqp_restart --max-time-ms 50 --trocar 0.406,-0.024,0.415 "
-               "--shaft-from interface_link --shaft-to pitch_link"));
+               "--shaft-from interface_link --shaft-to pitch_link --out " +
+               (dir_ / "out").string()));
   ASSERT_EQ(run.exit_code, kOk) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   EXPECT_EQ(j["solver"], "hqp_restart");
   EXPECT_EQ(j["targets"], 2);
+  // shaft_fraction: where the trocar's closest point lies on the shaft,
+  // (p_trocar - p_pre) . s / |p_post - p_pre| by forward kinematics of q.
+  const Model model = Model::FromUrdfFile(kUrdf, "base_link", "link_ee");
+  Data data(model);
+  const Vector3 trocar(0.406, -0.024, 0.415);
+  std::ifstream results(dir_ / "out" / "results.csv");
+  std::string line;
+  std::getline(results, line);
+  while (std::getline(results, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    ASSERT_EQ(fields.size(), 8u + 9u) << line;
+    VectorX q(9);
+    for (int k = 0; k < 9; ++k) q[k] = std::stod(fields[static_cast<std::size_t>(8 + k)]);
+    ForwardKinematics(model, data, q);
+    const Vector3 pre =
+        data.X_BF[static_cast<std::size_t>(model.FrameIndex("interface_link"))].translation();
+    const Vector3 post =
+        data.X_BF[static_cast<std::size_t>(model.FrameIndex("pitch_link"))].translation();
+    const double expected = (trocar - pre).dot(post - pre) / (post - pre).squaredNorm();
+    EXPECT_NEAR(std::stod(fields[7]), expected, 1e-12) << line;
+  }
 }
 
 TEST_F(IkCommand, BadFlags) {
@@ -192,11 +218,11 @@ TEST_F(IkCommand, ATaskStackFromTheCommandLine) {
     std::vector<std::string> fields;
     std::stringstream row(line);
     for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    ASSERT_EQ(fields.size(), 7u + 9u) << line;
+    ASSERT_EQ(fields.size(), 8u + 9u) << line;
     EXPECT_EQ(fields[1], "converged") << line;
     EXPECT_GT(std::stod(fields[4]), 0.1) << "the rotation is not a task: " << line;
     VectorX q(9);
-    for (int j = 0; j < 9; ++j) q[j] = std::stod(fields[static_cast<std::size_t>(7 + j)]);
+    for (int j = 0; j < 9; ++j) q[j] = std::stod(fields[static_cast<std::size_t>(8 + j)]);
     ForwardKinematics(model, data, q);
     const Pose& X = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
     EXPECT_LT((X.translation() - target).norm(), 1e-5) << line;
