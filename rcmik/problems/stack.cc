@@ -1,7 +1,9 @@
 #include "rcmik/problems/stack.h"
 
 #include <limits>
-#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/problems/number.h"
@@ -56,6 +58,22 @@ PaperWeight PaperWeightOf(const Task& task, const TaskGains& g) {
   if (type == "pose" || type == "position" || type == "axis") return {g.K_t2, "solver.gains.K_t2"};
   if (task.kind() == TaskKind::kObjective) return {g.K_t3, "solver.gains.K_t3"};
   return {1.0, ""};
+}
+
+// Whether two entries give the same rows: the same type and the same fields
+// of that type (TaskKeys), weights and dampers aside.
+bool SameRows(const TaskSpec& a, const TaskSpec& b) {
+  const auto same_sphere = [](const std::optional<Sphere>& x, const std::optional<Sphere>& y) {
+    return x.has_value() == y.has_value() &&
+           (!x || (x->center_B == y->center_B && x->radius == y->radius));
+  };
+  const auto same_plane = [](const std::optional<HalfSpace>& x, const std::optional<HalfSpace>& y) {
+    return x.has_value() == y.has_value() &&
+           (!x || (x->point_B == y->point_B && x->normal_B == y->normal_B));
+  };
+  return a.type == b.type && a.axis_E == b.axis_E && a.reference.size() == b.reference.size() &&
+         a.reference == b.reference && a.frame == b.frame && a.segment_end == b.segment_end &&
+         a.min == b.min && same_sphere(a.sphere, b.sphere) && same_plane(a.plane, b.plane);
 }
 
 }  // namespace
@@ -124,16 +142,17 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const SolverSettings& settings) {
   Stack stack;
   bool objective_above = false;  // an objective in a higher level
-  // Where each task type without parameters was first given: a second one
-  // is the same task twice (its rows repeated: dependent equality rows).
-  std::map<std::string, std::string> first_at;
+  // The entries given so far: one with the same type and fields as an
+  // earlier one (weights and dampers aside) is the same task twice, its rows
+  // repeated (dependent equality rows).
+  std::vector<std::pair<const TaskSpec*, std::string>> given;
   const auto once = [&](const TaskSpec& spec, const std::string& where) {
-    if (TaskKeys(spec.type).size() > 2) return;  // type and weight only
-    const auto [it, inserted] = first_at.emplace(spec.type, where);
-    if (!inserted) {
-      throw InputError(where + ": a second '" + spec.type + "' (the first is " + it->second +
-                       "): the task has no parameters, so it would be the same task twice");
+    for (const auto& [earlier, at] : given) {
+      if (!SameRows(*earlier, spec)) continue;
+      throw InputError(where + ": the same '" + spec.type + "' task as " + at +
+                       " (the same fields): its rows would be repeated");
     }
+    given.emplace_back(&spec, where);
   };
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const std::string level_where = "tasks[" + std::to_string(k) + "]";

@@ -773,7 +773,9 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
        "frame, segment, sphere, plane, min)"},
       // The same parameterless task twice; a segment from a link to itself.
       {base + "tasks:\n  - [rcm]\n  - [rcm, position]\n",
-       "tasks[1][0]: a second 'rcm' (the first is tasks[0][0])"},
+       "tasks[1][0]: the same 'rcm' task as tasks[0][0] (the same fields)"},
+      {base + "tasks:\n  - [rcm]\n  - [{type: axis}, {type: axis, axis: [0, 0, 1]}]\n",
+       "tasks[1][1]: the same 'axis' task as tasks[1][0] (the same fields)"},
       {base + "constraints:\n  - {type: distance, segment: [link_ee, link_ee], " + plane + "}\n",
        "constraints[0]: distance.segment: both ends are link 'link_ee'"},
       {base + "tasks:\n  - [rcm]\n  - [{type: axis, axis: [0, 0, 0]}]\n",

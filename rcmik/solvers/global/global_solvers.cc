@@ -209,14 +209,31 @@ void RaceSolver::DoSetup() {
   StopThreads();
   const IkProblem& p = problem();
   const int n = p.num_joints();
+  // A member that refuses the stack (its CheckStack, or its Setup: an NLP
+  // with more equality rows than joints) sits out; if every one does, the
+  // race is refused with their objections.
+  std::string objections;
+  bool any_racing = false;
   for (Member& m : members_) {
-    m.racing = !given_stack() || m.solver->CheckStack(*given_stack()).empty();
     m.result.q.setZero(n);
     m.result.status = SolveStatus::kNumericalError;  // a member that sits out finds nothing
-    if (!m.racing) continue;
-    m.solver->Setup(p.model(), p.rcm(), settings(), given_stack());
+    m.racing = false;
+    if (given_stack()) {
+      if (std::string why = m.solver->CheckStack(*given_stack()); !why.empty()) {
+        objections += (objections.empty() ? "" : "; ") + why;
+        continue;
+      }
+    }
+    try {
+      m.solver->Setup(p.model(), p.rcm(), settings(), given_stack());
+    } catch (const InputError& e) {
+      objections += (objections.empty() ? "" : "; ") + std::string(e.what());
+      continue;
+    }
     m.solver->ShareBudget(this, &stop_);
+    m.racing = any_racing = true;
   }
+  if (!any_racing) throw InputError("no member of " + name_ + " takes the stack: " + objections);
   start_.setZero(n);
   step_.Setup(evaluation());
   // The generation at creation: a Solve that starts before the thread runs

@@ -12,6 +12,7 @@
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
@@ -213,6 +214,42 @@ TEST(Race, AMemberThatCannotTakeTheStackSitsOut) {
     EXPECT_NE(message.find("no member of race:ceres+nsp takes the stack"), std::string::npos)
         << message;
     EXPECT_NE(message.find("null-space projection"), std::string::npos) << message;
+  }
+}
+
+// The same for a refusal at Setup: on a 6-joint chain with an RCM the point
+// NLP has 8 equality rows, which nlopt and ipopt refuse; race:ceres+nlopt
+// races ceres alone, race:nlopt+ipopt is refused with both objections.
+TEST(Race, AMemberThatRefusesAtSetupSitsOut) {
+  RCMIK_REQUIRE_SOLVER("ceres");
+  RCMIK_REQUIRE_SOLVER("nlopt");
+  RCMIK_REQUIRE_SOLVER("ipopt");
+  const Model model =
+      Model::FromUrdfFile(std::string(RCMIK_DATA_DIR) + "/urdf/test_mixed.urdf", "base", "tip");
+  const VectorX q0 = VectorX::Zero(model.num_joints());
+  Data data(model);
+  ForwardKinematics(model, data, q0);
+  const Vector3 trocar = 0.5 * (data.X_BF[model.FrameIndex("l4")].translation() +
+                                data.X_BF[model.FrameIndex("l6")].translation());
+  const RcmGeometry rcm = RcmGeometry::FromLinks(model, "l4", "l6", trocar);
+  const SolverSettings settings = IkSettings(kNoClock, 2000);
+  auto race = CreateSolver("race:ceres+nlopt");
+  race->Setup(model, rcm, settings);
+  SolveResult result;
+  race->Solve(data.X_BF[model.tip_frame()], q0, result);  // the tip where it is
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
+  EXPECT_EQ(dynamic_cast<const RaceSolver&>(*race).winner(), 0);  // ceres
+  auto none = CreateSolver("race:nlopt+ipopt");
+  try {
+    none->Setup(model, rcm, settings);
+    ADD_FAILURE() << "race:nlopt+ipopt took a stack neither member takes";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("no member of race:nlopt+ipopt takes the stack: nlopt: the chain has 6 "
+                           "joints"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("; ipopt: the chain has 6 joints"), std::string::npos) << message;
   }
 }
 
