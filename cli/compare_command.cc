@@ -314,7 +314,7 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
         if (entry.moving_trocar) AddRcmViolations(result, entry.rcm_error_max, run);
         runs.push_back(run);
         char line[64];
-        std::snprintf(line, sizeof(line), "%.1f s", elapsed.count());
+        std::snprintf(line, sizeof(line), "%.3f s", elapsed.count());
         progress << head << result.summary.converged << "/" << result.summary.points
                  << " converged, " << result.summary.fallback << " fallback, " << line << "\n"
                  << std::flush;

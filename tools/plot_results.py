@@ -288,7 +288,8 @@ def path_3d(root, run, out, shafts=10):
     name = save(fig, out, "path_3d_%s.png" % run["scenario"])
     caption = "%s: target path (blue), tip positions (black)" % run["scenario"]
     if "pre_x" in rows[0]:
-        caption += ", trocar (magenta) and the tool shaft p_pre-p_post at every %d. point (grey)" % step
+        every = "every point" if step == 1 else "one point in %d" % step
+        caption += ", trocar (magenta) and the tool shaft p_pre-p_post at %s (grey)" % every
     return name, caption + ", solved by %s %s optimisation (the paper's Figs. 1-2)." % (run["solver"], mode)
 
 
