@@ -59,6 +59,17 @@ void RequirePositive(double value, const std::string& option) {
 
 }  // namespace
 
+double ShaftFractionAt(const Model& model, const std::optional<RcmGeometry>& rcm,
+                       const VectorX& q) {
+  if (!rcm || !q.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  Data data(model);
+  ForwardKinematics(model, data, q);
+  RcmState state(model);
+  return ComputeRcm(model, data, *rcm, state, /*with_jacobian=*/false)
+             ? state.shaft_fraction
+             : std::numeric_limits<double>::quiet_NaN();
+}
+
 std::string UndefinedShaftAt(const Model& model, const std::optional<RcmGeometry>& rcm,
                              const VectorX& q) {
   if (!rcm || ShaftDefinedAt(model, *rcm, q)) return {};
@@ -186,8 +197,6 @@ IkRun RunIk(const IkArguments& args) {
   IkRun run;
   run.solver = args.solver;
   SolveResult result;
-  Data data(model);
-  RcmState rcm_state(model);
   for (int i = 0; i < count; ++i) {
     const VectorX& seed = seeds.empty() ? nominal : seeds[static_cast<std::size_t>(i)];
     solver->Solve(targets[static_cast<std::size_t>(i)], seed, result);
@@ -199,12 +208,7 @@ IkRun RunIk(const IkArguments& args) {
     record.pose_error = result.pose_error;
     record.rcm_error_m = result.rcm_error;
     record.manipulability = result.manipulability;
-    if (rcm && result.q.allFinite()) {
-      ForwardKinematics(model, data, result.q);
-      if (ComputeRcm(model, data, *rcm, rcm_state, /*with_jacobian=*/false)) {
-        record.shaft_fraction = rcm_state.shaft_fraction;
-      }
-    }
+    record.shaft_fraction = ShaftFractionAt(model, rcm, result.q);
     record.q = result.q;
     run.records.push_back(std::move(record));
   }

@@ -69,6 +69,11 @@ struct IkRun {
 std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, int targets,
                                   const std::optional<RcmGeometry>& rcm = std::nullopt);
 
+// Where the RCM lies on the shaft at q (0 at p_pre, 1 at p_post; IkRecord),
+// by forward kinematics: NaN without `rcm`, for a non-finite q or where the
+// shaft is undefined. Allocates (results, not a control loop).
+double ShaftFractionAt(const Model& model, const std::optional<RcmGeometry>& rcm, const VectorX& q);
+
 // "the shaft frames' origins coincide at this seed ..." if `rcm` is given
 // and its shaft line is undefined at q (the seeds file's message, and the
 // Python Solver's), else empty.

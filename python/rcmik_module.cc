@@ -356,18 +356,6 @@ class PySolver {
 
   std::string name() const { return std::string(solver_->name()); }
 
-  // As `rcmik ik`'s results.csv column: where the RCM lies on the shaft (0 at
-  // p_pre, 1 at p_post) by forward kinematics of q; NaN without an rcm.
-  double ShaftFraction(const VectorX& q) const {
-    if (!geometry_ || !q.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-    Data data(*model_);
-    ForwardKinematics(*model_, data, q);
-    RcmState state(*model_);
-    return ComputeRcm(*model_, data, *geometry_, state, /*with_jacobian=*/false)
-               ? state.shaft_fraction
-               : std::numeric_limits<double>::quiet_NaN();
-  }
-
   void SetTrocar(const py::handle& trocar) {
     if (!geometry_) Fail("set_trocar: the solver was made without an rcm");
     const Vector3 p = Point(trocar, "trocar");
@@ -416,7 +404,7 @@ class PySolver {
     d["pose_error"] = r.pose_error;
     d["rcm_error"] = r.rcm_error;
     d["manipulability"] = r.manipulability;
-    d["shaft_fraction"] = ShaftFraction(r.q);
+    d["shaft_fraction"] = cli::ShaftFractionAt(*model_, geometry_, r.q);  // as ik's column
     d["solve_time_us"] = r.solve_time_us;
     d["limit_clamps"] = r.limit_clamps;
     d["limit_violation"] = r.limit_violation;
