@@ -24,7 +24,6 @@
 #include "cli/ik_command.h"
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
-#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
