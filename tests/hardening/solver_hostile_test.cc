@@ -205,7 +205,9 @@ TEST_P(HostileInputs, ChainWithFewerJointsThanConstraints) {
   SolverSettings settings;
   settings.max_time_ms = kBudgetMs;
   auto solver = CreateSolver(GetParam());
-  // nlopt and ipopt refuse it; a solver built on them (race, nlopt_restart) may.
+  // nlopt and ipopt refuse it, and so may a solver built on them alone
+  // (nlopt_restart; a race whose every member refuses: one member that takes
+  // it races alone, docs/global_ik.md).
   const bool refuses = GetParam() == "nlopt" || GetParam() == "ipopt";
   try {
     solver->Setup(model, rcm, settings);
