@@ -588,30 +588,29 @@ struct Checked {
   std::optional<RcmGeometry> rcm;
 };
 
-// The stack of `tasks` and `constraints` (scenario.h ScenarioStack), messages
-// prefixed with `source`.
+// The stack of `tasks` and `constraints` (scenario.h ScenarioStack); its
+// InputErrors name the entry (tasks[1][0], constraints[0]), not the source.
 std::optional<Stack> BuildStackFromSpecs(const std::vector<std::vector<TaskSpec>>& tasks,
                                          const std::vector<TaskSpec>& constraints,
                                          const TaskBuildContext& context,
-                                         const SolverSettings& settings, StackLayout layout,
-                                         const std::string& source) {
+                                         const SolverSettings& settings, StackLayout layout) {
   if (tasks.empty() && constraints.empty()) return std::nullopt;
-  try {
-    if (!tasks.empty()) return BuildStack(tasks, constraints, context, settings);
-    Stack stack = PaperStack(context.model, context.shaft_from, context.shaft_to, settings, layout);
-    stack.constraints = BuildStack({}, constraints, context, settings).constraints;
-    return stack;
-  } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
-  }
+  if (!tasks.empty()) return BuildStack(tasks, constraints, context, settings);
+  Stack stack = PaperStack(context.model, context.shaft_from, context.shaft_to, settings, layout);
+  stack.constraints = BuildStack({}, constraints, context, settings).constraints;
+  return stack;
 }
 
 std::optional<Stack> BuildScenarioStack(const Scenario& scenario, const Model& model,
                                         StackLayout layout) {
   const TaskBuildContext context{model, scenario.rcm ? scenario.rcm->shaft_from : "",
                                  scenario.rcm ? scenario.rcm->shaft_to : ""};
-  return BuildStackFromSpecs(scenario.tasks, scenario.constraints, context, scenario.solver, layout,
-                             SourceName(scenario));
+  try {
+    return BuildStackFromSpecs(scenario.tasks, scenario.constraints, context, scenario.solver,
+                               layout);
+  } catch (const InputError& e) {
+    throw InputError(SourceName(scenario) + ": " + e.what());
+  }
 }
 
 Checked CheckScenario(const Scenario& scenario) {
@@ -723,29 +722,25 @@ std::optional<Stack> StackFromYaml(const std::string& tasks, const std::string& 
                                    const TaskBuildContext& context, const SolverSettings& settings,
                                    StackLayout layout, const std::string& tasks_source,
                                    const std::string& constraints_source) {
-  // Each text is read and built apart, so that a message names its source.
-  std::optional<Stack> stack;
+  // Each text is read by a Reader of its own source; the stack is built once
+  // from both, and an entry's error names the source the entry came from.
+  std::vector<std::vector<TaskSpec>> levels;
+  std::vector<TaskSpec> specs;
   if (!tasks.empty()) {
     const YAML::Node node = ParseYaml(tasks, tasks_source);
-    if (!node.IsNull()) {
-      stack = BuildStackFromSpecs(ReadTasks(Reader(tasks_source, fs::path()), node), {}, context,
-                                  settings, layout, tasks_source);
-    }
+    if (!node.IsNull()) levels = ReadTasks(Reader(tasks_source, fs::path()), node);
   }
   if (!constraints.empty()) {
     const YAML::Node node = ParseYaml(constraints, constraints_source);
-    if (!node.IsNull()) {
-      const std::vector<TaskSpec> specs =
-          ReadConstraints(Reader(constraints_source, fs::path()), node);
-      if (!specs.empty()) {
-        std::optional<Stack> constrained =
-            BuildStackFromSpecs({}, specs, context, settings, layout, constraints_source);
-        if (!stack) return constrained;  // the paper's tasks with them
-        stack->constraints = std::move(constrained->constraints);
-      }
-    }
+    if (!node.IsNull()) specs = ReadConstraints(Reader(constraints_source, fs::path()), node);
   }
-  return stack;
+  try {
+    return BuildStackFromSpecs(levels, specs, context, settings, layout);
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const bool constraint = message.rfind("constraints[", 0) == 0;
+    throw InputError((constraint ? constraints_source : tasks_source) + ": " + message);
+  }
 }
 
 ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override) {

@@ -78,20 +78,19 @@ void NullSpaceSolver::DoSetup() {
 
 void NullSpaceSolver::Level::Pinv(double regularisation) {
   const int k = static_cast<int>(JP.rows());
-  factor = gram;
-  factor.diagonal().array() += regularisation;
-  if (!CholeskyInPlace(factor, k, 0.0)) {
-    // Rows that are nearly dependent at a large scale (an axis task's rows
-    // near the opposite axis reach 1e4) leave pivots that rounding can make
-    // negative under the absolute regularisation: a second try adds a
-    // floor relative to the gram's scale.
+  const auto factorise = [&](double added) {
     factor = gram;
-    factor.diagonal().array() +=
-        regularisation + kRelativeRegularisation * gram.diagonal().maxCoeff();
-    if (!CholeskyInPlace(factor, k, 0.0)) {
-      JPpinvT.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
+    factor.diagonal().array() += added;
+    return CholeskyInPlace(factor, k, 0.0);
+  };
+  // Rows that are nearly dependent at a large scale (an axis task's rows
+  // near the opposite axis reach 1e4) leave pivots that rounding can make
+  // negative under the absolute regularisation: a second try adds a floor
+  // relative to the gram's scale.
+  if (!factorise(regularisation) &&
+      !factorise(regularisation + kRelativeRegularisation * gram.diagonal().maxCoeff())) {
+    JPpinvT.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
   }
   JPpinvT = JP;
   for (Eigen::Index j = 0; j < JPpinvT.cols(); ++j) {
