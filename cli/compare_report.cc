@@ -281,20 +281,30 @@ std::string RefusalText(const Json& entry) {
   return "refused: " + entry.at("refused").get<std::string>();
 }
 
+// Whether any of `scenarios` is one of the paper's (has published values).
+bool AnyPublished(const ReportInput& input, const std::vector<ReportScenario>& scenarios) {
+  return std::any_of(scenarios.begin(), scenarios.end(),
+                     [&](const ReportScenario& s) { return Published(input, s.name) != nullptr; });
+}
+
 void WriteChangeTable(const ReportInput& input, std::ostream& out) {
   const std::vector<ReportScenario> scenarios = PaperLike(input);
   out << "| source |";
   for (const ReportScenario& s : scenarios) out << " " << ScenarioHeading(input, s.name) << " |";
   out << "\n|---|";
   for (std::size_t i = 0; i < scenarios.size(); ++i) out << "---|";
-  out << "\n| " << kPublishedLabel << " |";
-  for (const ReportScenario& s : scenarios) {
-    const PublishedScenario* published = Published(input, s.name);
-    out << " "
-        << FormatPercent(published ? published->avg_manipulability_change_percent : std::nullopt)
-        << " |";
-  }
   out << "\n";
+  if (AnyPublished(input, scenarios)) {
+    out << "| " << kPublishedLabel << " |";
+    for (const ReportScenario& s : scenarios) {
+      const PublishedScenario* published = Published(input, s.name);
+      out << " "
+          << FormatPercent(published ? published->avg_manipulability_change_percent
+                                     : std::nullopt)
+          << " |";
+    }
+    out << "\n";
+  }
   for (const std::string& solver : input.solvers) {
     out << "| `" << solver << "` |";
     for (const ReportScenario& s : scenarios) {
@@ -665,11 +675,18 @@ void WriteMovingTrocarSection(const ReportInput& input, std::ostream& out) {
   }
 }
 
-// The gains of rcmik/problems/settings.h that depart from Table I's mapping, per chain.
-std::string DefaultGainDepartures(const PublishedTables& published) {
+// The gains of rcmik/problems/settings.h that depart from Table I's mapping,
+// per chain of the paper's scenarios that ran ("" if none ran).
+std::string DefaultGainDepartures(const ReportInput& input) {
   const TaskGains defaults;
   std::string text;
-  for (const auto& [chain, table] : published.table_i_gains) {
+  for (const auto& [chain, table] : input.published.table_i_gains) {
+    const bool ran = std::any_of(input.scenarios.begin(), input.scenarios.end(),
+                                 [&, &chain = chain](const ReportScenario& s) {
+                                   const PublishedScenario* published = Published(input, s.name);
+                                   return published != nullptr && published->chain == chain;
+                                 });
+    if (!ran) continue;
     std::string list;
     for (const GainField& field : kGainFields) {
       if (defaults.*field.value == table.*field.value) continue;
@@ -683,21 +700,23 @@ std::string DefaultGainDepartures(const PublishedTables& published) {
 }
 
 void WriteDifferences(const ReportInput& input, std::ostream& out) {
+  const std::string departures = DefaultGainDepartures(input);
   out << "## What differs from the paper and why\n\n"
-         "### Setup\n\n"
-         "- The published values are those of the paper's HQP method, rcmik's `hqp`. The other "
-         "solvers are rcmik's and have no published counterpart.\n"
-         "- The manipulability gradient is exact (analytic); the authors used central "
+         "### Setup\n\n";
+  if (AnyPublished(input, input.scenarios)) {
+    out << "- The published values are those of the paper's HQP method, rcmik's `hqp`. The "
+           "other solvers are rcmik's and have no published counterpart.\n";
+  }
+  out << "- The manipulability gradient is exact (analytic); the authors used central "
          "differences with step 1e-3.\n"
          "- Table I's gains are written in rcmik's task-row form (docs/scenarios.md, \"Gain "
          "mapping\": K_t3 = 0.01 * 0.01^2 = 1e-6, KC-2 1e-7, K_r3 = 0.025 / 0.01 = 2.5; "
          "data/published/paper_tables.yaml, table_I_gains); rcmik's manipulability row is "
          "written on log m (the row divided by m), which keeps its meaning but not its scale.\n"
       << "- Gains: a scenario file that sets no gains runs on rcmik's defaults "
-         "(rcmik/problems/settings.h; docs/scenarios.md, \"Defaults\"). They depart from Table I's "
-         "mapping in "
-      << DefaultGainDepartures(input.published)
-      << ". A gain that a scenario file sets to another value is listed below with the "
+         "(rcmik/problems/settings.h; docs/scenarios.md, \"Defaults\")."
+      << (departures.empty() ? "" : " They depart from Table I's mapping in " + departures + ".")
+      << " A gain that a scenario file sets to another value is listed below with the "
          "scenario.\n"
          "- The differences below are taken from the scenario files.\n";
   std::vector<std::pair<std::string, std::string>> grouped;  // sentence, scenarios
@@ -805,10 +824,12 @@ void WriteResultsMarkdown(const ReportInput& input, std::ostream& out) {
       << machine.at("build_type").get<std::string>()
       << "). The machine, build and library versions are in `summary.json`; every run's "
          "points are in `<scenario>/<solver>_<on|off>/points.csv`.\n\n"
-      << "Every number below was measured by that command, except those labelled \""
-      << kPublishedLabel << "\" (" << input.published.source
-      << ", from data/published/paper_tables.yaml). \"with opt.\" / \"without opt.\": "
-         "manipulability optimisation on / off.\n\n";
+      << "Every number below was measured by that command";
+  if (AnyPublished(input, input.scenarios)) {
+    out << ", except those labelled \"" << kPublishedLabel << "\" (" << input.published.source
+        << ", from data/published/paper_tables.yaml)";
+  }
+  out << ". \"with opt.\" / \"without opt.\": manipulability optimisation on / off.\n\n";
   std::vector<std::string> with_rcm, without_rcm;
   for (const ReportScenario& s : PaperLike(input))
     (s.rcm ? with_rcm : without_rcm).push_back(s.name);
@@ -824,8 +845,11 @@ void WriteResultsMarkdown(const ReportInput& input, std::ostream& out) {
   }
   if (!PaperLike(input).empty()) {
     out << "## Change of average manipulability with optimisation\n\n"
-           "100 (avg m with opt. / avg m without - 1); the published row is the percentage the "
-           "paper's text states.\n\n";
+           "100 (avg m with opt. / avg m without - 1)"
+        << (AnyPublished(input, PaperLike(input))
+                ? "; the published row is the percentage the paper's text states"
+                : "")
+        << ".\n\n";
     WriteChangeTable(input, out);
   }
   out << "## Per-point solve time, iterations and failures\n\n"

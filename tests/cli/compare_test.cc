@@ -599,6 +599,32 @@ TEST_F(CompareTest, GainsAreTheDefaultsAndTheirDeparturesFromTableIAreListed) {
                         "Table I: 1e-07)"));
 }
 
+// A run with none of the paper's scenarios claims no published values and
+// lists no departures from Table I; one with KC-1 alone lists KC-1's only.
+TEST_F(CompareTest, WithoutThePapersScenariosNoPublishedValuesAreClaimed) {
+  std::stringstream progress;
+  CompareArguments args = Reduced("robot");
+  args.scenarios = {Scenario("panda_wrist_helix_rcm")};
+  args.solvers = {"hqp"};
+  RunCompare(args, progress);
+  const std::string md = ReadFile(dir_ / "robot" / "results.md");
+  EXPECT_THAT(md, Not(HasSubstr(kPublishedLabel)));
+  EXPECT_THAT(md, Not(HasSubstr("the published row")));
+  EXPECT_THAT(md, Not(HasSubstr("They depart from Table I")));
+  EXPECT_THAT(md, HasSubstr("Every number below was measured by that command."));
+  const auto change = TableAfter(md, "## Change of average manipulability");
+  ASSERT_EQ(change.size(), 2u);  // the header and hqp's row
+  EXPECT_EQ(change[1][0], "`hqp`");
+
+  args.out = (dir_ / "kc1").string();
+  args.scenarios = {Scenario("kc1_helix_rcm"), Scenario("panda_wrist_helix_rcm")};
+  RunCompare(args, progress);
+  const std::string kc1 = ReadFile(dir_ / "kc1" / "results.md");
+  EXPECT_THAT(kc1, HasSubstr("They depart from Table I's mapping in KC-1: "));
+  EXPECT_THAT(kc1, Not(HasSubstr("KC-2: ")));
+  EXPECT_EQ(TableAfter(kc1, "## Change of average manipulability")[1][0], kPublishedLabel);
+}
+
 TEST_F(CompareTest, OrientationDepartureAndItsReasonComeFromTheData) {
   CompareArguments args = Reduced("out");
   args.scenarios = {Scenario("kc1_lissajous"), Scenario("kc2_lissajous")};
