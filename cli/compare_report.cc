@@ -299,8 +299,7 @@ void WriteChangeTable(const ReportInput& input, std::ostream& out) {
     for (const ReportScenario& s : scenarios) {
       const PublishedScenario* published = Published(input, s.name);
       out << " "
-          << FormatPercent(published ? published->avg_manipulability_change_percent
-                                     : std::nullopt)
+          << FormatPercent(published ? published->avg_manipulability_change_percent : std::nullopt)
           << " |";
     }
     out << "\n";
