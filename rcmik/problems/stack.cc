@@ -16,48 +16,41 @@ namespace {
 
 constexpr double kNeverBlocks = std::numeric_limits<double>::infinity();
 
-// Gain and tolerance of a task from the settings: the paper's gains for its
-// tasks (K_r1 RCM, K_r2 pose and its variants, K_r3 manipulability), the
-// spec's damper for inequalities, 1 for the rest.
-StackTask Configure(std::shared_ptr<const Task> task, double weight, double damper,
-                    const SolverSettings& s) {
-  StackTask t;
-  t.weight = weight;
-  const std::string_view type = task->type();
-  if (type == "rcm") {
-    t.gain = s.gains.K_r1;
-    t.tolerance = s.rcm_error_max;
-  } else if (type == "pose" || type == "position" || type == "axis") {
-    t.gain = s.gains.K_r2;
-    t.tolerance = s.max_error;
-  } else if (task->kind() == TaskKind::kObjective) {
-    t.gain = s.gains.K_r3;
-    t.tolerance = kNeverBlocks;
-  } else if (task->kind() == TaskKind::kInequality) {
-    t.gain = damper;
-    t.tolerance = s.max_error;
-  } else {  // posture and other soft equalities
-    t.gain = 1.0;
-    t.tolerance = kNeverBlocks;
+// What the settings give a task of its type: the paper's gains and weights
+// for its tasks (Table I: K_r1 / K_t1 the RCM, K_r2 / K_t2 the pose and its
+// variants, K_r3 / K_t3 the objectives), the spec's damper as the gain of an
+// inequality, 1 for the rest; and its tolerance.
+struct TypeParameters {
+  double gain;
+  double tolerance;
+  double weight;           // the paper's weight, which a stack entry's `weight` multiplies
+  const char* weight_key;  // its key, "" for 1
+};
+TypeParameters ParametersOf(const Task& task, double damper, const SolverSettings& s) {
+  const TaskGains& g = s.gains;
+  const std::string_view type = task.type();
+  if (type == "rcm") return {g.K_r1, s.rcm_error_max, g.K_t1, "solver.gains.K_t1"};
+  if (type == "pose" || type == "position" || type == "axis") {
+    return {g.K_r2, s.max_error, g.K_t2, "solver.gains.K_t2"};
   }
-  t.task = std::move(task);
-  return t;
+  if (task.kind() == TaskKind::kObjective) {
+    return {g.K_r3, kNeverBlocks, g.K_t3, "solver.gains.K_t3"};
+  }
+  if (task.kind() == TaskKind::kInequality) return {damper, s.max_error, 1.0, ""};
+  return {1.0, kNeverBlocks, 1.0, ""};  // posture and other soft equalities
 }
 
-// The paper's weight of a task type (Table I: K_t1 RCM, K_t2 the pose and
-// its variants, K_t3 the objectives), 1 for the rest: a stack entry's
-// `weight` multiplies it, so that [[rcm], [pose, manipulability]] written
-// out is PaperStack's stack.
-struct PaperWeight {
-  double value;
-  const char* gain;  // its key, "" for 1
-};
-PaperWeight PaperWeightOf(const Task& task, const TaskGains& g) {
-  const std::string_view type = task.type();
-  if (type == "rcm") return {g.K_t1, "solver.gains.K_t1"};
-  if (type == "pose" || type == "position" || type == "axis") return {g.K_t2, "solver.gains.K_t2"};
-  if (task.kind() == TaskKind::kObjective) return {g.K_t3, "solver.gains.K_t3"};
-  return {1.0, ""};
+// A stack entry of `task`: weight = `weight` times its type's paper weight,
+// so that [[rcm], [pose, manipulability]] written out is PaperStack's stack.
+StackTask Configure(std::shared_ptr<const Task> task, double weight, double damper,
+                    const SolverSettings& s) {
+  const TypeParameters p = ParametersOf(*task, damper, s);
+  StackTask t;
+  t.weight = weight * p.weight;
+  t.gain = p.gain;
+  t.tolerance = p.tolerance;
+  t.task = std::move(task);
+  return t;
 }
 
 // Whether two entries give the same rows: the same type and the same fields
@@ -106,14 +99,14 @@ Stack PaperStack(const Model& model, const std::string& shaft_from, const std::s
   std::vector<StackTask> rcm, pose, manipulability;
   if (!shaft_from.empty() && g.K_t1 > 0.0) {
     rcm.push_back(
-        Configure(std::make_shared<RcmTask>(model, shaft_from, shaft_to), g.K_t1, 1.0, settings));
+        Configure(std::make_shared<RcmTask>(model, shaft_from, shaft_to), 1.0, 1.0, settings));
   }
   if (g.K_t2 > 0.0) {
-    pose.push_back(Configure(std::make_shared<PoseTask>(model), g.K_t2, 1.0, settings));
+    pose.push_back(Configure(std::make_shared<PoseTask>(model), 1.0, 1.0, settings));
   }
   if (settings.manipulability && g.K_t3 > 0.0) {
     manipulability.push_back(
-        Configure(std::make_shared<ManipulabilityTask>(model), g.K_t3, 1.0, settings));
+        Configure(std::make_shared<ManipulabilityTask>(model), 1.0, 1.0, settings));
   }
   std::vector<std::vector<StackTask>> levels;
   switch (layout) {
@@ -169,13 +162,13 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                          "' is below an objective (manipulability); objectives go in the last "
                          "levels");
       }
-      const PaperWeight paper = PaperWeightOf(*task, settings.gains);
-      if (!(paper.value > 0.0)) {
-        throw InputError(where + ": the weight of '" + spec.type + "' multiplies " + paper.gain +
-                         ", which is " + FormatNumber(paper.value) +
+      const TypeParameters paper = ParametersOf(*task, spec.damper, settings);
+      if (!(paper.weight > 0.0)) {
+        throw InputError(where + ": the weight of '" + spec.type + "' multiplies " +
+                         paper.weight_key + ", which is " + FormatNumber(paper.weight) +
                          " (a task of weight 0: leave it out)");
       }
-      level.push_back(Configure(std::move(task), spec.weight * paper.value, spec.damper, settings));
+      level.push_back(Configure(std::move(task), spec.weight, spec.damper, settings));
     }
     for (const StackTask& t : level) objective_above |= t.task->kind() == TaskKind::kObjective;
     stack.levels.push_back(std::move(level));
