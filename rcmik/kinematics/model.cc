@@ -20,14 +20,17 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// urdfdom reports parse errors through console_bridge; capture the last one
-// so the InputError can say what was wrong instead of printing to stderr.
+// urdfdom reports parse errors through console_bridge, innermost first
+// (e.g. "joint limit: no velocity", then the joint it was parsing): capture
+// them all, so the InputError says what was wrong and where instead of
+// printing to stderr.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && last_error.empty()) last_error = text;
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    errors += (errors.empty() ? "" : "; ") + text;
   }
-  std::string last_error;
+  std::string errors;
 };
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& xml, std::string& parse_error) {
@@ -37,7 +40,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& xml, std::string& par
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   console_bridge::restorePreviousOutputHandler();
-  parse_error = handler.last_error;
+  parse_error = handler.errors;
   return model;
 }
 

@@ -174,6 +174,19 @@ TEST(ModelErrorTest, NonFiniteAxisOrOriginIsRejected) {
               HasSubstr(kSource));
 }
 
+// urdfdom's first message says what is wrong, a later one in which joint:
+// the message keeps them all.
+TEST(ModelErrorTest, UnparsableLimitsNameTheJoint) {
+  EXPECT_THAT(FromStringError(UrdfWithJoint(
+                  R"(<joint name="j_no_velocity" type="revolute"><parent link="mid"/>
+                  <child link="tip"/><axis xyz="0 0 1"/>
+                  <limit lower="-1" upper="1" effort="0"/></joint>)")),
+              AllOf(HasSubstr("no velocity"), HasSubstr("j_no_velocity"), HasSubstr(kSource)));
+  EXPECT_THAT(
+      FromStringError(UrdfWithJoint(RevoluteJoint("j_text_limit", "0 0 1", "0 0 0.1", "abc", "1"))),
+      AllOf(HasSubstr("abc"), HasSubstr("j_text_limit"), HasSubstr(kSource)));
+}
+
 TEST(ModelErrorTest, InvertedLimitsNameTheJoint) {
   EXPECT_THAT(
       FromStringError(UrdfWithJoint(RevoluteJoint("j_inverted", "0 0 1", "0 0 0.1", "1", "-1"))),
