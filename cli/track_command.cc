@@ -38,6 +38,7 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["min_manipulability"] = s.min_manipulability;
   j["avg_rcm_error_m"] = s.avg_rcm_error_m;
   j["max_rcm_error_m"] = s.max_rcm_error_m;
+  j["rcm_undefined_points"] = s.rcm_undefined_points;
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;
   j["joint_limit_violations"] = s.joint_limit_violations;
@@ -100,13 +101,18 @@ void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& resul
     if (rcm) {
       RcmGeometry at_point = *rcm;  // the point's trocar (it may move)
       at_point.p_trocar_B = p.trocar;
-      ComputeRcm(model, data, at_point,
-                 rcm_state);  // p_rcm is only drawn; its error is in points.csv
+      // p_rcm is only drawn; its error is in points.csv.
+      const bool defined = ComputeRcm(model, data, at_point, rcm_state);
       WriteXyz(out, data.X_BF[static_cast<std::size_t>(rcm->pre_frame)].translation());
       WriteXyz(out, data.X_BF[static_cast<std::size_t>(rcm->post_frame)].translation());
-      WriteXyz(out, rcm_state.p_rcm_B);
+      if (defined) {
+        WriteXyz(out, rcm_state.p_rcm_B);
+      } else {
+        out << ",,,";
+      }
       WriteXyz(out, p.trocar);
-      out << ',' << rcm_state.shaft_fraction;
+      out << ',';
+      if (defined) out << rcm_state.shaft_fraction;
     }
     out << "\n";
   }

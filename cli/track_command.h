@@ -51,7 +51,9 @@ std::string SetupRefusal(const ScenarioInstance& instance, const std::string& so
 // index,target_x,target_y,target_z,tip_x,tip_y,tip_z and, with an RCM,
 // pre_x,pre_y,pre_z,post_x,post_y,post_z (the shaft ends p_pre, p_post at the
 // solved q), rcm_x,rcm_y,rcm_z (p_rcm), trocar_x,trocar_y,trocar_z and
-// shaft_fraction (where p_rcm lies on the shaft line: 0 at p_pre, 1 at p_post).
+// shaft_fraction (where p_rcm lies on the shaft line: 0 at p_pre, 1 at p_post;
+// rcm_* and shaft_fraction empty where the shaft frames coincide and the RCM
+// is undefined).
 void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& result,
                       std::ostream& out);
 

@@ -30,6 +30,11 @@ def number(value):
     return "-" if value is None else "%.4g" % value
 
 
+def millimetres(value):
+    """Metres (None: null in summary.json, e.g. no point with the RCM defined) in mm."""
+    return number(None if value is None else 1e3 * value)
+
+
 def split_name(scenario):
     """(chain, path, rcm) from <chain>_<path>[_rcm]."""
     rcm = scenario.endswith("_rcm")
@@ -103,8 +108,8 @@ def report(summary, command=None, commit=None):
                 continue
             lines.append("| `%s` | %s | %d/%d | %s | %s | %s | %s | %s |" % (
                 run["solver"], "on" if run["manipulability"] else "off", run["converged"],
-                run["points"], other_statuses(run), number(1e3 * run["avg_rcm_error_m"]),
-                number(1e3 * run["max_rcm_error_m"]), number(run["avg_pose_error"]),
+                run["points"], other_statuses(run), millimetres(run["avg_rcm_error_m"]),
+                millimetres(run["max_rcm_error_m"]), number(run["avg_pose_error"]),
                 number(run["max_pose_error"])))
         lines.append("")
     return "\n".join(lines)

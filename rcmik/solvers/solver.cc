@@ -76,6 +76,7 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   best_level_ratios_.assign(levels, 0.0);
   q_trial_.setZero(n);
   q_converged_.setZero(n);
+  q_step_start_.setZero(n);
   curvature_.Resize(n);
   objective_gradient_.setZero(n);
   DoSetup();
@@ -299,9 +300,20 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   // the accepted trial, result.q: the tests before the next step need no
   // more, so a point that converges or hands over there skips the Jacobians.
   bool trial_evaluated = false;
+  int shaft_backtracks = -1;  // -1: no step taken yet
   for (;;) {
     if (!trial_evaluated) {
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
+    }
+    // A step that made the shaft frames coincide (a joint between them at
+    // the value where they meet, e.g. an insertion joint at its limit) is
+    // halved back toward where it started, where the RCM was defined.
+    if (evaluation_->has_rcm() && !evaluation_->rcm_valid() && shaft_backtracks >= 0 &&
+        shaft_backtracks < kMaxShaftBacktracks) {
+      ++shaft_backtracks;
+      result.q = 0.5 * (result.q + q_step_start_);
+      trial_evaluated = false;
+      continue;
     }
     if (evaluation_->Converged()) {
       result.status = SolveStatus::kConverged;
@@ -418,6 +430,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
         clamped = TrialPoint(result.q, alpha, true);
       }
     }
+    q_step_start_ = result.q;
+    shaft_backtracks = 0;
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
     trial_evaluated = has_top;

@@ -28,6 +28,10 @@
 //      order, when no such step exists or when m stalls;
 //   3. correct again; if that fails, phase 1's q is returned (corrected on
 //      first if phase 1 handed over before converging).
+// In phases 1 and 3 a step after which the RCM is undefined (the shaft
+// frames coincide: a joint between them, e.g. an insertion joint, at the
+// value where they meet) is halved back toward where it started, at most
+// kMaxShaftBacktracks times, before the point ends numerical_error.
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back
 // (halving, down to none of it) until the RCM error stays under
@@ -207,6 +211,8 @@ class IkSolver {
   // (max of pose and RCM errors over their tolerances) fell by less than
   // the fraction kStallProgress.
   static constexpr int kStallWindow = 50;
+  // Phases 1 and 3: halvings of a step after which the RCM is undefined.
+  static constexpr int kMaxShaftBacktracks = 10;
   static constexpr double kStallProgress = 1e-2;
   // Phase 2 ends once a step raises log m by less than this (m then climbs
   // on at the next path point, which starts from this one's q).
@@ -324,6 +330,7 @@ class IkSolver {
   std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_
   std::optional<Stack> given_stack_;
   VectorX qdot_, step_, top_step_, level_step_, q_trial_, q_converged_;
+  VectorX q_step_start_;  // Correct: where the last step started
   // The guard's shares of the rest (ComputeStep with cuts), one per column,
   // cut_[j] of each taken out, cut_levels_[j] the first level in it.
   MatrixX cut_steps_;

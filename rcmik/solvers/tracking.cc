@@ -195,8 +195,12 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
     s.avg_manipulability += p.manipulability;
     s.max_manipulability = std::max(s.max_manipulability, p.manipulability);
     s.min_manipulability = std::min(s.min_manipulability, p.manipulability);
-    s.avg_rcm_error_m += p.rcm_error_m;
-    s.max_rcm_error_m = std::max(s.max_rcm_error_m, p.rcm_error_m);
+    if (std::isfinite(p.rcm_error_m)) {
+      s.avg_rcm_error_m += p.rcm_error_m;
+      s.max_rcm_error_m = std::max(s.max_rcm_error_m, p.rcm_error_m);
+    } else {
+      ++s.rcm_undefined_points;
+    }
     s.avg_pose_error += p.pose_error;
     s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
     total_iterations += p.iterations;
@@ -206,7 +210,11 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   if (s.points > 0) {
     const double count = static_cast<double>(s.points);
     s.avg_manipulability /= count;
-    s.avg_rcm_error_m /= count;
+    if (s.rcm_undefined_points < s.points) {
+      s.avg_rcm_error_m /= static_cast<double>(s.points - s.rcm_undefined_points);
+    } else {
+      s.avg_rcm_error_m = s.max_rcm_error_m = std::numeric_limits<double>::quiet_NaN();
+    }
     s.avg_pose_error /= count;
     s.avg_iterations = static_cast<double>(total_iterations) / count;
   } else {

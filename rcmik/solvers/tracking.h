@@ -37,7 +37,11 @@ struct TrackSummary {
   int converged = 0;  // kConverged: the solver itself converged
   int fallback = 0;   // kFallback: the tolerances met by the restoration fallback
   double avg_manipulability = 0.0, max_manipulability = 0.0, min_manipulability = 0.0;
+  // Over the points where the RCM is defined at the returned q (NaN if at
+  // none); rcm_undefined_points counts the others (the shaft frames
+  // coincide: rcm_error_m is +inf there, numerical_error).
   double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
+  int rcm_undefined_points = 0;
   double avg_pose_error = 0.0, max_pose_error = 0.0;
   // Points whose solver's own q left the limits (> 1e-9) before Solve
   // clamped it (SolveResult::limit_violation); the returned q never does.

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/track_command.h"
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
 
@@ -283,6 +284,42 @@ TEST_F(IkCommand, ASeedWhereTheShaftVanishes) {
   const CliRun run = Rcmik("ik --urdf " + urdf + " --base base --tip tip --targets " + one_target +
                            " --seeds " + inserted + rcm + " --solver hqp");
   EXPECT_EQ(run.exit_code, kOk) << run.err;
+}
+
+// track's geometry.csv leaves p_rcm and the shaft fraction empty at a point
+// whose shaft frames coincide (the same URDF with insert = 0): the RCM is
+// undefined there (it repeated the last defined point's values).
+TEST(GeometryCsv, NoRcmWhereTheShaftFramesCoincide) {
+  const Model model = Model::FromUrdfFile(
+      std::string(RCMIK_DATA_DIR) + "/../tests/data/insertion_shaft_vanishes.urdf", "base", "tip");
+  const RcmGeometry rcm = RcmGeometry::FromLinks(model, "a", "b", Vector3(0.0, 0.0, 0.4));
+  const ScenarioInstance instance{Scenario{}, model, rcm, std::vector<Pose>(2, Pose::Identity())};
+  TrackResult result;
+  for (const double insert : {0.1, 0.0}) {
+    PointRecord p;
+    p.index = static_cast<int>(result.points.size());
+    p.q = Vector3(0.0, insert, 0.0);
+    p.trocar = rcm.p_trocar_B;
+    result.points.push_back(p);
+  }
+  std::ostringstream out;
+  cli::WriteGeometryCsv(instance, result, out);
+  std::istringstream lines(out.str());
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line + ",");  // the trailing comma keeps a last empty cell
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  for (const std::string column : {"rcm_x", "rcm_y", "rcm_z", "shaft_fraction"}) {
+    const auto at = std::find(rows[0].begin(), rows[0].end(), column) - rows[0].begin();
+    ASSERT_LT(at, static_cast<long>(rows[0].size())) << column;
+    EXPECT_FALSE(rows[1][at].empty()) << column;
+    EXPECT_TRUE(rows[2][at].empty()) << column << ": " << rows[2][at];
+  }
+  EXPECT_EQ(rows[2].size(), rows[0].size());
 }
 
 TEST_F(IkCommand, BadTargetsFile) {

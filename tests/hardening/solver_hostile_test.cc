@@ -189,6 +189,45 @@ TEST_P(HostileInputs, CoincidentShaftFramesAreNotConverged) {
   EXPECT_LT(result.solve_time_us, 1e3 * (kBudgetMs + kSlackMs));
 }
 
+// tests/data/insertion_arm.urdf: its shaft frames coincide where the
+// insertion joint (index 7) meets its lower limit.
+struct InsertionArm {
+  Model model = Model::FromUrdfFile(
+      std::string(RCMIK_DATA_DIR) + "/../tests/data/insertion_arm.urdf", "base_link", "link_ee");
+  // From a helper's sweep: wqp's steps from the seed press the insertion
+  // joint onto that limit on their way to the target.
+  RcmGeometry rcm =
+      RcmGeometry::FromLinks(model, "interface_link", "ins_link",
+                             Vector3(0.5546943460667644, 0.1305578236342508, 0.03773747932953331));
+  VectorX seed = (VectorX(10) << 0.1, 0.8, 0.1, 1.6, 0.1, 0.7, 0.1, 0.2, 0.1, -0.1).finished();
+  Pose target =
+      Pose(Eigen::Translation3d(0.552336640365488, 0.12099122737242538, 0.11226433643001887) *
+           Eigen::Quaterniond(0.06098486581593815, 0.005077510480615993, 0.9979095231231693,
+                              0.020776156738490918)
+               .normalized());
+};
+
+// A step that closes the shaft (the RCM undefined at the new q) is halved
+// back toward where it started instead of ending the point
+// numerical_error: wqp converges (it ended numerical_error at the limit
+// before), and no differential solver ends numerical_error.
+TEST(ShaftThatCloses, AStepThatClosesTheShaftIsHalvedBack) {
+  const InsertionArm arm;
+  for (const char* name : {"hqp", "hqp3", "wqp", "nsp"}) {
+    SolverSettings settings;
+    settings.max_time_ms = 1000.0;  // iterations decide
+    auto solver = CreateSolver(name);
+    solver->Setup(arm.model, arm.rcm, settings);
+    SolveResult result;
+    solver->Solve(arm.target, arm.seed, result);
+    EXPECT_NE(result.status, SolveStatus::kNumericalError) << name << ": " << result.message;
+    if (std::string(name) == "wqp") {
+      EXPECT_EQ(result.status, SolveStatus::kConverged);
+    }
+    EXPECT_TRUE(std::isfinite(result.rcm_error)) << name;
+  }
+}
+
 // A chain with fewer joints (6: data/urdf/test_mixed.urdf) than the NLPs
 // have equality constraints with an RCM (6 pose + 2 RCM): Setup may refuse
 // it with an InputError (nlopt: SLSQP needs as many variables as
@@ -324,6 +363,35 @@ TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
   for (int i = 0; i < 7; ++i) EXPECT_EQ(track.seeds[i], expected[i]) << "point " << i;
   EXPECT_EQ(track.result.summary.converged, 4);
   EXPECT_EQ(track.result.summary.joint_limit_violations, 0);
+}
+
+// A point that ends where the RCM is undefined (a scripted answer with the
+// insertion joint at the limit that closes the shaft) is counted apart: the
+// RCM error's average and maximum are over the other points.
+TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
+  const InsertionArm arm;
+  Scenario scenario;
+  scenario.name = "insertion_arm";
+  scenario.start = StartMode::kQ0;
+  scenario.q0 = arm.seed;
+  scenario.rcm = RcmSpec{arm.rcm.p_trocar_B, "interface_link", "ins_link", std::nullopt};
+  VectorX closed = arm.seed;
+  closed[7] = 0.0;  // the insertion joint at its lower limit: the shaft frames coincide
+  const std::vector<VectorX> answers = {arm.seed, closed, arm.seed};
+  const ScenarioInstance instance{scenario, arm.model, arm.rcm, std::vector<Pose>(3, arm.target)};
+  ScriptedSolver solver(answers, /*failing=*/{});
+  solver.Setup(instance.model, instance.rcm, scenario.solver);
+  const TrackResult result = TrackPath(solver, instance);
+  ASSERT_EQ(result.points.size(), 3u);
+  EXPECT_EQ(result.points[1].status, SolveStatus::kNumericalError);  // Solve's FK check
+  EXPECT_EQ(result.points[1].rcm_error_m, kInf);
+  const TrackSummary& s = result.summary;
+  EXPECT_EQ(s.rcm_undefined_points, 1);
+  EXPECT_TRUE(std::isfinite(s.avg_rcm_error_m));
+  EXPECT_DOUBLE_EQ(s.avg_rcm_error_m,
+                   0.5 * (result.points[0].rcm_error_m + result.points[2].rcm_error_m));
+  EXPECT_DOUBLE_EQ(s.max_rcm_error_m,
+                   std::max(result.points[0].rcm_error_m, result.points[2].rcm_error_m));
 }
 
 // `seeding: predicted` predicts only from two consecutive points that met
