@@ -149,8 +149,15 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
   result.rcm_error = evaluation_->rcm_error();
   result.manipulability = evaluation_->manipulability();
   result.min_clearance = evaluation_->min_clearance();
-  // kConverged and kFallback both claim the tolerances.
-  if (result.status == SolveStatus::kConverged && !evaluation_->Converged()) {
+  // kConverged and kFallback both claim the tolerances; no other status but
+  // kNumericalError may leave the RCM undefined.
+  if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) {
+    if (result.status != SolveStatus::kNumericalError) {
+      result.status = SolveStatus::kNumericalError;
+      result.message =
+          "the shaft frames coincide at the returned configuration: the RCM is undefined";
+    }
+  } else if (result.status == SolveStatus::kConverged && !evaluation_->Converged()) {
     result.status = SolveStatus::kNumericalError;
     result.message = "the solver reported convergence that forward kinematics does not confirm";
   } else if (result.status == SolveStatus::kFallback && !evaluation_->Converged()) {
@@ -483,7 +490,11 @@ void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
     if (ComputeStep(result, /*split=*/true, has_top, max_alpha) != StepStatus::kOk || !has_top) {
       return;
     }
-    result.limit_clamps += TrialPoint(result.q, 0.0, /*with_top=*/true) ? 1 : 0;
+    const bool clamped = TrialPoint(result.q, 0.0, /*with_top=*/true);
+    evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
+    if (evaluation_->has_rcm() && !evaluation_->rcm_valid())
+      return;  // a step that closes the shaft
+    result.limit_clamps += clamped ? 1 : 0;
     result.q = q_trial_;
   }
 }

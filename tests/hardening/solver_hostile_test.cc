@@ -367,7 +367,9 @@ TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
 
 // A point that ends where the RCM is undefined (a scripted answer with the
 // insertion joint at the limit that closes the shaft) is counted apart: the
-// RCM error's average and maximum are over the other points.
+// RCM error's average and maximum are over the other points. Its status is
+// numerical_error whatever the solver said (point 3 fails max_iterations at
+// the lower limits, where the shaft is closed too).
 TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
   const InsertionArm arm;
   Scenario scenario;
@@ -377,16 +379,18 @@ TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
   scenario.rcm = RcmSpec{arm.rcm.p_trocar_B, "interface_link", "ins_link", std::nullopt};
   VectorX closed = arm.seed;
   closed[7] = 0.0;  // the insertion joint at its lower limit: the shaft frames coincide
-  const std::vector<VectorX> answers = {arm.seed, closed, arm.seed};
-  const ScenarioInstance instance{scenario, arm.model, arm.rcm, std::vector<Pose>(3, arm.target)};
-  ScriptedSolver solver(answers, /*failing=*/{});
+  const std::vector<VectorX> answers = {arm.seed, closed, arm.seed, arm.seed};
+  const ScenarioInstance instance{scenario, arm.model, arm.rcm, std::vector<Pose>(4, arm.target)};
+  ScriptedSolver solver(answers, /*failing=*/{3});
   solver.Setup(instance.model, instance.rcm, scenario.solver);
   const TrackResult result = TrackPath(solver, instance);
-  ASSERT_EQ(result.points.size(), 3u);
-  EXPECT_EQ(result.points[1].status, SolveStatus::kNumericalError);  // Solve's FK check
-  EXPECT_EQ(result.points[1].rcm_error_m, kInf);
+  ASSERT_EQ(result.points.size(), 4u);
+  for (const int i : {1, 3}) {
+    EXPECT_EQ(result.points[i].status, SolveStatus::kNumericalError) << i;  // Solve's FK check
+    EXPECT_EQ(result.points[i].rcm_error_m, kInf) << i;
+  }
   const TrackSummary& s = result.summary;
-  EXPECT_EQ(s.rcm_undefined_points, 1);
+  EXPECT_EQ(s.rcm_undefined_points, 2);
   EXPECT_TRUE(std::isfinite(s.avg_rcm_error_m));
   EXPECT_DOUBLE_EQ(s.avg_rcm_error_m,
                    0.5 * (result.points[0].rcm_error_m + result.points[2].rcm_error_m));
