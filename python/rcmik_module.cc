@@ -138,12 +138,24 @@ VectorX Values(const py::handle& values, const std::string& name, Eigen::Index e
 
 Vector3 Point(const py::handle& values, const std::string& name) { return Values(values, name, 3); }
 
-// A Python int (not a bool) that fits an int, or a ValueError naming it.
+// A Python or numpy bool (numpy's has __index__, and is no Python bool).
+bool IsBool(const py::handle& value) {
+  return py::isinstance<py::bool_>(value) ||
+         py::cast<std::string>(py::type::of(value).attr("__name__")) == "bool_";
+}
+
+// An integer that fits an int, or a ValueError naming it: a Python int or
+// any integer type with __index__ (numpy's), not a bool.
 int Integer(const py::handle& value, const std::string& name) {
-  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value)) {
+  if (IsBool(value) || PyFloat_Check(value.ptr()) || !PyIndex_Check(value.ptr())) {
     Fail(name + ": expected an integer, got " + std::string(py::repr(value)));
   }
-  const long long v = PyLong_AsLongLong(value.ptr());
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!index) {
+    PyErr_Clear();
+    Fail(name + ": expected an integer, got " + std::string(py::repr(value)));
+  }
+  const long long v = PyLong_AsLongLong(index.ptr());
   if ((v == -1 && PyErr_Occurred() != nullptr) || v < std::numeric_limits<int>::min() ||
       v > std::numeric_limits<int>::max()) {
     PyErr_Clear();
@@ -234,7 +246,15 @@ py::dict PointsDict(const TrackResult& result) {
 }
 
 TrackOutput Track(const Scenario& scenario, const std::string& solver,
-                  std::optional<bool> manipulability, const py::object& points_value) {
+                  const py::object& manipulability_value, const py::object& points_value) {
+  std::optional<bool> manipulability;
+  if (!manipulability_value.is_none()) {
+    if (!IsBool(manipulability_value)) {
+      Fail("manipulability: expected None, True or False, got " +
+           std::string(py::repr(manipulability_value)));
+    }
+    manipulability = PyObject_IsTrue(manipulability_value.ptr()) == 1;
+  }
   std::optional<int> points;
   if (!points_value.is_none()) points = Integer(points_value, "points");
   if (points && *points < 1) {
@@ -251,24 +271,42 @@ TrackOutput Track(const Scenario& scenario, const std::string& solver,
   return TrackOutput{py::cast<py::dict>(ToPython(summary, false)), PointsDict(result)};
 }
 
+// A dict key that must be a string, or a ValueError naming the dict.
+std::string Key(const py::handle& key, const std::string& dict) {
+  if (!py::isinstance<py::str>(key)) {
+    Fail(dict + ": keys must be strings, got " + std::string(py::repr(key)));
+  }
+  return py::cast<std::string>(key);
+}
+
 // The scenario file's `solver:` keys (docs/scenarios.md) as a dict.
 SolverSettings SettingsFromDict(const py::dict& d) {
   SolverSettings s;
   const auto number = [](const py::handle& v, const std::string& key) {
-    if (py::isinstance<py::bool_>(v) ||
-        !(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))) {
+    // A Python float or int, or numpy's (np.float64 is a float, np.int64 has __index__).
+    if (IsBool(v) || !(PyFloat_Check(v.ptr()) || PyIndex_Check(v.ptr()))) {
       Fail("settings." + key + ": expected a number, got " + std::string(py::repr(v)));
     }
-    return py::cast<double>(v);
+    if (PyFloat_Check(v.ptr())) return py::cast<double>(v);
+    const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+    const double value = index ? PyLong_AsDouble(index.ptr()) : 0.0;
+    if (!index || PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      Fail("settings." + key + ": number out of range, got " + std::string(py::repr(v)));
+    }
+    return value;
   };
   const auto integer = [](const py::handle& v, const std::string& key) {
     return Integer(v, "settings." + key);
   };
   for (const auto& [key_handle, value] : d) {
-    const std::string key = py::cast<std::string>(key_handle);
+    const std::string key = Key(key_handle, "settings");
     if (key == "gains") {
+      if (!py::isinstance<py::dict>(value)) {
+        Fail("settings.gains: expected a dict of gains, got " + std::string(py::repr(value)));
+      }
       for (const auto& [gain_handle, gain] : py::cast<py::dict>(value)) {
-        const std::string name = py::cast<std::string>(gain_handle);
+        const std::string name = Key(gain_handle, "settings.gains");
         // The scenario file's solver.gains names (rcmik/problems/settings.h).
         const std::pair<const char*, double TaskGains::*> fields[] = {
             {"K_t1", &TaskGains::K_t1}, {"K_t2", &TaskGains::K_t2}, {"K_t3", &TaskGains::K_t3},
@@ -295,8 +333,10 @@ SolverSettings SettingsFromDict(const py::dict& d) {
     } else if (key == "max_time_ms") {
       s.max_time_ms = number(value, key);
     } else if (key == "manipulability") {
-      if (!py::isinstance<py::bool_>(value)) Fail("settings.manipulability: expected a bool");
-      s.manipulability = py::cast<bool>(value);
+      if (!IsBool(value)) {
+        Fail("settings.manipulability: expected a bool, got " + std::string(py::repr(value)));
+      }
+      s.manipulability = PyObject_IsTrue(value.ptr()) == 1;
     } else if (key == "max_step") {
       s.max_step = number(value, key);
     } else if (key == "manipulability_steps") {
@@ -328,9 +368,13 @@ class PySolver {
     std::optional<RcmGeometry> geometry;
     std::string shaft_from, shaft_to;
     if (!rcm.is_none()) {
+      if (!py::isinstance<py::dict>(rcm)) {
+        Fail("rcm: expected None or a dict {trocar, shaft_from, shaft_to}, got " +
+             std::string(py::repr(rcm)));
+      }
       const py::dict r = py::cast<py::dict>(rcm);
       for (const auto& [key, value] : r) {
-        const std::string k = py::cast<std::string>(key);
+        const std::string k = Key(key, "rcm");
         if (k != "trocar" && k != "shaft_from" && k != "shaft_to") {
           Fail("rcm." + k + ": unknown key (expected one of: trocar, shaft_from, shaft_to)");
         }
@@ -338,10 +382,20 @@ class PySolver {
       for (const char* k : {"trocar", "shaft_from", "shaft_to"}) {
         if (!r.contains(k)) Fail(std::string("rcm: missing key ") + k);
       }
+      for (const char* k : {"shaft_from", "shaft_to"}) {
+        if (!py::isinstance<py::str>(r[k])) {
+          Fail(std::string("rcm.") + k + ": expected a link name, got " +
+               std::string(py::repr(r[k])));
+        }
+      }
       shaft_from = py::cast<std::string>(r["shaft_from"]);
       shaft_to = py::cast<std::string>(r["shaft_to"]);
       geometry =
           RcmGeometry::FromLinks(*model_, shaft_from, shaft_to, Point(r["trocar"], "rcm.trocar"));
+    }
+    if (!settings.is_none() && !py::isinstance<py::dict>(settings)) {
+      Fail("settings: expected None or a dict of solver settings, got " +
+           std::string(py::repr(settings)));
     }
     const SolverSettings s =
         settings.is_none() ? SolverSettings{} : SettingsFromDict(py::cast<py::dict>(settings));

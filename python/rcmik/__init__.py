@@ -16,8 +16,9 @@ line's message.
 
 import os
 
-from ._rcmik import Chain, Scenario, TrackResult, kinematics, load_chain, solvers
+from ._rcmik import Chain, Scenario, TrackResult, kinematics, solvers
 from ._rcmik import _Solver
+from ._rcmik import load_chain as _load_chain
 from ._rcmik import load_scenario as _load_scenario
 from ._rcmik import _scenario_from_yaml, _track
 
@@ -33,6 +34,14 @@ __all__ = [
     "solvers",
     "track",
 ]
+
+
+def load_chain(urdf, base, tip):
+    """The chain of a URDF file from link `base` to link `tip`."""
+    for key, value in (("base", base), ("tip", tip)):
+        if not isinstance(value, str):
+            raise ValueError(f"{key}: expected a link name, got {value!r}")
+    return _load_chain(os.fspath(urdf), base, tip)
 
 
 def load_scenario(path):
@@ -52,7 +61,8 @@ def scenario_from_dict(d, base_dir=None, name="<dict>"):
 
     if not isinstance(d, dict):
         raise ValueError(f"{name}: expected a dict of scenario keys, got {type(d).__name__}")
-    text = yaml.safe_dump(_plain(d), default_flow_style=None, sort_keys=False)
+    text = yaml.dump(_plain(d), Dumper=_quoting_dumper(), default_flow_style=None,
+                     sort_keys=False)
     return _scenario_from_yaml(text, name, os.fspath(base_dir) if base_dir is not None else "")
 
 
@@ -97,7 +107,22 @@ def _yaml_text(value, key):
         raise ValueError(f"Solver {key}: expected a list (or YAML text), got {type(value).__name__}")
     import yaml  # python3-yaml
 
-    return yaml.safe_dump(_plain(value), default_flow_style=True)
+    return yaml.dump(_plain(value), Dumper=_quoting_dumper(), default_flow_style=True)
+
+
+def _quoting_dumper():
+    """A YAML dumper that quotes every string, so that a Python str is read
+    as a string, as a quoted value of a scenario file is: PyYAML leaves
+    '1e-5' unquoted (YAML 1.1 reads it as a string), and the loader would
+    take it for a number, while it quotes '0.00001'."""
+    import yaml  # python3-yaml
+
+    class QuotingDumper(yaml.SafeDumper):
+        pass
+
+    QuotingDumper.add_representer(
+        str, lambda dumper, s: dumper.represent_scalar("tag:yaml.org,2002:str", s, style='"'))
+    return QuotingDumper
 
 
 def _plain(value):

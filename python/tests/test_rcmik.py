@@ -253,6 +253,46 @@ def test_bad_input_raises_value_error():
         solver.set_trocar(TROCAR)
 
 
+def test_argument_types(kc2_helix):
+    """numpy integers and paths are taken as Python's are; arguments of the
+    wrong kind are ValueErrors naming the argument (from a helper's sweep:
+    np.int64 was 'expected an integer, got 3', the others pybind11's or
+    dict()'s TypeError)."""
+    import pathlib
+
+    chain = rcmik.load_chain(pathlib.Path(KC2), "base_link", "link_ee")
+    assert chain.n == 11
+    result = rcmik.track(KC2_HELIX, "hqp", manipulability=np.False_, points=np.int64(3))
+    assert result.summary["points"] == 3 and result.summary["manipulability"] is False
+    rcmik.Solver("hqp", chain, settings={"max_iterations": np.int64(5), "dt": np.int32(1),
+                                         "manipulability": np.True_})
+    with pytest.raises(ValueError, match="points: expected an integer, got 3.0"):
+        rcmik.track(KC2_HELIX, "hqp", points=np.float64(3.0))
+    with pytest.raises(ValueError, match="settings.max_iterations: expected an integer"):
+        rcmik.Solver("hqp", chain, settings={"max_iterations": np.True_})
+    with pytest.raises(ValueError, match="manipulability: expected None, True or False, got 'on'"):
+        rcmik.track(KC2_HELIX, "hqp", manipulability="on", points=2)
+    with pytest.raises(ValueError, match=r"rcm: expected None or a dict"):
+        rcmik.Solver("hqp", chain, [1, 2, 3])
+    with pytest.raises(ValueError, match="rcm.shaft_from: expected a link name"):
+        rcmik.Solver("hqp", chain, {"trocar": TROCAR, "shaft_from": 1, "shaft_to": "x"})
+    with pytest.raises(ValueError, match="settings: expected None or a dict"):
+        rcmik.Solver("hqp", chain, None, [1])
+    with pytest.raises(ValueError, match="settings.gains: expected a dict"):
+        rcmik.Solver("hqp", chain, settings={"gains": 1.0})
+    with pytest.raises(ValueError, match="settings: keys must be strings"):
+        rcmik.Solver("hqp", chain, settings={1: 1.0})
+    with pytest.raises(ValueError, match="tip: expected a link name"):
+        rcmik.load_chain(KC2, "base_link", None)
+    # A number given as a Python string is a quoted number, however written
+    # ('1e-5' was taken as a number, '0.00001' refused).
+    _, keys = kc2_helix
+    for text in ("1e-5", "1e3", "0.00001", "10"):
+        bad = dict(keys, solver=dict(keys["solver"], max_error=text))
+        with pytest.raises(ValueError, match="solver.max_error: expected a number, got the string"):
+            rcmik.scenario_from_dict(bad)
+
+
 @pytest.mark.parametrize("name", ["hqp", "nsp", "ceres"])
 def test_solver_object(name, kc2_helix):
     if name not in dict(rcmik.solvers()):
