@@ -109,11 +109,14 @@ std::vector<std::string> Differences(const ScenarioInstance& instance,
     differences.push_back(line + ".");
   }
   if (scenario.start == StartMode::kFirstPoint) {
-    differences.push_back(
+    // The reason only where the tables file gives one (start_note): it was
+    // measured for that file.
+    std::string line =
         "every solver starts from one common solve of the first path point from q0 "
-        "(`start: first_point`, by rcmik's Levenberg-Marquardt IK, not timed), not from q0 as in "
-        "the paper: from q0 the differential solvers stop in a local minimum at the joint limits "
-        "(docs/scenarios.md, \"Start of kc2_helix_rcm\").");
+        "(`start: first_point`, by rcmik's Levenberg-Marquardt IK, not timed)";
+    if (paper) line += ", not from q0 as in the paper";
+    if (paper && !paper->start_note.empty()) line += ": " + paper->start_note;
+    differences.push_back(line + ".");
   }
   const TaskGains defaults;
   const auto table =

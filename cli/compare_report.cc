@@ -121,6 +121,7 @@ PublishedTables LoadPublishedTables(const std::string& file) {
     if (node["orientation_note"]) {
       s.orientation_note = Text(node["orientation_note"], file, key + ".orientation_note");
     }
+    if (node["start_note"]) s.start_note = Text(node["start_note"], file, key + ".start_note");
     tables.scenarios[name] = s;
   }
   return tables;

@@ -28,6 +28,7 @@ struct PublishedScenario {
   PublishedRun off, on;
   std::optional<double> avg_manipulability_change_percent;  // as the paper's text states it
   std::string orientation_note;  // rcmik's: why the file's R_d departs from the stated one ("")
+  std::string start_note;        // rcmik's: why the file starts from its first point ("")
 };
 
 struct PublishedTables {

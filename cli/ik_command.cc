@@ -87,7 +87,7 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
   int line_number = 0;
   bool seen_content = false;
   while (std::getline(in, line)) {
-    ++line_number;
+    if (++line_number == 1) DropByteOrderMark(line);
     const std::string content = Trim(line);
     if (content.empty() || content.front() == '#') continue;
     const std::string where = file + ":" + std::to_string(line_number) + ": ";

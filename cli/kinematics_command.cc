@@ -37,7 +37,9 @@ nlohmann::ordered_json KinematicsJson(const Model& model, const Eigen::Ref<const
                                                    rcm_links->shaft_to, rcm_links->trocar);
     RcmState state(model);
     if (!ComputeRcm(model, data, rcm, state)) {
-      throw UsageError("--shaft-from '" + rcm_links->shaft_from + "' and --shaft-to '" +
+      // Worded for the command line and Python alike (--shaft-from /
+      // --shaft-to, shaft=(shaft_from, shaft_to)).
+      throw UsageError("the shaft links '" + rcm_links->shaft_from + "' and '" +
                        rcm_links->shaft_to +
                        "' have coincident origins at this q: the shaft line is undefined");
     }

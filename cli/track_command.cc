@@ -141,7 +141,15 @@ TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string
   }
   SolverSettings settings = instance.scenario.solver;
   if (manipulability) settings.manipulability = *manipulability;
-  SetupForScenario(*solver, instance, settings);
+  try {
+    SetupForScenario(*solver, instance, settings);
+  } catch (const InputError& e) {
+    // A solver that cannot take the scenario's stack says so without the file.
+    const std::string& file = instance.scenario.file;
+    const std::string what = e.what();
+    if (file.empty() || what.rfind(file, 0) == 0) throw;
+    throw InputError(file + ": " + what);
+  }
   TrackResult result = TrackPath(*solver, instance);
   if (!out.empty()) {
     std::ofstream points = OpenForWriting(out, "points.csv");

@@ -11,7 +11,9 @@
 # optimisation; avg_rcm_error_mm is in millimetres, pose errors are |log6|.
 # `orientation_note` (optional, rcmik's, not the paper's) says why a scenario
 # file's target orientation departs from the stated R_d; compare prints it
-# after the departure it measures from the file.
+# after the departure it measures from the file. `start_note` (optional,
+# rcmik's) says why a scenario file starts from a common solve of its first
+# point (`start: first_point`) instead of the paper's q0.
 source: "Colan, Davila and Hasegawa, Manipulability maximization in constrained inverse kinematics of surgical robots, Tables II and III"
 orientation: [[1, 0, 0], [0, 0, 1], [0, -1, 0]]  # R_d as the paper states it for all four runs (R_up)
 # The names the paper's setup uses for the two orientations (docs/scenarios.md,
@@ -41,6 +43,7 @@ scenarios:
     off: {avg_manipulability: 0.437, max_manipulability: 0.472, avg_rcm_error_mm: 0.0049, avg_pose_error: 0.7e-6}
     on: {avg_manipulability: 0.483, max_manipulability: 0.512, avg_rcm_error_mm: 0.0070, avg_pose_error: 0.6e-6}
     avg_manipulability_change_percent: 11
+    start_note: "from q0 the differential solvers stop in a local minimum at the joint_4 and yaw limits (docs/scenarios.md, \"Start of kc2_helix_rcm\")"
   kc1_lissajous:
     table: III
     chain: KC-1

@@ -103,6 +103,10 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
   return path;
 }
 
+void DropByteOrderMark(std::string& first_line) {
+  if (first_line.rfind("\xEF\xBB\xBF", 0) == 0) first_line.erase(0, 3);
+}
+
 std::vector<Pose> CsvPath(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open CSV path file");
@@ -113,7 +117,7 @@ std::vector<Pose> CsvPath(const std::string& file) {
   bool seen_content = false;
   std::string header;  // the first content line, if taken as a header
   while (std::getline(in, line)) {
-    ++line_number;
+    if (++line_number == 1) DropByteOrderMark(line);
     const std::string_view content = Trim(line);
     if (content.empty() || content.front() == '#') continue;
     const std::string where = file + ":" + std::to_string(line_number) + ": ";

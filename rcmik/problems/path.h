@@ -37,6 +37,11 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
 // non-number, non-finite value, zero quaternion) or when there is no pose.
 std::vector<Pose> CsvPath(const std::string& file);
 
+// Removes a UTF-8 byte order mark from the first line of a CSV file (a
+// spreadsheet's "CSV UTF-8" export writes one), which would otherwise be
+// part of the first field. Every CSV reader calls it on its first line.
+void DropByteOrderMark(std::string& first_line);
+
 // Builds the path of a spec; `points_override` > 0 replaces N (helix, lissajous)
 // or keeps the first N poses (csv).
 std::vector<Pose> MakePath(const PathSpec& spec, int points_override = 0);

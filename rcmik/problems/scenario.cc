@@ -568,10 +568,21 @@ void CheckSolver(const Scenario& scenario) {
   }
 }
 
-// YAML text as a node; a syntax error names `source`, line and column.
+// YAML text as a node; a syntax error names `source`, line and column. A
+// file holds one document: a second one (after "---") would not be read,
+// so it is an error (an empty one, a trailing "---", is not).
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    for (std::size_t i = 1; i < documents.size(); ++i) {
+      if (documents[i].IsNull()) continue;
+      const YAML::Mark mark = documents[i].Mark();
+      throw InputError(
+          source + ": a second YAML document" +
+          (mark.is_null() ? std::string() : " at line " + std::to_string(mark.line + 1)) +
+          " (one document is read: this one would be ignored)");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::Exception& e) {
     std::string where;
     if (!e.mark.is_null()) {

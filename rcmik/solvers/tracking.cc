@@ -118,7 +118,9 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
     throw InputError(scenario.file + ": start: first_point: the solve of the first path point " +
                      "from q0 did not converge in " + std::to_string(iterations) +
                      " iterations (pose error " + FormatNumber(problem.pose_error()) +
-                     ", RCM error " + FormatNumber(problem.rcm_error()) + " m)");
+                     ", max_error " + FormatNumber(scenario.solver.max_error) + "; RCM error " +
+                     FormatNumber(problem.rcm_error()) + " m, rcm_error_max " +
+                     FormatNumber(scenario.solver.rcm_error_max) + " m)");
   }
   return HoldConstraints(instance, q, "first_point");
 }

@@ -625,6 +625,29 @@ TEST_F(CompareTest, WithoutThePapersScenariosNoPublishedValuesAreClaimed) {
   EXPECT_EQ(TableAfter(kc1, "## Change of average manipulability")[1][0], kPublishedLabel);
 }
 
+// `start: first_point` is stated for every file that sets it; the reason
+// (start_note) only for the paper file whose reason was measured.
+TEST_F(CompareTest, FirstPointStartAndItsReasonComeFromTheData) {
+  std::stringstream progress;
+  std::string text = ReadFile(Scenario("kc1_helix_rcm"));
+  text.replace(text.find("urdf: ../urdf/"), 14, "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
+  text.replace(text.find("\nq0:"), 4, "\nstart: first_point\nq0:");
+  fs::create_directories(dir_ / "edited");
+  std::ofstream(dir_ / "edited" / "kc1_first_point.yaml") << text;
+  CompareArguments args = Reduced("own");
+  args.scenarios = {(dir_ / "edited" / "kc1_first_point.yaml").string(), Scenario("kc2_helix_rcm")};
+  args.solvers = {"hqp"};
+  RunCompare(args, progress);
+  const std::string md = ReadFile(dir_ / "own" / "results.md");
+  EXPECT_THAT(md, HasSubstr("- `kc1_first_point`: every solver starts from one common solve of the "
+                            "first path point from q0 (`start: first_point`, by rcmik's "
+                            "Levenberg-Marquardt IK, not timed).\n"));
+  EXPECT_THAT(md, HasSubstr("- `kc2_helix_rcm`: every solver starts from one common solve of the "
+                            "first path point from q0 (`start: first_point`, by rcmik's "
+                            "Levenberg-Marquardt IK, not timed), not from q0 as in the paper: from "
+                            "q0 the differential solvers stop in a local minimum"));
+}
+
 TEST_F(CompareTest, OrientationDepartureAndItsReasonComeFromTheData) {
   CompareArguments args = Reduced("out");
   args.scenarios = {Scenario("kc1_lissajous"), Scenario("kc2_lissajous")};

@@ -181,7 +181,7 @@ TEST(CliRcmTest, CoincidentShaftFrames) {
   ExpectError(Rcmik(dir, "kinematics --urdf " + urdf +
                              " --base base --tip tip --q 0,0,0,0,0,0,0,0 --trocar 0,0,0.35 "
                              "--shaft-from shaft_a --shaft-to shaft_b"),
-              kUsage, "'shaft_a' and --shaft-to 'shaft_b' have coincident origins");
+              kUsage, "the shaft links 'shaft_a' and 'shaft_b' have coincident origins");
 }
 
 // ---- Scenario files through `rcmik track` ----
@@ -194,6 +194,15 @@ TEST(CliScenarioTest, MissingFile) {
   const TempDir dir;
   const std::string file = (dir.path() / "nothere.yaml").string();
   ExpectError(Rcmik(dir, Track(file)), kInputFile, file + ": scenario file not found");
+}
+
+// A solver that cannot take the scenario's stack (nsp and a distance
+// constraint): the message names the file (it began with "nsp: ").
+TEST(CliScenarioTest, ASolverThatRefusesTheStackNamesTheFile) {
+  const TempDir dir;
+  const std::string file = DataFile("scenarios/kc2_helix_tissue_plane.yaml");
+  ExpectError(Rcmik(dir, Track(file, "nsp")), kInputFile,
+              file + ": nsp: constraints[0] 'distance' is an inequality");
 }
 
 // One edit of kc1_helix_rcm.yaml and the message after "<file>: ".

@@ -211,6 +211,18 @@ TEST_F(CsvPathTest, ReadsRowsWithHeaderCommentsBlankLinesAndCrLf) {
   ExpectRotation(path[2], Matrix3::Identity());  // normalised on load
 }
 
+// A spreadsheet's UTF-8 export begins with a byte order mark: it is not
+// part of the first field, with a header or without (it made the first
+// number "\xEF\xBB\xBF0.1", not a number).
+TEST_F(CsvPathTest, AByteOrderMarkIsNotPartOfTheFirstField) {
+  for (const std::string header : {"", "x,y,z,qw,qx,qy,qz\n"}) {
+    const std::vector<Pose> path =
+        CsvPath(Write("bom.csv", "\xEF\xBB\xBF" + header + "0.1,0.2,0.3,1,0,0,0\n"));
+    ASSERT_EQ(path.size(), 1u) << header;
+    ExpectPosition(path[0], Vector3(0.1, 0.2, 0.3));
+  }
+}
+
 TEST_F(CsvPathTest, TheHeaderIsOptional) {
   const std::string file = Write("ok.csv", "1,2,3,0,0,0,1\n4,5,6,0,0,0,-1\n");
   const std::vector<Pose> path = CsvPath(file);

@@ -357,6 +357,9 @@ TEST_F(ScenarioFileTest, MissingFileEmptyFileAndSyntaxErrors) {
   EXPECT_THAT(LoadError("chain:\n  urdf: a\n bad indentation: 1\n"),
               HasSubstr("case.yaml: YAML syntax error at line 3"));
   EXPECT_THAT(LoadError("- 1\n- 2\n"), HasSubstr("case.yaml: expected a mapping, got a list"));
+  // A second document would not be read (it was ignored); a trailing "---" is no document.
+  EXPECT_THAT(LoadError("description: a\n---\ncolour: red\n"),
+              HasSubstr("case.yaml: a second YAML document at line 3"));
   EXPECT_THAT(LoadError("just text\n"),
               HasSubstr("case.yaml: expected a mapping, got 'just text'"));
 }

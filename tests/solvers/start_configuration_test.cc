@@ -82,6 +82,20 @@ TEST(FirstPointStart, HoldsTheScenarioConstraints) {
   EXPECT_LT(errors.pose, 0.05);  // as close as the plane allows (measured 0.015)
 }
 
+// A first point the restoration cannot meet (tolerances below rounding):
+// the message gives the errors beside the tolerances they missed (it gave
+// "pose error 1e-16, RCM error 0 m" alone, which reads as converged).
+TEST(FirstPointStart, AFailureNamesTheTolerances) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc2_helix_rcm.yaml");
+  ASSERT_EQ(scenario.start, StartMode::kFirstPoint);
+  scenario.solver.max_error = 1e-300;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 3);
+  const std::string message = InputErrorMessage([&] { StartConfiguration(instance); });
+  EXPECT_THAT(message, HasSubstr("start: first_point: the solve of the first path point"));
+  EXPECT_THAT(message, HasSubstr("max_error 1e-300"));
+  EXPECT_THAT(message, HasSubstr("rcm_error_max 1e-05 m"));
+}
+
 TEST(AutoStart, AScenarioWithoutQ0StartsOnTheFirstPointThroughTheTrocar) {
   const Scenario scenario = LoadScenario(AutoFile());
   EXPECT_EQ(scenario.start, StartMode::kAuto);  // the default without q0
