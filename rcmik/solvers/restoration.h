@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <vector>
 
 #include "rcmik/problems/ik_problem.h"
@@ -43,14 +44,16 @@ class Restoration {
   // Sizes everything for `problem` and its stack (must outlive this object).
   void Setup(IkEvaluation& problem);
   // Minimises (1/2)|r(q)|^2 over the rows above from q (updated in place)
-  // until IkEvaluation::Converged, kMaxIterations LM iterations, a stall, or
-  // out_of_time() returns true. Returns true if converged; `iterations`
-  // counts the LM iterations.
+  // until IkEvaluation::Converged, min(kMaxIterations, max_iterations) LM
+  // iterations, a stall, or out_of_time() returns true. Returns true if
+  // converged; `iterations` counts the LM iterations.
   template <typename OutOfTime>
-  bool Run(const Pose& X_BEd, VectorX& q, int& iterations, const OutOfTime& out_of_time) {
+  bool Run(const Pose& X_BEd, VectorX& q, int& iterations, const OutOfTime& out_of_time,
+           int max_iterations = kMaxIterations) {
     iterations = 0;
     if (!Begin(X_BEd, q)) return false;
-    while (!converged_ && iterations < kMaxIterations && !out_of_time()) {
+    const int cap = std::min(kMaxIterations, max_iterations);
+    while (!converged_ && iterations < cap && !out_of_time()) {
       ++iterations;
       if (!Iterate(X_BEd, q)) break;
     }
@@ -67,20 +70,20 @@ class Restoration {
   double Violation() const;
 
   // The fallback of every NLP backend after a failed first attempt (in
-  // `result`): restore from `seed`, then solve(result) from the restored
-  // point (SolveFromRestored: kConverged only if that solve converged,
-  // else the restored point as kFallback). If the restoration fails, the
-  // first attempt stands.
+  // `result`): restore from `seed`, then solve(result, spent) from the
+  // restored point (SolveFromRestored: kConverged only if that solve
+  // converged, else the restored point as kFallback), within max_iterations
+  // for all of them. If the restoration fails, the first attempt stands.
   template <typename Solve, typename OutOfTime>
   void RetryFromRestoredSeed(const Pose& X_BEd, const VectorX& seed, SolveResult& result,
-                             const Solve& solve, const OutOfTime& out_of_time) {
+                             const Solve& solve, const OutOfTime& out_of_time, int max_iterations) {
     first_q_ = result.q;
     const SolveStatus first_status = result.status;
     const char* first_message = result.message;
     const int first_iterations = result.iterations;
     result.q = seed;
     int iterations = 0;
-    if (!Run(X_BEd, result.q, iterations, out_of_time)) {
+    if (!Run(X_BEd, result.q, iterations, out_of_time, max_iterations - first_iterations)) {
       result.q = first_q_;
       result.status = first_status;
       result.message = first_message;
@@ -90,14 +93,15 @@ class Restoration {
     SolveFromRestored(result, solve, first_iterations + iterations);
   }
 
-  // solve(result) from the restored point in result.q; if that does not
-  // converge, the restored point itself is returned as kFallback (it meets
-  // the tolerances; IkSolver::Solve re-checks them by forward kinematics)
-  // with the backend's own status in `message` (FallbackMessage).
+  // solve(result, earlier_iterations) from the restored point in result.q
+  // (it sets result.iterations to its own); if that does not converge, the
+  // restored point itself is returned as kFallback (it meets the
+  // tolerances; IkSolver::Solve re-checks them by forward kinematics) with
+  // the backend's own status in `message` (FallbackMessage).
   template <typename Solve>
   void SolveFromRestored(SolveResult& result, const Solve& solve, int earlier_iterations) {
     restored_q_ = result.q;
-    solve(result);
+    solve(result, earlier_iterations);
     result.iterations += earlier_iterations;
     if (result.status != SolveStatus::kConverged) {
       result.message = FallbackMessage(result.status);

@@ -50,7 +50,8 @@
 // that ends unconverged then takes up to kHoldSteps steps of the blocking
 // levels but the lowest (with three or more), then as many of the top level
 // alone, so that its RCM error is back under tolerance where the RCM can be
-// met (such a Solve may overrun max_time_ms by those steps).
+// met (such a Solve may overrun max_time_ms and max_iterations by those
+// steps, which its iteration count includes).
 #pragma once
 
 #include <atomic>

@@ -294,8 +294,10 @@ CeresSolver::Outcome CeresSolver::Minimise(const Pose& X_BEd, bool optimise, Sol
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   options.num_threads = 1;
-  options.max_num_iterations =
-      std::max(1, std::min(settings().max_iterations, 1000) - result.iterations);
+  // What is left of the backend's budget (and of 1000 per solve).
+  const int iterations_left = std::min(backend_iterations(), 1000) - result.iterations;
+  if (iterations_left <= 0) return Outcome::kIterationBudget;
+  options.max_num_iterations = iterations_left;
   // What is left of the point's budget (DoSolve's clock).
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start_).count();
@@ -309,17 +311,17 @@ CeresSolver::Outcome CeresSolver::Minimise(const Pose& X_BEd, bool optimise, Sol
   options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(options, ceres_problem_.get(), &summary);
-  result.iterations += static_cast<int>(summary.iterations.size());
+  // summary.iterations[0] is the start (Ceres' iteration 0), not a step.
+  const int steps = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  result.iterations += steps;
   if (q_.allFinite()) result.q = q_;
   switch (summary.termination_type) {
     case ceres::CONVERGENCE:
     case ceres::USER_SUCCESS:
       return stop.limit_hit ? Outcome::kAtLimit : Outcome::kSettled;
     case ceres::NO_CONVERGENCE:
-      return TimeBudgetExceeded() || summary.iterations.size() <
-                                         static_cast<std::size_t>(options.max_num_iterations)
-                 ? Outcome::kTimeBudget
-                 : Outcome::kIterationBudget;
+      return TimeBudgetExceeded() || steps < options.max_num_iterations ? Outcome::kTimeBudget
+                                                                        : Outcome::kIterationBudget;
     default:
       return Outcome::kFailed;
   }

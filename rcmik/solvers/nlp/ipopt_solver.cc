@@ -161,6 +161,10 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
       stopped_for_time = true;
       return false;
     }
+    if (iter >= iteration_limit) {  // the point's iteration budget
+      stopped_for_iterations = true;
+      return false;
+    }
     return true;
   }
 
@@ -183,6 +187,8 @@ class IpoptSolver::Tnlp final : public Ipopt::TNLP {
   VectorX x_final;
   bool has_solution = false;
   bool stopped_for_time = false;
+  bool stopped_for_iterations = false;
+  int iteration_limit = 0;  // Run: NlpSolverBase::backend_iterations()
   int iterations = 0;
   int warm_up_iterations = -1;  // >= 0: IpoptSolver::WarmUp's solve, stopped after as many
 
@@ -325,6 +331,8 @@ void IpoptSolver::Run(Instance& instance, PointNlp& nlp, const Pose& X_BEd, Solv
   Tnlp& tnlp = *instance.tnlp;
   tnlp.has_solution = false;
   tnlp.stopped_for_time = false;
+  tnlp.stopped_for_iterations = false;
+  tnlp.iteration_limit = backend_iterations();
   tnlp.iterations = 0;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   try {
@@ -362,7 +370,8 @@ void IpoptSolver::Run(Instance& instance, PointNlp& nlp, const Pose& X_BEd, Solv
       return;
     case Ipopt::Maximum_CpuTime_Exceeded:
     case Ipopt::User_Requested_Stop:
-      result.status = SolveStatus::kTimeBudget;
+      result.status =
+          tnlp.stopped_for_iterations ? SolveStatus::kMaxIterations : SolveStatus::kTimeBudget;
       return;
     default:
       result.status = SolveStatus::kNumericalError;

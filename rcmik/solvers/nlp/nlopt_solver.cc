@@ -111,7 +111,7 @@ void NloptSolver::Run(Instance& instance, const Pose& X_BEd, SolveResult& result
   Eigen::Map<VectorX>(x_.data(), nlp.num_variables()) = result.q;
   // The point's budget (plus the objective callback's TimeBudgetExceeded check).
   opt.set_maxtime(std::max(1e-4, 1e-3 * settings().max_time_ms));
-  opt.set_maxeval(settings().max_iterations);
+  opt.set_maxeval(backend_iterations());
   double f = 0.0;
   nlopt::result code = nlopt::FAILURE;
   const char* failure = nullptr;

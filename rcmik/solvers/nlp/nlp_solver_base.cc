@@ -1,5 +1,7 @@
 #include "rcmik/solvers/nlp/nlp_solver_base.h"
 
+#include <algorithm>
+
 #include "rcmik/kinematics/input_error.h"
 
 namespace rcmik {
@@ -46,14 +48,32 @@ void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {
   KeepConstraints(X_BEd, result);
 }
 
+void NlpSolverBase::Backend(const Pose& X_BEd, SolveResult& result, int spent, bool relaxed,
+                            int cap) {
+  backend_iterations_ = std::min(cap, settings().max_iterations - spent);
+  if (backend_iterations_ <= 0) {
+    result.iterations = 0;
+    result.status = SolveStatus::kMaxIterations;
+    result.message = "the iteration budget was spent before the backend's solve";
+    return;
+  }
+  if (relaxed) {
+    RunRelaxed(X_BEd, result);
+  } else {
+    RunBackend(X_BEd, result);
+  }
+}
+
 void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
+  // Every stage takes what the point's iteration budget has left.
+  const int budget = settings().max_iterations;
   const auto out_of_time = [this] { return TimeBudgetExceeded(); };
-  const auto solve = [&](SolveResult& r) { RunBackend(X_BEd, r); };
+  const auto solve = [&](SolveResult& r, int spent) { Backend(X_BEd, r, spent); };
   if (FarFromFeasible(X_BEd)) {
     // A start far from feasible costs a local method its whole budget:
     // restore it first with the cheap LM.
     int iterations = 0;
-    if (restoration_.Run(X_BEd, result.q, iterations, out_of_time)) {
+    if (restoration_.Run(X_BEd, result.q, iterations, out_of_time, budget)) {
       restoration_.SolveFromRestored(result, solve, iterations);
       return;
     }
@@ -76,9 +96,12 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
       return;
     }
   }
-  RunBackend(X_BEd, result);
+  // The first solve from the seed takes at most half of the budget, so that
+  // a failed one leaves the retry from a restored seed the other half (as
+  // phase 2 of the differential solvers stops at half of theirs).
+  Backend(X_BEd, result, 0, /*relaxed=*/false, CanRetry() ? (budget + 1) / 2 : budget);
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !CanRetry()) return;
-  restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time);
+  restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time, budget);
 }
 
 void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
@@ -87,7 +110,7 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
   if (!TimeBudgetExceeded() && CanRetry()) {
     relaxed_.q = seed_;
     relaxed_.iterations = 0;
-    RunRelaxed(X_BEd, relaxed_);
+    Backend(X_BEd, relaxed_, result.iterations, /*relaxed=*/true);
     result.iterations += relaxed_.iterations;
     if (relaxed->Evaluate(relaxed_.q.data()) && relaxed->ConstraintsMet()) {
       result.q = relaxed_.q;
@@ -99,7 +122,7 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
       } else if (relaxed->Converged()) {
         // The pose is reached after all: the full NLP from there.
         const int iterations = result.iterations;
-        if (!TimeBudgetExceeded()) RunBackend(X_BEd, result);
+        if (!TimeBudgetExceeded()) Backend(X_BEd, result, iterations);
         result.iterations += iterations;
         if (result.status != SolveStatus::kConverged) {
           result.q = relaxed_.q;

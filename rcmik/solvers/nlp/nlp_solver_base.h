@@ -47,6 +47,8 @@
 // overrides it (ceres: no inequalities but the joint limits).
 #pragma once
 
+#include <limits>
+
 #include "rcmik/solvers/nlp/point_nlp.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/solver.h"
@@ -70,7 +72,8 @@ class NlpSolverBase : public IkSolver {
   // (the default: never).
   virtual bool FarFromFeasible(const Pose& /*X_BEd*/) { return false; }
   // One solve of the backend from result.q (regularised toward seed()):
-  // sets result.q, iterations, status and message.
+  // sets result.q, iterations (at most backend_iterations()), status and
+  // message.
   virtual void RunBackend(const Pose& X_BEd, SolveResult& result) = 0;
   // Whether a failed first solve is retried from a restored point (false:
   // e.g. the backend could not be initialised).
@@ -93,6 +96,9 @@ class NlpSolverBase : public IkSolver {
 
   const VectorX& seed() const { return seed_; }
   Restoration& restoration() { return restoration_; }
+  // The iterations the running RunBackend / RunRelaxed may take: what the
+  // point's max_iterations leaves after the solves before it (> 0).
+  int backend_iterations() const { return backend_iterations_; }
 
   // Throws InputError (for CheckStack's refusal at set-up) if `nlp` has more
   // equality rows than joints, which the backend `solver` cannot take
@@ -103,11 +109,17 @@ class NlpSolverBase : public IkSolver {
  private:
   void SolvePoseNlp(const Pose& X_BEd, SolveResult& result);     // steps 2-3
   void KeepConstraints(const Pose& X_BEd, SolveResult& result);  // step 4
+  // RunBackend (or, `relaxed`, RunRelaxed) with the budget max_iterations
+  // leaves after `spent` iterations, at most `cap`; none left:
+  // kMaxIterations, 0 iterations.
+  void Backend(const Pose& X_BEd, SolveResult& result, int spent, bool relaxed = false,
+               int cap = std::numeric_limits<int>::max());
 
   VectorX seed_;
   SolveResult relaxed_;  // KeepConstraints' solve
   LinearisedStep step_;
   Restoration restoration_;
+  int backend_iterations_ = 0;
 };
 
 }  // namespace rcmik

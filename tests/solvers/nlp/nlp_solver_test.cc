@@ -202,14 +202,16 @@ INSTANTIATE_TEST_SUITE_P(Backends, NlpConstrainedTimeBudgetTest,
                          ::testing::Values("nlopt", "ipopt"));
 
 // The restoration fallback (rcmik/solvers/restoration.h) is kFallback, never
-// kConverged: with an iteration budget of 1 no backend finishes its own solve
-// of the first Lissajous point from q0 (manipulability on; on the helices,
-// with K_t3 = 1e-9, one Ceres iteration already meets its stopping rule), while the
-// restoration (its own 500-iteration budget) reaches the tolerances. The
-// returned q is exactly the restoration's point from the seed, it meets the
-// tolerances, `message` says how the backend's own solve ended, and tracking
-// counts such points as `fallback` and seeds the next point with them.
-// Deterministic: iteration budgets only, no clock.
+// kConverged. q0 is far from the first Lissajous point, so ceres and ipopt
+// restore it first (FarFromFeasible); the restoration takes r iterations
+// (measured below), and with max_iterations = r + 1 the point's budget
+// leaves the backend one iteration, which does not finish its own solve
+// (manipulability on). The returned q is exactly the restoration's point
+// from the seed, it meets the tolerances, `message` says how the backend's
+// own solve ended, and tracking counts such points as `fallback` and seeds
+// the next point with them. Deterministic: iteration budgets only, no
+// clock. (nlopt solves from the seed first, and its retry from a restored
+// seed gets what that solve leaves of the budget: none here.)
 class NlpFallbackTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
@@ -217,7 +219,19 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
     Scenario scenario = LoadScenario(ScenarioFile(name));
     UseTestBudgets(scenario);
     scenario.solver.manipulability = true;
-    scenario.solver.max_iterations = 1;
+    const ScenarioInstance restoration_instance = InstantiateScenario(scenario, 4);
+    int restoration_iterations = 0;
+    {
+      const IkProblem definition(restoration_instance.model, restoration_instance.rcm,
+                                 restoration_instance.scenario.solver);
+      IkEvaluation problem(definition);
+      Restoration restoration;
+      restoration.Setup(problem);
+      VectorX q = scenario.q0;
+      ASSERT_TRUE(restoration.Run(restoration_instance.path[0], q, restoration_iterations,
+                                  [] { return false; }));
+    }
+    scenario.solver.max_iterations = restoration_iterations + 1;
     const ScenarioInstance instance = InstantiateScenario(scenario, 4);
     auto solver = MakeBackend(GetParam());
     solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
@@ -225,6 +239,7 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
     solver->Solve(instance.path[0], scenario.q0, result);
     ASSERT_EQ(result.status, SolveStatus::kFallback)
         << name << ": " << ToString(result.status) << " " << result.message;
+    EXPECT_LE(result.iterations, scenario.solver.max_iterations) << name;
     EXPECT_NE(std::string(result.message).find("iteration budget"), std::string::npos)
         << result.message;
     EXPECT_LT(result.pose_error, scenario.solver.max_error) << name;
@@ -248,7 +263,9 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
     const TrackResult track = TrackPath(*tracker, instance);
     const TrackSummary& s = track.summary;
     EXPECT_GT(s.fallback, 0) << name;
-    EXPECT_EQ(s.converged + s.fallback, s.points) << name;
+    for (const PointRecord& p : track.points) {
+      EXPECT_LE(p.iterations, scenario.solver.max_iterations) << name << " point " << p.index;
+    }
     int fallback = 0;
     for (const PointRecord& p : track.points) fallback += p.status == SolveStatus::kFallback;
     EXPECT_EQ(fallback, s.fallback);
@@ -262,7 +279,41 @@ TEST_P(NlpFallbackTest, RestoredPointIsAFallbackNotAConvergence) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, NlpFallbackTest, ::testing::Values("nlopt", "ceres", "ipopt"));
+INSTANTIATE_TEST_SUITE_P(Backends, NlpFallbackTest, ::testing::Values("ceres", "ipopt"));
+
+// max_iterations caps every NLP backend's whole solve of a point: the
+// backend's solves, its retries and the restorations before them take what
+// the budget has left (from a helper's sweep: with a budget of 1, nlopt,
+// ceres and ipopt ended fallback after 6-13 iterations, and ipopt converged
+// after 10 with a budget of 5). The first point of kc1_helix_rcm from q0.
+class NlpIterationBudgetTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpIterationBudgetTest, NoSolveTakesMoreIterationsThanTheBudget) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  UseTestBudgets(scenario);
+  for (const int budget : {1, 2, 5, 20}) {
+    for (const bool manipulability : {false, true}) {
+      scenario.solver.max_iterations = budget;
+      scenario.solver.manipulability = manipulability;
+      const ScenarioInstance instance = InstantiateScenario(scenario, 4);
+      auto solver = MakeBackend(GetParam());
+      solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+      SolveResult result;
+      solver->Solve(instance.path[0], scenario.q0, result);
+      const std::string where = "budget " + std::to_string(budget) +
+                                (manipulability ? ", m on: " : ", m off: ") +
+                                std::string(ToString(result.status));
+      EXPECT_LE(result.iterations, budget) << where;
+      EXPECT_GE(result.iterations, 0) << where;
+      if (budget == 1) {
+        EXPECT_NE(result.status, SolveStatus::kConverged) << where;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpIterationBudgetTest,
+                         ::testing::Values("nlopt", "ceres", "ipopt"));
 
 // A tolerance tighter than the damping's compromise: ceres' least squares
 // damp toward the seed (sqrt(K_d2) (q - seed)), so their minimum misses the
