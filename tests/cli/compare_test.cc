@@ -49,6 +49,20 @@ class CompareTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
+  // A copy of data/scenarios/<name>.yaml as edited/<as>.yaml in the test's
+  // directory, its URDF path made absolute and `from` replaced by `to`.
+  std::string EditedScenario(const std::string& name, const std::string& as,
+                             const std::string& from, const std::string& to) const {
+    std::string text = ReadFile(Scenario(name));
+    text.replace(text.find("urdf: ../urdf/"), 14,
+                 "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
+    text.replace(text.find(from), from.size(), to);
+    fs::create_directories(dir_ / "edited");
+    const fs::path file = dir_ / "edited" / (as + ".yaml");
+    std::ofstream(file) << text;
+    return file.string();
+  }
+
   // A reduced comparison: two paper scenarios (with and without the RCM),
   // two solvers, a few points, no figures.
   CompareArguments Reduced(const std::string& out) const {
@@ -585,13 +599,9 @@ TEST_F(CompareTest, GainsAreTheDefaultsAndTheirDeparturesFromTableIAreListed) {
   // The paper files set no gains: no per-scenario gain line.
   EXPECT_THAT(md, Not(HasSubstr("the scenario file sets")));
   // A file that sets one is listed with the default and Table I.
-  std::string text = ReadFile(Scenario("kc2_lissajous"));
-  text.replace(text.find("urdf: ../urdf/"), 14, "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
-  text.replace(text.find("solver:"), 7, "solver:\n  gains: {K_t3: 2.0e-6}");
-  fs::create_directories(dir_ / "edited");
-  std::ofstream(dir_ / "edited" / "kc2_lissajous.yaml") << text;
   CompareArguments args = Reduced("out2");
-  args.scenarios = {(dir_ / "edited" / "kc2_lissajous.yaml").string()};
+  args.scenarios = {EditedScenario("kc2_lissajous", "kc2_lissajous",
+                                   "solver:", "solver:\n  gains: {K_t3: 2.0e-6}")};
   args.solvers = {"hqp"};
   RunCompare(args, progress);
   EXPECT_THAT(ReadFile(dir_ / "out2" / "results.md"),
@@ -629,13 +639,10 @@ TEST_F(CompareTest, WithoutThePapersScenariosNoPublishedValuesAreClaimed) {
 // (start_note) only for the paper file whose reason was measured.
 TEST_F(CompareTest, FirstPointStartAndItsReasonComeFromTheData) {
   std::stringstream progress;
-  std::string text = ReadFile(Scenario("kc1_helix_rcm"));
-  text.replace(text.find("urdf: ../urdf/"), 14, "urdf: " + std::string(RCMIK_DATA_DIR) + "/urdf/");
-  text.replace(text.find("\nq0:"), 4, "\nstart: first_point\nq0:");
-  fs::create_directories(dir_ / "edited");
-  std::ofstream(dir_ / "edited" / "kc1_first_point.yaml") << text;
   CompareArguments args = Reduced("own");
-  args.scenarios = {(dir_ / "edited" / "kc1_first_point.yaml").string(), Scenario("kc2_helix_rcm")};
+  args.scenarios = {
+      EditedScenario("kc1_helix_rcm", "kc1_first_point", "\nq0:", "\nstart: first_point\nq0:"),
+      Scenario("kc2_helix_rcm")};
   args.solvers = {"hqp"};
   RunCompare(args, progress);
   const std::string md = ReadFile(dir_ / "own" / "results.md");
