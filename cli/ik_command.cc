@@ -83,12 +83,11 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
   if (!in) throw InputError(file + ": cannot open seeds CSV file");
   const int n = model.num_joints();
   std::vector<VectorX> seeds;
-  std::string line;
-  int line_number = 0;
+  const std::vector<std::string> lines = CsvLines(in, file);
   bool seen_content = false;
-  while (std::getline(in, line)) {
-    if (++line_number == 1) DropByteOrderMark(line);
-    const std::string content = Trim(line);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int line_number = static_cast<int>(i) + 1;
+    const std::string content = Trim(lines[i]);
     if (content.empty() || content.front() == '#') continue;
     const std::string where = file + ":" + std::to_string(line_number) + ": ";
     const std::vector<std::string> fields = SplitFields(content);
@@ -126,7 +125,6 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
     }
     seeds.push_back(std::move(q));
   }
-  if (in.bad()) throw InputError(file + ": read error");
   if (static_cast<int>(seeds.size()) != targets) {
     throw InputError(file + ": " + std::to_string(seeds.size()) + " seed lines for " +
                      std::to_string(targets) + " targets (one seed per target)");

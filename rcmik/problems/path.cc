@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string_view>
 #include <system_error>
 
@@ -103,8 +104,20 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
   return path;
 }
 
-void DropByteOrderMark(std::string& first_line) {
-  if (first_line.rfind("\xEF\xBB\xBF", 0) == 0) first_line.erase(0, 3);
+std::vector<std::string> CsvLines(std::istream& in, const std::string& file) {
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError(file + ": read error");
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\n' && text[i] != '\r') continue;
+    lines.push_back(text.substr(start, i - start));
+    if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;  // CRLF
+    start = i + 1;
+  }
+  if (start < text.size()) lines.push_back(text.substr(start));
+  return lines;
 }
 
 std::vector<Pose> CsvPath(const std::string& file) {
@@ -112,13 +125,12 @@ std::vector<Pose> CsvPath(const std::string& file) {
   if (!in) throw InputError(file + ": cannot open CSV path file");
 
   std::vector<Pose> path;
-  std::string line;
-  int line_number = 0;
+  const std::vector<std::string> lines = CsvLines(in, file);
   bool seen_content = false;
   std::string header;  // the first content line, if taken as a header
-  while (std::getline(in, line)) {
-    if (++line_number == 1) DropByteOrderMark(line);
-    const std::string_view content = Trim(line);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int line_number = static_cast<int>(i) + 1;
+    const std::string_view content = Trim(lines[i]);
     if (content.empty() || content.front() == '#') continue;
     const std::string where = file + ":" + std::to_string(line_number) + ": ";
     const std::vector<std::string_view> fields = SplitFields(content);
@@ -162,7 +174,6 @@ std::vector<Pose> CsvPath(const std::string& file) {
     q.coeffs() /= norm;
     path.push_back(MakePose(Vector3(values[0], values[1], values[2]), q.toRotationMatrix()));
   }
-  if (in.bad()) throw InputError(file + ": read error");
   if (path.empty()) {
     // A file whose only line has no comma-separated number (another
     // separator, say) was read as a header: say so.

@@ -1,6 +1,7 @@
 // Target paths for the end-effector: a list of poses X_BEd in the base frame.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -37,10 +38,12 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
 // non-number, non-finite value, zero quaternion) or when there is no pose.
 std::vector<Pose> CsvPath(const std::string& file);
 
-// Removes a UTF-8 byte order mark from the first line of a CSV file (a
-// spreadsheet's "CSV UTF-8" export writes one), which would otherwise be
-// part of the first field. Every CSV reader calls it on its first line.
-void DropByteOrderMark(std::string& first_line);
+// The lines of a CSV file, for every CSV reader: split at LF, CRLF or a
+// lone CR (old Mac line ends), without the line ends, and without a UTF-8
+// byte order mark at the start (a spreadsheet's "CSV UTF-8" export writes
+// one, which would otherwise be part of the first field). Line k is
+// element k - 1. Throws InputError "<file>: read error" if the stream fails.
+std::vector<std::string> CsvLines(std::istream& in, const std::string& file);
 
 // Builds the path of a spec; `points_override` > 0 replaces N (helix, lissajous)
 // or keeps the first N poses (csv).

@@ -37,9 +37,10 @@ struct TrackSummary {
   int converged = 0;  // kConverged: the solver itself converged
   int fallback = 0;   // kFallback: the tolerances met by the restoration fallback
   double avg_manipulability = 0.0, max_manipulability = 0.0, min_manipulability = 0.0;
-  // Over the points where the RCM is defined at the returned q (NaN if at
-  // none); rcm_undefined_points counts the others (the shaft frames
-  // coincide: rcm_error_m is +inf there, numerical_error).
+  // Over the points whose RCM error at the returned q is finite (NaN if
+  // none); rcm_undefined_points counts the others (+inf: the shaft frames
+  // coincide, numerical_error, or the error overflows, e.g. a trocar moved
+  // to 1e300 m).
   double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
   int rcm_undefined_points = 0;
   double avg_pose_error = 0.0, max_pose_error = 0.0;

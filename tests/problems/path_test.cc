@@ -223,6 +223,17 @@ TEST_F(CsvPathTest, AByteOrderMarkIsNotPartOfTheFirstField) {
   }
 }
 
+// Old Mac line ends (a lone CR) separate lines too (the file read as one
+// line of 14 columns).
+TEST_F(CsvPathTest, CarriageReturnsAloneEndLines) {
+  const std::vector<Pose> path =
+      CsvPath(Write("cr.csv", "x,y,z,qw,qx,qy,qz\r0.1,0.2,0.3,1,0,0,0\r0.4,0.5,0.6,1,0,0,0"));
+  ASSERT_EQ(path.size(), 2u);
+  ExpectPosition(path[1], Vector3(0.4, 0.5, 0.6));
+  EXPECT_THAT(InputErrorMessage([&] { CsvPath(Write("bad.csv", "1,2,3,1,0,0,0\r1,2\r")); }),
+              HasSubstr("bad.csv:2: "));
+}
+
 TEST_F(CsvPathTest, TheHeaderIsOptional) {
   const std::string file = Write("ok.csv", "1,2,3,0,0,0,1\n4,5,6,0,0,0,-1\n");
   const std::vector<Pose> path = CsvPath(file);
