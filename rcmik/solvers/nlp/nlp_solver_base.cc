@@ -69,6 +69,7 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   const int budget = settings().max_iterations;
   const auto out_of_time = [this] { return TimeBudgetExceeded(); };
   const auto solve = [&](SolveResult& r, int spent) { Backend(X_BEd, r, spent); };
+  int restoration_iterations = 0;  // a failed restoration's, before the first solve
   if (FarFromFeasible(X_BEd)) {
     // A start far from feasible costs a local method its whole budget:
     // restore it first with the cheap LM.
@@ -77,6 +78,7 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
       restoration_.SolveFromRestored(result, solve, iterations);
       return;
     }
+    restoration_iterations = iterations;
     result.q = seed_;
     if (TimeBudgetExceeded()) {
       // The restoration was cut by the clock: nothing is known about the
@@ -99,7 +101,9 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   // The first solve from the seed takes at most half of the budget, so that
   // a failed one leaves the retry from a restored seed the other half (as
   // phase 2 of the differential solvers stops at half of theirs).
-  Backend(X_BEd, result, 0, /*relaxed=*/false, CanRetry() ? (budget + 1) / 2 : budget);
+  Backend(X_BEd, result, restoration_iterations, /*relaxed=*/false,
+          CanRetry() ? (budget + 1) / 2 : budget);
+  result.iterations += restoration_iterations;
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !CanRetry()) return;
   restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time, budget);
 }
