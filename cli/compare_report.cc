@@ -830,9 +830,9 @@ void WriteResultsMarkdown(const ReportInput& input, std::ostream& out) {
         << ", from data/published/paper_tables.yaml)";
   }
   out << ". \"with opt.\" / \"without opt.\": manipulability optimisation on / off.\n\n";
+  const std::vector<ReportScenario> paper_like = PaperLike(input);
   std::vector<std::string> with_rcm, without_rcm;
-  for (const ReportScenario& s : PaperLike(input))
-    (s.rcm ? with_rcm : without_rcm).push_back(s.name);
+  for (const ReportScenario& s : paper_like) (s.rcm ? with_rcm : without_rcm).push_back(s.name);
   if (!with_rcm.empty()) {
     out << "## Table II: with the RCM\n\n";
     WritePaperTable(input, with_rcm,
@@ -843,10 +843,10 @@ void WriteResultsMarkdown(const ReportInput& input, std::ostream& out) {
     WritePaperTable(input, without_rcm, {kAvgManipulability, kMaxManipulability, kAvgPoseError},
                     out);
   }
-  if (!PaperLike(input).empty()) {
+  if (!paper_like.empty()) {
     out << "## Change of average manipulability with optimisation\n\n"
            "100 (avg m with opt. / avg m without - 1)"
-        << (AnyPublished(input, PaperLike(input))
+        << (AnyPublished(input, paper_like)
                 ? "; the published row is the percentage the paper's text states"
                 : "")
         << ".\n\n";

@@ -94,7 +94,7 @@ class Restoration {
   }
 
   // solve(result, earlier_iterations) from the restored point in result.q
-  // (it sets result.iterations to its own); if that does not converge, the
+  // (it sets result.iterations to those and its own); if that does not converge, the
   // restored point itself is returned as kFallback (it meets the
   // tolerances; IkSolver::Solve re-checks them by forward kinematics) with
   // the backend's own status in `message` (FallbackMessage).
@@ -102,7 +102,6 @@ class Restoration {
   void SolveFromRestored(SolveResult& result, const Solve& solve, int earlier_iterations) {
     restored_q_ = result.q;
     solve(result, earlier_iterations);
-    result.iterations += earlier_iterations;
     if (result.status != SolveStatus::kConverged) {
       result.message = FallbackMessage(result.status);
       result.q = restored_q_;

@@ -52,16 +52,18 @@ void NlpSolverBase::Backend(const Pose& X_BEd, SolveResult& result, int spent, b
                             int cap) {
   backend_iterations_ = std::min(cap, settings().max_iterations - spent);
   if (backend_iterations_ <= 0) {
-    result.iterations = 0;
+    result.iterations = spent;
     result.status = SolveStatus::kMaxIterations;
     result.message = "the iteration budget was spent before the backend's solve";
     return;
   }
+  result.iterations = 0;  // a backend that returns early sets none
   if (relaxed) {
     RunRelaxed(X_BEd, result);
   } else {
     RunBackend(X_BEd, result);
   }
+  result.iterations += spent;
 }
 
 void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
@@ -103,7 +105,6 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   // phase 2 of the differential solvers stops at half of theirs).
   Backend(X_BEd, result, restoration_iterations, /*relaxed=*/false,
           CanRetry() ? (budget + 1) / 2 : budget);
-  result.iterations += restoration_iterations;
   if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !CanRetry()) return;
   restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time, budget);
 }
@@ -113,9 +114,8 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
   if (relaxed == nullptr) return;
   if (!TimeBudgetExceeded() && CanRetry()) {
     relaxed_.q = seed_;
-    relaxed_.iterations = 0;
     Backend(X_BEd, relaxed_, result.iterations, /*relaxed=*/true);
-    result.iterations += relaxed_.iterations;
+    result.iterations = relaxed_.iterations;
     if (relaxed->Evaluate(relaxed_.q.data()) && relaxed->ConstraintsMet()) {
       result.q = relaxed_.q;
       if (relaxed_.status != SolveStatus::kConverged) {
@@ -125,9 +125,7 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
             "RCM and the constraints";
       } else if (relaxed->Converged()) {
         // The pose is reached after all: the full NLP from there.
-        const int iterations = result.iterations;
-        if (!TimeBudgetExceeded()) Backend(X_BEd, result, iterations);
-        result.iterations += iterations;
+        if (!TimeBudgetExceeded()) Backend(X_BEd, result, result.iterations);
         if (result.status != SolveStatus::kConverged) {
           result.q = relaxed_.q;
           result.status = SolveStatus::kFallback;

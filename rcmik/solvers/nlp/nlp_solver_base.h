@@ -111,7 +111,8 @@ class NlpSolverBase : public IkSolver {
   void KeepConstraints(const Pose& X_BEd, SolveResult& result);  // step 4
   // RunBackend (or, `relaxed`, RunRelaxed) with the budget max_iterations
   // leaves after `spent` iterations, at most `cap`; none left:
-  // kMaxIterations, 0 iterations.
+  // kMaxIterations without a solve. result.iterations is then `spent` plus
+  // the backend's own: the one place that adds the stages' counts.
   void Backend(const Pose& X_BEd, SolveResult& result, int spent, bool relaxed = false,
                int cap = std::numeric_limits<int>::max());
 
