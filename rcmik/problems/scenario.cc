@@ -102,11 +102,20 @@ class Reader {
   }
 
   // YAML gives a plain scalar the non-specific tag "?"; a quoted one, "!",
-  // and an explicit tag its own (!!str): numbers and booleans are plain.
+  // and an explicit tag its own (!!str is "tag:yaml.org,2002:str"). Numbers
+  // and booleans are plain, or carry the core schema's tag for their kind
+  // (!!float or !!int for a number, !!int for an integer, !!bool).
   static bool Plain(const YAML::Node& node) { return node.Tag() == "?"; }
+  static bool PlainOr(const YAML::Node& node, std::initializer_list<const char*> kinds) {
+    if (Plain(node)) return true;
+    for (const char* kind : kinds) {
+      if (node.Tag() == std::string("tag:yaml.org,2002:") + kind) return true;
+    }
+    return false;
+  }
 
   double Number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar() || !Plain(node)) {
+    if (!node.IsScalar() || !PlainOr(node, {"float", "int"})) {
       Fail(node, key, "expected a number, got " + Describe(node));
     }
     const std::string& text = node.Scalar();
@@ -117,7 +126,7 @@ class Reader {
   }
 
   int Integer(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar() || !Plain(node)) {
+    if (!node.IsScalar() || !PlainOr(node, {"int"})) {
       Fail(node, key, "expected an integer, got " + Describe(node));
     }
     std::string_view text = node.Scalar();
@@ -135,7 +144,7 @@ class Reader {
   }
 
   bool Bool(const YAML::Node& node, const std::string& key) const {
-    if (node.IsScalar() && Plain(node)) {
+    if (node.IsScalar() && PlainOr(node, {"bool"})) {
       const std::string& t = node.Scalar();
       if (t == "true" || t == "True" || t == "TRUE") return true;
       if (t == "false" || t == "False" || t == "FALSE") return false;
@@ -202,7 +211,8 @@ class Reader {
     if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
-    if (!Plain(node)) return "the string '" + node.Scalar() + "' (quoted or tagged)";
+    if (node.Tag() == "!") return "the string '" + node.Scalar() + "' (quoted)";
+    if (!Plain(node)) return "'" + node.Scalar() + "' tagged " + node.Tag();
     return "'" + node.Scalar() + "'";
   }
 

@@ -295,6 +295,22 @@ TEST_F(ScenarioFileTest, TheBaseScenarioLoads) {
   EXPECT_EQ(s.solver.max_step, SolverSettings().max_step);
 }
 
+// The YAML core schema's tags for numbers and booleans (!!float, !!int,
+// !!bool) say what a plain scalar would; a number may be tagged either.
+TEST_F(ScenarioFileTest, CoreSchemaTagsOfNumbersAndBooleansAreAccepted) {
+  const Scenario s = LoadScenario(Write(
+      "tags.yaml", Edit({{"radius: 0.035", "radius: !!float 0.04"},
+                         {"points: 100", "points: !!int 50"},
+                         {"max_iterations: 10000", "max_iterations: !!int 300"},
+                         {"dt: 1.0", "dt: !!int 2"},
+                         {"manipulability: true", "manipulability: !!bool false"}})));
+  EXPECT_EQ(s.path.radius, 0.04);
+  EXPECT_EQ(s.path.points, 50);
+  EXPECT_EQ(s.solver.max_iterations, 300);
+  EXPECT_EQ(s.solver.dt, 2.0);
+  EXPECT_FALSE(s.solver.manipulability);
+}
+
 TEST_F(ScenarioFileTest, RcmMayBeLeftOutOrNull) {
   const std::string rcm_block =
       "rcm:\n  trocar: [0.406, -0.024, 0.415]\n  shaft_from: interface_link\n"
@@ -550,17 +566,20 @@ INSTANTIATE_TEST_SUITE_P(
                   "solver.gains.K_t1: expected a number, got nothing (null)"},
         ErrorCase{"QuotedNumber",
                   {{"radius: 0.035", "radius: \"0.035\""}},
-                  "path.radius: expected a number, got the string '0.035' (quoted or tagged)"},
+                  "path.radius: expected a number, got the string '0.035' (quoted)"},
         ErrorCase{"TaggedNumber",
                   {{"radius: 0.035", "radius: !!str 0.035"}},
-                  "path.radius: expected a number, got the string '0.035' (quoted or tagged)"},
+                  "path.radius: expected a number, got '0.035' tagged tag:yaml.org,2002:str"},
         ErrorCase{"QuotedInteger",
                   {{"points: 100", "points: '100'"}},
-                  "path.points: expected an integer, got the string '100' (quoted or tagged)"},
+                  "path.points: expected an integer, got the string '100' (quoted)"},
+        ErrorCase{"FloatTaggedInteger",
+                  {{"points: 100", "points: !!float 100"}},
+                  "path.points: expected an integer, got '100' tagged tag:yaml.org,2002:float"},
         ErrorCase{"QuotedBool",
                   {{"manipulability: true", "manipulability: \"true\""}},
-                  "solver.manipulability: expected true or false, got the string 'true' (quoted "
-                  "or tagged)"},
+                  "solver.manipulability: expected true or false, got the string 'true' "
+                  "(quoted)"},
         ErrorCase{"PointsNotAnInteger",
                   {{"points: 100", "points: 100.5"}},
                   "path.points: expected an integer, got '100.5'"},
