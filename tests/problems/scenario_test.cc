@@ -298,12 +298,12 @@ TEST_F(ScenarioFileTest, TheBaseScenarioLoads) {
 // The YAML core schema's tags for numbers and booleans (!!float, !!int,
 // !!bool) say what a plain scalar would; a number may be tagged either.
 TEST_F(ScenarioFileTest, CoreSchemaTagsOfNumbersAndBooleansAreAccepted) {
-  const Scenario s = LoadScenario(Write(
-      "tags.yaml", Edit({{"radius: 0.035", "radius: !!float 0.04"},
-                         {"points: 100", "points: !!int 50"},
-                         {"max_iterations: 10000", "max_iterations: !!int 300"},
-                         {"dt: 1.0", "dt: !!int 2"},
-                         {"manipulability: true", "manipulability: !!bool false"}})));
+  const Scenario s = LoadScenario(
+      Write("tags.yaml", Edit({{"radius: 0.035", "radius: !!float 0.04"},
+                               {"points: 100", "points: !!int 50"},
+                               {"max_iterations: 10000", "max_iterations: !!int 300"},
+                               {"dt: 1.0", "dt: !!int 2"},
+                               {"manipulability: true", "manipulability: !!bool false"}})));
   EXPECT_EQ(s.path.radius, 0.04);
   EXPECT_EQ(s.path.points, 50);
   EXPECT_EQ(s.solver.max_iterations, 300);
