@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -90,6 +91,17 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
   if (!urdf) {
     throw InputError(src + ": not a valid URDF" +
                      (parse_error.empty() ? std::string() : " (" + parse_error + ")"));
+  }
+  // A URDF is a tree: a link that is the child of two joints is refused
+  // (urdfdom keeps one of them, the last by name, and drops the other).
+  std::map<std::string, std::string> parent_joint;  // child link -> first joint
+  for (const auto& [name, joint] : urdf->joints_) {
+    const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      throw InputError(src + ": link '" + joint->child_link_name +
+                       "' is the child of two joints, '" + it->second + "' and '" + name +
+                       "' (a URDF must be a tree)");
+    }
   }
   if (!urdf->getLink(base_link)) throw InputError(src + ": no link named '" + base_link + "'");
   if (!urdf->getLink(tip_link)) throw InputError(src + ": no link named '" + tip_link + "'");

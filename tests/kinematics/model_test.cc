@@ -124,6 +124,19 @@ TEST(ModelErrorTest, TipNotBelowBaseNamesBothLinks) {
               AllOf(HasSubstr("side_tip"), HasSubstr(path)));
 }
 
+// A link with two parent joints: urdfdom keeps the one last by name, so the
+// chain would depend on the joints' names; refused, naming both.
+TEST(ModelErrorTest, ALinkWithTwoParentJointsNamesBoth) {
+  for (const std::string extra : {"a_extra", "zz_extra"}) {
+    const std::string xml = UrdfWithJoint(RevoluteJoint("j1", "0 0 1") + "<joint name=\"" + extra +
+                                          "\" type=\"fixed\"><parent link=\"base\"/>" +
+                                          "<child link=\"tip\"/></joint>");
+    EXPECT_THAT(FromStringError(xml),
+                AllOf(HasSubstr(kSource), HasSubstr("link 'tip' is the child of two joints"),
+                      HasSubstr("'j1'"), HasSubstr("'" + extra + "'")));
+  }
+}
+
 TEST(ModelErrorTest, ChainWithoutMovableJointNamesTheLinks) {
   const std::string path = UrdfPath("test_mixed.urdf");
   // l3 -> l3_offset is a single fixed joint.
