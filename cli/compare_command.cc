@@ -18,6 +18,7 @@
 #include "cli/exit_codes.h"
 #include "cli/track_command.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 
 namespace rcmik::cli {
@@ -246,8 +247,9 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
   // Every argument is checked before the first run.
   ReportInput report;
   report.solvers = CheckedSolvers(args.solvers);
-  if (args.points && *args.points < 1) {
-    throw UsageError("--points: must be >= 1 (got " + std::to_string(*args.points) + ")");
+  if (args.points && (*args.points < 1 || *args.points > kMaxPathPoints)) {
+    throw UsageError("--points: must be between 1 and " + std::to_string(kMaxPathPoints) +
+                     " (got " + std::to_string(*args.points) + ")");
   }
   if (args.max_time_ms && !(std::isfinite(*args.max_time_ms) && *args.max_time_ms > 0.0)) {
     throw UsageError("--max-time-ms: must be finite and > 0 (got " + Scientific(*args.max_time_ms) +

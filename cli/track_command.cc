@@ -8,6 +8,7 @@
 #include "cli/exit_codes.h"
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 
 namespace rcmik::cli {
@@ -52,8 +53,9 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
 }
 
 ScenarioInstance LoadTrackScenario(const std::string& file, std::optional<int> points) {
-  if (points && *points < 1) {
-    throw UsageError("--points: must be >= 1 (got " + std::to_string(*points) + ")");
+  if (points && (*points < 1 || *points > kMaxPathPoints)) {
+    throw UsageError("--points: must be between 1 and " + std::to_string(kMaxPathPoints) +
+                     " (got " + std::to_string(*points) + ")");
   }
   return InstantiateScenario(LoadScenario(file), points.value_or(0));
 }

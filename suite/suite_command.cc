@@ -176,8 +176,9 @@ Json RunSuite(const SuiteArguments& args, std::ostream& progress) {
 
   // Everything checked identically on every rank before the first case.
   const std::string suite_file = args.suite.empty() ? DefaultSuiteFile() : args.suite;
-  if (args.cases && *args.cases < 1) {
-    throw UsageError("--cases: must be >= 1 (got " + std::to_string(*args.cases) + ")");
+  if (args.cases && (*args.cases < 1 || *args.cases > kMaxSuiteCases)) {
+    throw UsageError("--cases: must be between 1 and " + std::to_string(kMaxSuiteCases) + " (got " +
+                     std::to_string(*args.cases) + ")");
   }
   if (args.seed && (*args.seed < 0 || *args.seed > 4294967295LL)) {
     throw UsageError("--seed: must be between 0 and 4294967295 (got " + std::to_string(*args.seed) +

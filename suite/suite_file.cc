@@ -202,7 +202,9 @@ SuiteSpec LoadSuiteFile(const std::string& file) {
   }
   if (const YAML::Node cases = root["cases"]; cases.IsDefined()) {
     const long long value = r.Integer(cases, "cases");
-    if (value < 1 || value > 100000) r.Fail(cases, "cases", "must be between 1 and 100000");
+    if (value < 1 || value > kMaxSuiteCases) {
+      r.Fail(cases, "cases", "must be between 1 and " + std::to_string(kMaxSuiteCases));
+    }
     spec.cases = static_cast<int>(value);
   }
   if (const YAML::Node points = root["points"]; points.IsDefined()) {

@@ -35,6 +35,9 @@ struct SuiteSolverKeys {
   std::vector<std::pair<std::string, double>> numbers;  // dt, max_error, ... in file order
 };
 
+// The most cases per robot and family (the file's `cases`, --cases).
+inline constexpr int kMaxSuiteCases = 100000;
+
 struct SuiteSpec {
   std::string file;  // as given
   std::string description;

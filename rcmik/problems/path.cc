@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string_view>
@@ -105,7 +106,17 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
 }
 
 std::vector<std::string> CsvLines(std::istream& in, const std::string& file) {
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // A directory opens as a stream on Linux, and its first read throws.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw InputError(file + ": is a directory, not a CSV file");
+  }
+  std::string text;
+  try {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(file + ": read error (" + e.what() + ")");
+  }
   if (in.bad()) throw InputError(file + ": read error");
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   std::vector<std::string> lines;

@@ -42,7 +42,8 @@ std::vector<Pose> CsvPath(const std::string& file);
 // lone CR (old Mac line ends), without the line ends, and without a UTF-8
 // byte order mark at the start (a spreadsheet's "CSV UTF-8" export writes
 // one, which would otherwise be part of the first field). Line k is
-// element k - 1. Throws InputError "<file>: read error" if the stream fails.
+// element k - 1. Throws InputError "<file>: read error" if the stream fails,
+// and "<file>: is a directory" for a directory (`file` names the stream's file).
 std::vector<std::string> CsvLines(std::istream& in, const std::string& file);
 
 // Builds the path of a spec; `points_override` > 0 replaces N (helix, lissajous)

@@ -29,7 +29,6 @@ namespace fs = std::filesystem;
 // |R^T R - I| (Frobenius) above which an orientation is not a rotation.
 constexpr double kRotationTolerance = 1e-6;
 // Largest N accepted for a generated path (guards against typos like 1e9).
-constexpr int kMaxPathPoints = 1000000;
 
 // The name used in messages for a scenario that did not come from a file.
 std::string SourceName(const Scenario& scenario) {
@@ -615,7 +614,10 @@ std::optional<Stack> BuildStackFromSpecs(const std::vector<std::vector<TaskSpec>
                                          const std::vector<TaskSpec>& constraints,
                                          const TaskBuildContext& context,
                                          const SolverSettings& settings, StackLayout layout) {
-  if (tasks.empty() && constraints.empty()) return std::nullopt;
+  if (tasks.empty() && constraints.empty()) {
+    CheckPaperWeights(!context.shaft_from.empty(), settings);  // the solver's paper stack
+    return std::nullopt;
+  }
   if (!tasks.empty()) return BuildStack(tasks, constraints, context, settings);
   Stack stack = PaperStack(context.model, context.shaft_from, context.shaft_to, settings, layout);
   stack.constraints = BuildStack({}, constraints, context, settings).constraints;
@@ -766,9 +768,10 @@ std::optional<Stack> StackFromYaml(const std::string& tasks, const std::string& 
 
 ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override) {
   Checked checked = CheckScenario(scenario);
-  if (points_override < 0) {
-    throw InputError(SourceName(scenario) + ": points override must be >= 0 (got " +
-                     std::to_string(points_override) + ")");
+  if (points_override < 0 || points_override > kMaxPathPoints) {
+    throw InputError(SourceName(scenario) + ": points override must be between 0 and " +
+                     std::to_string(kMaxPathPoints) + " (got " + std::to_string(points_override) +
+                     ")");
   }
   std::vector<Pose> path;
   try {

@@ -120,9 +120,12 @@ std::optional<Stack> StackFromYaml(const std::string& tasks, const std::string& 
                                    StackLayout layout, const std::string& tasks_source,
                                    const std::string& constraints_source);
 
+// The most path points a scenario may ask for (path.points, --points).
+inline constexpr int kMaxPathPoints = 1000000;
+
 // Loads the model, builds the RCM geometry and the path (MakePath with
-// `points_override`). Validates the scenario again (it may have been built or
-// edited in code), with the same InputError messages as LoadScenario.
+// `points_override`, 0 for the file's own, at most kMaxPathPoints). Validates the scenario again
+// (it may have been built or edited in code), with the same InputError messages as LoadScenario.
 ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_override = 0);
 
 }  // namespace rcmik

@@ -93,17 +93,28 @@ bool Stack::HasInequalities() const {
   return false;
 }
 
+void CheckPaperWeights(bool with_rcm, const SolverSettings& settings) {
+  // A weight of 0 would leave the task out, and every point would then
+  // converge without it (a task stack leaves out what it means to).
+  auto refuse_zero = [](const char* key, const char* task) {
+    throw InputError(std::string("solver.gains.") + key + ": 0 would leave the " + task +
+                     " task out of the paper's stack (a point would converge without it); "
+                     "give a weight > 0, or choose the tasks with `tasks:` (docs/tasks.md)");
+  };
+  if (with_rcm && !(settings.gains.K_t1 > 0.0)) refuse_zero("K_t1", "RCM");
+  if (!(settings.gains.K_t2 > 0.0)) refuse_zero("K_t2", "pose");
+}
+
 Stack PaperStack(const Model& model, const std::string& shaft_from, const std::string& shaft_to,
                  const SolverSettings& settings, StackLayout layout) {
   const TaskGains& g = settings.gains;
+  CheckPaperWeights(!shaft_from.empty(), settings);
   std::vector<StackTask> rcm, pose, manipulability;
-  if (!shaft_from.empty() && g.K_t1 > 0.0) {
+  if (!shaft_from.empty()) {
     rcm.push_back(
         Configure(std::make_shared<RcmTask>(model, shaft_from, shaft_to), 1.0, 1.0, settings));
   }
-  if (g.K_t2 > 0.0) {
-    pose.push_back(Configure(std::make_shared<PoseTask>(model), 1.0, 1.0, settings));
-  }
+  pose.push_back(Configure(std::make_shared<PoseTask>(model), 1.0, 1.0, settings));
   if (settings.manipulability && g.K_t3 > 0.0) {
     manipulability.push_back(
         Configure(std::make_shared<ManipulabilityTask>(model), 1.0, 1.0, settings));
@@ -172,6 +183,20 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
     }
     for (const StackTask& t : level) objective_above |= t.task->kind() == TaskKind::kObjective;
     stack.levels.push_back(std::move(level));
+  }
+  // With an RCM (shaft frames), a stack without the rcm task would report
+  // points converged (and RCM errors) that the RCM never constrained.
+  if (!context.shaft_from.empty() && !levels.empty()) {
+    bool has_rcm = false;
+    for (const auto& level : stack.levels) {
+      for (const StackTask& t : level) has_rcm |= t.task->type() == "rcm";
+    }
+    if (!has_rcm) {
+      throw InputError(
+          "tasks: no level holds the 'rcm' task, though an RCM is given (rcm: or --trocar): "
+          "points would converge without it; add rcm to a level, e.g. [[rcm], [pose]], or "
+          "give no RCM");
+    }
   }
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const std::string where = "constraints[" + std::to_string(i) + "]";

@@ -47,6 +47,10 @@ struct Stack {
   bool HasInequalities() const;
 };
 
+// Throws InputError naming the gain if the paper's stack would leave out its
+// RCM task (K_t1 = 0, with an RCM) or its pose task (K_t2 = 0).
+void CheckPaperWeights(bool with_rcm, const SolverSettings& settings);
+
 // How the paper's three tasks are arranged into levels.
 enum class StackLayout {
   kTwoLevel,    // [[rcm], [pose, manipulability]]  (hqp, the paper)
@@ -57,6 +61,7 @@ enum class StackLayout {
 // The paper's tasks for `model` in `layout`, with the gains of `settings`.
 // The RCM task only with shaft frames (shaft_from non-empty), manipulability
 // only if settings.manipulability and K_t3 > 0; empty levels are dropped.
+// Throws InputError if K_t1 (with shaft frames) or K_t2 is 0 (CheckPaperWeights).
 Stack PaperStack(const Model& model, const std::string& shaft_from, const std::string& shaft_to,
                  const SolverSettings& settings, StackLayout layout = StackLayout::kTwoLevel);
 

@@ -362,7 +362,7 @@ TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {
     RunCompare(args, progress);
     ADD_FAILURE() << "no error for --points 0";
   } catch (const UsageError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--points: must be >= 1 (got 0)"));
+    EXPECT_THAT(e.what(), HasSubstr("--points: must be between 1 and 1000000 (got 0)"));
   }
   for (double bad : {0.0, -1.0, std::nan("")}) {
     args = Reduced("out");
@@ -803,7 +803,12 @@ TEST_F(CompareTest, BinaryExitCodesForBadArguments) {
   EXPECT_THAT(run.err, HasSubstr("rcmik: --solvers: unknown solver 'nope'"));
   run = Rcmik(dir_, "compare --points 0" + scenario + out);
   EXPECT_EQ(run.exit_code, kExitUsage);
-  EXPECT_THAT(run.err, HasSubstr("rcmik: --points: must be >= 1 (got 0)"));
+  EXPECT_THAT(run.err, HasSubstr("rcmik: --points: must be between 1 and 1000000 (got 0)"));
+  // The file's bound: a huge --points ended in std::bad_alloc (exit 1).
+  run = Rcmik(dir_, "compare --points 2000000000" + scenario + out);
+  EXPECT_EQ(run.exit_code, kExitUsage);
+  EXPECT_THAT(run.err,
+              HasSubstr("rcmik: --points: must be between 1 and 1000000 (got 2000000000)"));
   run = Rcmik(dir_, "compare --max-time-ms 0" + scenario + out);
   EXPECT_EQ(run.exit_code, kExitUsage);
   EXPECT_THAT(run.err, HasSubstr("rcmik: --max-time-ms: must be finite and > 0 (got 0)"));

@@ -260,6 +260,9 @@ TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
   const std::string scenario = DataFile("scenarios/kc1_helix_rcm.yaml");
   ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points -1"), kUsage,
               "--points");
+  // A scenario file's bound on path.points (this ended in std::bad_alloc).
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points 2000000000"),
+              kUsage, "--points: must be between 1 and 1000000");
   ExpectError(Rcmik(dir, Track(scenario) + " --manipulability maybe"), kUsage, "--manipulability");
 }
 

@@ -37,7 +37,9 @@ std::vector<Stack> Stacks(const ScenarioInstance& instance) {
   stacks.push_back(PaperStack(instance.model, s.rcm->shaft_from, s.rcm->shaft_to, s.solver));
   TaskSpec posture = spec("posture");
   posture.reference = s.q0;
-  stacks.push_back(BuildStack({{posture}}, {}, context, s.solver));
+  // A stack without the rcm task is refused where the context names the
+  // shaft (BuildStack); the evaluation still reports the RCM.
+  stacks.push_back(BuildStack({{posture}}, {}, TaskBuildContext{instance.model, "", ""}, s.solver));
   stacks.push_back(
       BuildStack({{spec("rcm")}, {spec("position")}, {spec("translational_manipulability")}}, {},
                  context, s.solver));

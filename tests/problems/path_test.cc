@@ -234,6 +234,14 @@ TEST_F(CsvPathTest, CarriageReturnsAloneEndLines) {
               HasSubstr("bad.csv:2: "));
 }
 
+// A directory opens as a stream on Linux and threw std::ios_base::failure
+// at the first read ("internal error", exit 1); now an InputError naming it.
+TEST_F(CsvPathTest, ADirectoryIsAnInputErrorNamingIt) {
+  const std::string directory = dir_.string();
+  EXPECT_THAT(InputErrorMessage([&] { CsvPath(directory); }),
+              HasSubstr(directory + ": is a directory, not a CSV file"));
+}
+
 TEST_F(CsvPathTest, TheHeaderIsOptional) {
   const std::string file = Write("ok.csv", "1,2,3,0,0,0,1\n4,5,6,0,0,0,-1\n");
   const std::vector<Pose> path = CsvPath(file);

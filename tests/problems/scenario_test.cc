@@ -429,7 +429,7 @@ TEST_F(ScenarioFileTest, InstantiateRevalidatesAScenarioEditedInCode) {
                           ": no link named 'no_such_link'"));
   }
   EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(good, -2); }),
-              HasSubstr(file + ": points override must be >= 0 (got -2)"));
+              HasSubstr(file + ": points override must be between 0 and 1000000 (got -2)"));
   EXPECT_EQ(InstantiateScenario(good, 1).path.size(), 1u);  // an override may ask for one point
 }
 
@@ -752,6 +752,17 @@ TEST_F(ScenarioFileTest, StackKeysLoad) {
 }
 
 // Each bad entry gives an InputError naming the file and the entry.
+// K_t1 = 0 without an RCM leaves nothing out; a tasks: stack without the
+// pose task needs no K_t2.
+TEST_F(ScenarioFileTest, ZeroWeightsOfTasksThatAreNotInTheStackAreAccepted) {
+  const std::string rcm_block =
+      "rcm:\n  trocar: [0.406, -0.024, 0.415]\n  shaft_from: interface_link\n"
+      "  shaft_to: pitch_link\n";
+  EXPECT_NO_THROW(LoadScenario(Write("a.yaml", Edit({{rcm_block, ""}, {"K_t1: 1.0", "K_t1: 0"}}))));
+  EXPECT_NO_THROW(LoadScenario(Write("b.yaml", Edit({{"K_t1: 1.0", "K_t1: 1.0\n    K_t2: 0"}}) +
+                                                   "tasks:\n  - [rcm]\n  - [manipulability]\n")));
+}
+
 TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
   const std::string base = BaseYaml();
   const std::string file = (dir_ / "case.yaml").string() + ": ";
@@ -802,6 +813,14 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
        "constraints[0]: distance.segment: both ends are link 'link_ee'"},
       {base + "tasks:\n  - [rcm]\n  - [{type: axis, axis: [0, 0, 0]}]\n",
        "tasks[1][0]: axis: the tool axis must be a finite non-zero vector"},
+      // With an RCM, a stack without the rcm task, or a paper task of weight
+      // 0, converged every point without it (the RCM 0.15 m off).
+      {base + "tasks:\n  - [pose]\n",
+       "tasks: no level holds the 'rcm' task, though an RCM is given"},
+      {Edit({{"K_t1: 1.0", "K_t1: 0"}}),
+       "solver.gains.K_t1: 0 would leave the RCM task out of the paper's stack"},
+      {Edit({{"K_t1: 1.0", "K_t2: 0"}}),
+       "solver.gains.K_t2: 0 would leave the pose task out of the paper's stack"},
       {Edit({{"  shaft_to: pitch_link\n",
               "  shaft_to: pitch_link\n  motion: {amplitude: [0, 0, 0.005], period: 0}\n"}}),
        "rcm.motion.period: must be > 0 (path points)"},

@@ -318,6 +318,8 @@ TEST(Suite, BinaryExitCodes) {
     return WEXITSTATUS(status);
   };
   EXPECT_EQ(run("--suite " + kCiSuite + " --cases 0"), cli::kExitUsage);
+  // The file's bound (a huge --cases ended in std::bad_alloc, exit 1).
+  EXPECT_EQ(run("--suite " + kCiSuite + " --cases 2000000000"), cli::kExitUsage);
   EXPECT_EQ(run("--suite " + kCiSuite + " --jobs 0"), cli::kExitUsage);
   EXPECT_EQ(run("--suite " + out + "/nothere.yaml"), cli::kExitInputFile);
   const std::string bad = EditedSuite(out, "cases: 2", "cases: 2\nfamilies: [spiral]");
