@@ -332,11 +332,12 @@ SolverSettings SettingsFromDict(const py::dict& d) {
       s.max_iterations = integer(value, key);
     } else if (key == "max_time_ms") {
       s.max_time_ms = number(value, key);
-    } else if (key == "manipulability") {
+    } else if (key == "manipulability" || key == "objective_curvature") {
       if (!IsBool(value)) {
-        Fail("settings.manipulability: expected a bool, got " + std::string(py::repr(value)));
+        Fail("settings." + key + ": expected a bool, got " + std::string(py::repr(value)));
       }
-      s.manipulability = PyObject_IsTrue(value.ptr()) == 1;
+      (key == "manipulability" ? s.manipulability : s.objective_curvature) =
+          PyObject_IsTrue(value.ptr()) == 1;
     } else if (key == "max_step") {
       s.max_step = number(value, key);
     } else if (key == "manipulability_steps") {
@@ -344,7 +345,8 @@ SolverSettings SettingsFromDict(const py::dict& d) {
     } else {
       Fail("settings." + key +
            ": unknown key (expected one of: gains, dt, max_error, rcm_error_max, "
-           "max_iterations, max_time_ms, manipulability, max_step, manipulability_steps)");
+           "max_iterations, max_time_ms, manipulability, max_step, manipulability_steps, "
+           "objective_curvature)");
     }
   }
   return s;

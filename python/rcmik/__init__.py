@@ -83,8 +83,11 @@ class Solver(_Solver):
     """One solver set up for a chain, for control loops.
 
     `rcm`: None or {"trocar": [x, y, z], "shaft_from": link, "shaft_to":
-    link}; `settings`: a dict of SolverSettings fields (docs/scenarios.md
-    "solver"); `tasks` and `constraints`: what a scenario file's keys of
+    link}; `settings`: a dict of a scenario file's `solver:` keys
+    (docs/scenarios.md "solver"), each left out at its default there: so
+    the manipulability optimisation is on unless settings has
+    "manipulability": False (`rcmik ik` has it off unless --manipulability
+    on); `tasks` and `constraints`: what a scenario file's keys of
     those names hold, as lists (e.g. [["rcm"], ["position"]]) or YAML text;
     None: the solver's arrangement of the paper's tasks (`rcmik ik --tasks`
     reads the same). solve(target_position, target_rotation, seed) returns

@@ -216,6 +216,10 @@ def test_bad_input_raises_value_error():
         rcmik.track(KC2_HELIX, "hqp", points=0)
     with pytest.raises(ValueError, match="settings.bogus: unknown key"):
         rcmik.Solver("hqp", chain, settings={"bogus": 1})
+    # Every solver: key of a scenario file is a settings key (this one was refused).
+    rcmik.Solver("hqp3", chain, settings={"objective_curvature": False})
+    with pytest.raises(ValueError, match="settings.objective_curvature: expected a bool"):
+        rcmik.Solver("hqp3", chain, settings={"objective_curvature": 0})
     with pytest.raises(ValueError, match="settings.gains.K_x: unknown gain"):
         rcmik.Solver("hqp", chain, settings={"gains": {"K_x": 1.0}})
     rcmik.Solver("hqp", chain, settings={"gains": {"K_t1": 2.0}, "max_iterations": 50})
