@@ -294,8 +294,10 @@ CeresSolver::Outcome CeresSolver::Minimise(const Pose& X_BEd, bool optimise, Sol
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   options.num_threads = 1;
-  // What is left of the backend's budget (and of 1000 per solve).
-  const int iterations_left = std::min(backend_iterations(), 1000) - result.iterations;
+  // What is left of the backend's budget (the point's max_iterations, as
+  // for the other backends: a cap of 1000 of its own ended points
+  // `max_iterations` with the point's budget far from spent).
+  const int iterations_left = backend_iterations() - result.iterations;
   if (iterations_left <= 0) return Outcome::kIterationBudget;
   options.max_num_iterations = iterations_left;
   // What is left of the point's budget (DoSolve's clock).
