@@ -263,6 +263,9 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
     instances.push_back(LoadTrackScenario(file, args.points));
     if (args.max_time_ms) instances.back().scenario.solver.max_time_ms = *args.max_time_ms;
     const ScenarioInstance& instance = instances.back();
+    // A start that cannot be found (start: first_point or auto) fails here,
+    // before any run, not after the scenarios before it have run.
+    StartConfiguration(instance);
     if (!names.insert(instance.scenario.name).second) {
       throw UsageError("--scenarios: two scenarios named '" + instance.scenario.name + "'");
     }

@@ -1,12 +1,23 @@
 #include "rcmik/solvers/start_search.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "rcmik/problems/ik_problem.h"
 #include "rcmik/solvers/restoration.h"
 
 namespace rcmik {
+
+bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q) {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double lower = model.lower_limits()[i], upper = model.upper_limits()[i];
+    if (!std::isfinite(lower) || !std::isfinite(upper)) continue;  // a continuous joint
+    const double margin = kStartLimitMargin * (upper - lower);
+    if (q[i] < lower + margin || q[i] > upper - margin) return false;
+  }
+  return true;
+}
 
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
@@ -22,7 +33,10 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
   StartSearchResult result;
   int converged = 0;
   double best_distance = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < attempts && converged < compare; ++a) {
+  // Past K converged attempts the search goes on (within max_restarts)
+  // until one is clear of the limits.
+  bool any_clear = false;
+  for (int a = 0; a < attempts && (converged < compare || !any_clear); ++a) {
     StartAttempt attempt;
     attempt.from = a == 0 ? NominalConfiguration(model) : sampler.Next();
     attempt.q = attempt.from;
@@ -35,12 +49,15 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
     attempt.pose_error = problem.pose_error();
     attempt.rcm_error = problem.rcm_error();
     attempt.manipulability = problem.manipulability();
+    attempt.clear_of_limits = ClearOfLimits(model, attempt.q);
     if (attempt.converged) {
       ++converged;
-      if (result.chosen < 0 ||
-          attempt.manipulability > result.attempts[result.chosen].manipulability) {
-        result.chosen = a;
-      }
+      any_clear |= attempt.clear_of_limits;
+      const auto better = [&](const StartAttempt& chosen) {
+        if (attempt.clear_of_limits != chosen.clear_of_limits) return attempt.clear_of_limits;
+        return attempt.manipulability > chosen.manipulability;
+      };
+      if (result.chosen < 0 || better(result.attempts[result.chosen])) result.chosen = a;
     } else if (result.chosen < 0) {
       double distance = std::max(attempt.pose_error / settings.max_error,
                                  rcm ? attempt.rcm_error / settings.rcm_error_max : 0.0);

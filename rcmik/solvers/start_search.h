@@ -27,6 +27,7 @@ struct StartAttempt {
   VectorX from;  // where the solve started: the nominal configuration, then the samples
   VectorX q;     // where it ended
   bool converged = false;
+  bool clear_of_limits = false;  // ClearOfLimits(q)
   int iterations = 0;
   double pose_error = 0.0, rcm_error = 0.0, manipulability = 0.0;  // at q
 };
@@ -43,13 +44,24 @@ struct StartSearchResult {
   bool found() const { return chosen >= 0; }
 };
 
+// A start's share of each joint's range that it keeps from either limit:
+// a path started at a limit can leave it only one way (measured, scratch: a
+// 7-joint arm whose highest-m start had joint_5 and joint_7 within 0.4 % of
+// their ranges of a limit stalled 19 of 20 helix points with every solver).
+inline constexpr double kStartLimitMargin = 0.05;
+
+// Every joint of q at least kStartLimitMargin of its range from its limits
+// (a joint with an infinite limit, a continuous one, always is).
+bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q);
+
 // Solves X_BEd from the nominal configuration, then from up to
 // options.max_restarts samples of JointSampler(model, options.seed), stopping
 // once options.compare attempts have converged (pose error below
 // settings.max_error and, with an RCM, RCM error below settings.rcm_error_max,
 // all joints within their limits). Selection rule: among those first K
-// converged attempts, the one with the highest manipulability m(q) (the
-// earliest on a tie); with K = 1 simply the first that converges.
+// converged attempts, one clear of the limits (ClearOfLimits) before one that
+// is not, then the highest manipulability m(q) (the earliest on a tie); with
+// K = 1 simply the first that converges.
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
                               const StartSearchOptions& options = {});

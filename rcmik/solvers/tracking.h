@@ -64,9 +64,9 @@ struct TrackResult {
 // of rcmik/solvers/restoration.h (the stack's hard rows, no objective); with
 // `start: auto` (the default without q0) the first path point solved from the
 // joint-range midpoints and seeded restarts, the converged attempt of highest
-// manipulability among the first 4 chosen (SearchStart, rcmik/solvers/start_search.h,
-// default options). A start so found that crosses one of the scenario's
-// inequalities (a distance constraint) is then moved back by the strict hqp
+// manipulability among the first 4 chosen, one clear of the joint limits
+// first (SearchStart, rcmik/solvers/start_search.h, default options). A start so found that crosses
+// one of the scenario's inequalities (a distance constraint) is then moved back by the strict hqp
 // on the scenario's stack (manipulability off, kStartBudgetMs), so that it
 // holds them. Deterministic, so the same for every solver. Throws
 // InputError "<file>: start: first_point: ..." / "<file>: start: auto: ..."

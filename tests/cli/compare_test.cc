@@ -16,6 +16,7 @@
 #include "cli/compare_report.h"
 #include "cli/exit_codes.h"
 #include "rcmik/kinematics/input_error.h"
+#include "tests/support/input_error_message.h"
 #include "tests/support/require_solver.h"
 
 namespace rcmik::cli {
@@ -23,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -341,6 +343,23 @@ TEST_F(CompareTest, TwoRunsGiveIdenticalNumbersTimingsAside) {
       EXPECT_EQ(ReadFile(a / "geometry.csv"), ReadFile(b / "geometry.csv"));
     }
   }
+}
+
+// A scenario whose start cannot be found (start: first_point, trocar out of
+// reach) fails the comparison before the first run; it had run the scenarios
+// before it, then written nothing.
+TEST_F(CompareTest, AStartThatCannotBeFoundFailsBeforeAnyRun) {
+  std::stringstream progress;
+  CompareArguments args = Reduced("out");
+  const std::string first_point =
+      EditedScenario("kc1_helix_rcm", "kc1_far_trocar", "\nq0:", "\nstart: first_point\nq0:");
+  std::string text = ReadFile(first_point);
+  text.replace(text.find("trocar: [0.406, -0.024, 0.415]"), 30, "trocar: [3.0, 3.0, 3.0]");
+  std::ofstream(first_point) << text;
+  args.scenarios = {Scenario("kc2_lissajous"), first_point};
+  EXPECT_THAT(InputErrorMessage([&] { RunCompare(args, progress); }),
+              AllOf(HasSubstr("kc1_far_trocar.yaml: start: first_point"), HasSubstr("RCM error")));
+  EXPECT_EQ(progress.str(), "");
 }
 
 TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {

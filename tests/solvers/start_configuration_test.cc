@@ -170,6 +170,25 @@ TEST(AutoStart, ARestartSucceedsWhereTheMidpointsFail) {
 
 // Selection rule: the highest m among the first K converged attempts (the
 // search stops at the K-th), the earliest on a tie; K = 1: the first converged.
+// The rule of SearchStart: among the converged attempts (the first K, and
+// on until one is clear of the limits), one clear of them first, then the
+// highest m.
+int ExpectedChoice(const StartSearchResult& search) {
+  int expected = -1;
+  for (std::size_t i = 0; i < search.attempts.size(); ++i) {
+    const StartAttempt& a = search.attempts[i];
+    if (!a.converged) continue;
+    const StartAttempt* chosen =
+        expected < 0 ? nullptr : &search.attempts[static_cast<std::size_t>(expected)];
+    if (chosen == nullptr || (a.clear_of_limits != chosen->clear_of_limits
+                                  ? a.clear_of_limits
+                                  : a.manipulability > chosen->manipulability)) {
+      expected = static_cast<int>(i);
+    }
+  }
+  return expected;
+}
+
 TEST(AutoStart, ChoosesTheHighestManipulabilityAmongTheFirstKConverged) {
   const Scenario scenario = LoadScenario(AutoFile());
   const ScenarioInstance instance = InstantiateScenario(scenario, 5);
@@ -179,21 +198,54 @@ TEST(AutoStart, ChoosesTheHighestManipulabilityAmongTheFirstKConverged) {
     const StartSearchResult search =
         SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
     ASSERT_TRUE(search.found()) << "K = " << k;
-    int converged = 0, expected = -1;
-    for (std::size_t i = 0; i < search.attempts.size(); ++i) {
-      const StartAttempt& a = search.attempts[i];
-      if (!a.converged) continue;
-      ++converged;
-      if (expected < 0 ||
-          a.manipulability > search.attempts[static_cast<std::size_t>(expected)].manipulability) {
-        expected = static_cast<int>(i);
-      }
+    int converged = 0;
+    bool any_clear = false;
+    for (const StartAttempt& a : search.attempts) {
+      EXPECT_EQ(a.clear_of_limits, ClearOfLimits(instance.model, a.q));
+      converged += a.converged ? 1 : 0;
+      any_clear |= a.converged && a.clear_of_limits;
     }
-    EXPECT_EQ(converged, k) << "the search stops at the K-th converged attempt";
+    EXPECT_TRUE(any_clear) << "K = " << k;
+    EXPECT_GE(converged, k);
     EXPECT_TRUE(search.attempts.back().converged);
-    EXPECT_EQ(search.chosen, expected) << "K = " << k;
+    EXPECT_EQ(search.chosen, ExpectedChoice(search)) << "K = " << k;
     EXPECT_EQ(search.best, search.chosen);
   }
+}
+
+// longthin_helix_rcm_auto: the highest-m of the first four converged starts
+// has two joints within 0.4 % of their ranges of a limit, and hqp then
+// stalled 19 of 20 points from it. The search goes on to a start clear of
+// the limits, from which every point converges.
+TEST(AutoStart, PrefersAStartClearOfTheJointLimits) {
+  const Scenario scenario =
+      LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/longthin_helix_rcm_auto.yaml");
+  const ScenarioInstance instance = InstantiateScenario(scenario);
+  const StartSearchResult search =
+      SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front());
+  ASSERT_TRUE(search.found());
+  // The first four converged attempts: none clear, the highest m near a limit.
+  int converged = 0, highest = -1;
+  for (std::size_t i = 0; i < search.attempts.size() && converged < 4; ++i) {
+    const StartAttempt& a = search.attempts[i];
+    if (!a.converged) continue;
+    ++converged;
+    EXPECT_FALSE(a.clear_of_limits) << "attempt " << i;
+    if (highest < 0 ||
+        a.manipulability > search.attempts[static_cast<std::size_t>(highest)].manipulability) {
+      highest = static_cast<int>(i);
+    }
+  }
+  ASSERT_EQ(converged, 4);
+  EXPECT_NE(search.chosen, highest);
+  const StartAttempt& chosen = search.attempts[static_cast<std::size_t>(search.chosen)];
+  EXPECT_TRUE(chosen.clear_of_limits);
+  EXPECT_TRUE(ClearOfLimits(instance.model, StartConfiguration(instance)));
+
+  auto solver = CreateSolver("hqp");
+  solver->Setup(instance.model, instance.rcm, scenario.solver);
+  const TrackResult result = TrackPath(*solver, instance);
+  EXPECT_EQ(result.summary.converged, result.summary.points);
 }
 
 TEST(AutoStart, AnUnreachableTrocarIsAnInputErrorWithTheClosestAttempt) {
