@@ -788,20 +788,26 @@ void WriteDifferences(const ReportInput& input, std::ostream& out) {
   out << "\nAn unconverged point still counts in the averages above with the q the solver "
          "returned; the next point is seeded with the last converged or fallback q (both meet "
          "the tolerances).\n\n";
+  // The points the clock decided (clock_cut_points: ended at the time
+  // budget, or a stage of them cut short by it).
   std::string load_dependent;
   for (const Json& run : input.summary.at("runs")) {
-    if (Count(run, "time_budget") == 0) continue;
+    const int clock = std::max(run.value("clock_cut_points", 0), Count(run, "time_budget"));
+    if (clock == 0) continue;
     load_dependent += (load_dependent.empty() ? "" : ", ") + std::string("`") +
                       run.at("solver").get<std::string>() + "` on `" +
                       run.at("scenario").get<std::string>() + "` (" +
                       (run.at("manipulability").get<bool>() ? "on" : "off") + ", " +
-                      std::to_string(Count(run, "time_budget")) + ")";
+                      std::to_string(clock) + ")";
   }
   if (load_dependent.empty()) {
-    out << "No point ended at its time budget (max_time_ms), so every number above except "
-           "the solve times is reproducible run to run.\n\n";
+    out << "The clock (max_time_ms) decided no point: none ended at its time budget, and "
+           "no stage of one was cut short by it, so every number above except the solve "
+           "times is reproducible run to run.\n\n";
   } else {
-    out << "Runs with points that ended at their time budget (max_time_ms), with the count: "
+    out << "Runs with points the clock (max_time_ms) decided, with the count (ended at the "
+           "time budget, or a stage cut short by it: the optimisation phase stopped at half "
+           "of the budget, a retry skipped, a race): "
         << load_dependent
         << ". Where such a point stops depends on the machine and its load, so these runs' "
            "numbers (not only their times) can change from run to run.\n\n";

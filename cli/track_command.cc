@@ -44,6 +44,7 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["max_pose_error"] = s.max_pose_error;
   j["joint_limit_violations"] = s.joint_limit_violations;
   j["limit_clamps"] = s.limit_clamps;
+  j["clock_cut_points"] = s.clock_cut_points;
   j["avg_iterations"] = s.avg_iterations;
   j["solve_us"] = {{"mean", s.solve_us.mean},
                    {"median", s.solve_us.median},

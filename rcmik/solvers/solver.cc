@@ -108,6 +108,7 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
   result.iterations = 0;
   result.limit_clamps = 0;
   result.limit_violation = false;
+  result.clock_cut = false;
   result.message = "";
   const bool seed_ok = seed.size() == model.num_joints() && seed.allFinite();
   if (!seed_ok || !X_BEd.matrix().allFinite()) {
@@ -164,19 +165,21 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
     result.status = SolveStatus::kNumericalError;
     result.message = "the fallback point does not meet the tolerances by forward kinematics";
   }
+  if (result.status == SolveStatus::kTimeBudget) result.clock_cut = true;
   result.solve_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start_).count();
 }
 
-bool IkSolver::BudgetLeft(const SolveResult& result, double fraction) const {
+bool IkSolver::BudgetLeft(SolveResult& result, double fraction) const {
   if (result.iterations >= fraction * settings().max_iterations) return false;
-  if ((stop_ != nullptr && stop_->load(std::memory_order_relaxed)) ||
-      (outer_ != nullptr && outer_->TimeBudgetExceeded())) {
-    return false;  // ShareBudget: the wrapper's budget is spent
-  }
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-  return elapsed_ms <= fraction * settings().max_time_ms;
+  // ShareBudget: a spent wrapper's budget counts as the clock.
+  const bool left = !(stop_ != nullptr && stop_->load(std::memory_order_relaxed)) &&
+                    !(outer_ != nullptr && outer_->TimeBudgetExceeded()) &&
+                    elapsed_ms <= fraction * settings().max_time_ms;
+  if (!left) result.clock_cut = true;
+  return left;
 }
 
 StepStatus IkSolver::ComputeStep(SolveResult& result, bool split, bool& has_top, double& max_alpha,

@@ -116,6 +116,12 @@ struct SolveResult {
   // The solver's own final q (before Solve's final clamp) was outside the
   // joint limits by more than 1e-9; q itself has been clamped back.
   bool limit_violation = false;
+  // The clock (max_time_ms, or a wrapper's budget) decided a stage of this
+  // solve short of ending it: phase 2 stopped, the handover to it refused,
+  // an NLP retry or stage skipped, or the status is time_budget. Such a
+  // point's q may differ from run to run and between machines; a point
+  // without it is decided by the iterations alone.
+  bool clock_cut = false;
   // Where phase 2 left its state (OptimisationState): the start for the
   // next point of a path (Solve's `start`). The one it started from if
   // phase 2 did not run.
@@ -325,7 +331,9 @@ class IkSolver {
   bool LevelsConvergeAlone(int k) const;
   // At the last Evaluate, levels 1..k-1 each within kPriorityBand tolerances.
   bool LevelsNear(int k) const;
-  bool BudgetLeft(const SolveResult& result, double fraction) const;
+  // Less than `fraction` of the iteration and time budgets spent; where the
+  // time (or a wrapper's budget) says no, sets result.clock_cut.
+  bool BudgetLeft(SolveResult& result, double fraction) const;
 
   std::unique_ptr<const IkProblem> problem_;
   std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_

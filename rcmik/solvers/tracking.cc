@@ -178,6 +178,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
     p.pose_error = solve.pose_error;
     p.limit_violation = solve.limit_violation;
     p.limit_clamps = solve.limit_clamps;
+    p.clock_cut = solve.clock_cut;
     p.min_clearance_m = solve.min_clearance;
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
@@ -194,6 +195,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
     }
     s.joint_limit_violations += p.limit_violation ? 1 : 0;
     s.limit_clamps += p.limit_clamps;
+    s.clock_cut_points += p.clock_cut ? 1 : 0;
     s.avg_manipulability += p.manipulability;
     s.max_manipulability = std::max(s.max_manipulability, p.manipulability);
     s.min_manipulability = std::min(s.min_manipulability, p.manipulability);

@@ -20,6 +20,7 @@ struct PointRecord {
   double rcm_error_m = 0.0;
   double pose_error = 0.0;
   bool limit_violation = false;  // SolveResult::limit_violation (the solver's own q)
+  bool clock_cut = false;        // SolveResult::clock_cut
   int limit_clamps = 0;
   double min_clearance_m = 0.0;      // SolveResult::min_clearance (+inf without constraints)
   Vector3 trocar = Vector3::Zero();  // the point's trocar (m, base frame; zero without RCM)
@@ -48,6 +49,9 @@ struct TrackSummary {
   // clamped it (SolveResult::limit_violation); the returned q never does.
   int joint_limit_violations = 0;
   int limit_clamps = 0;  // solver steps that had to be clamped to the limits
+  // Points a stage of which the clock decided (SolveResult::clock_cut): with
+  // none, the run's numbers but the times are the same on every run.
+  int clock_cut_points = 0;
   double avg_iterations = 0.0;
   TimingSummary solve_us;
 };

@@ -191,5 +191,33 @@ TEST(OptimisationPhase, CurvatureModelActsWhereObjectivesHaveALevelOfTheirOwn) {
   }
 }
 
+// A point whose stages the clock decided says so (SolveResult::clock_cut):
+// with a budget of 1 ns every point's optimisation phase (or the point
+// itself) is cut by it; with 1e6 ms the iterations decide every point, and
+// none is flagged (a run is then the same on every machine).
+TEST(OptimisationPhase, APointTheClockDecidedIsFlagged) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc1_helix_rcm.yaml");
+  const ScenarioInstance base = InstantiateScenario(scenario, 4);
+  for (const char* solver_name : {"hqp", "wqp", "nsp", "ipopt", "restart:hqp"}) {
+    if (!SolverAvailable(solver_name)) continue;  // an optional backend that is off
+    for (const double budget_ms : {1e-6, 1e6}) {
+      ScenarioInstance instance = base;
+      instance.scenario.solver.max_time_ms = budget_ms;
+      instance.scenario.solver.manipulability = true;
+      auto solver = CreateSolver(solver_name);
+      SetupForScenario(*solver, instance, instance.scenario.solver);
+      const TrackResult result = TrackPath(*solver, instance);
+      const std::string where = std::string(solver_name) + " at " + std::to_string(budget_ms);
+      for (const PointRecord& p : result.points) {
+        EXPECT_EQ(p.clock_cut, budget_ms < 1.0) << where << " point " << p.index;
+        if (budget_ms > 1.0) {
+          EXPECT_EQ(p.status, SolveStatus::kConverged) << where;
+        }
+      }
+      EXPECT_EQ(result.summary.clock_cut_points, budget_ms < 1.0 ? 4 : 0) << where;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rcmik

@@ -103,6 +103,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     base_->Solve(X_BEd, start_, attempt_);
     result.iterations += std::max(attempt_.iterations, 1);
     result.limit_clamps += attempt_.limit_clamps;
+    result.clock_cut |= attempt_.clock_cut;
     if (Found(attempt_.status)) {
       const double score = Score(mode_, attempt_, seed_q_);
       // A converged answer beats a fallback one, then the score decides.
@@ -128,6 +129,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     if (mode_ != RaceMode::kSpeed && found && restarts_ + 1 >= kMaxAttempts) break;
     if (TimeBudgetExceeded()) {
       budget_status = SolveStatus::kTimeBudget;
+      result.clock_cut = true;  // the clock ended the restarts
       break;
     }
     if (result.iterations >= s.max_iterations) {
@@ -354,6 +356,9 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   result.q = chosen.result.q;
   result.status = chosen.result.status;
   result.message = chosen.result.message;
+  // Which member finishes first, and how far the others get, is the threads'
+  // timing: a race is always decided by the clock.
+  result.clock_cut = true;
   restarts_ = chosen.solver->restarts();
 }
 

@@ -105,13 +105,18 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   // phase 2 of the differential solvers stops at half of theirs).
   Backend(X_BEd, result, restoration_iterations, /*relaxed=*/false,
           CanRetry() ? (budget + 1) / 2 : budget);
-  if (result.status == SolveStatus::kConverged || TimeBudgetExceeded() || !CanRetry()) return;
+  if (result.status == SolveStatus::kConverged || !CanRetry()) return;
+  if (TimeBudgetExceeded()) {
+    result.clock_cut = true;  // no retry: the clock decided
+    return;
+  }
   restoration_.RetryFromRestoredSeed(X_BEd, seed_, result, solve, out_of_time, budget);
 }
 
 void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
   PointNlp* relaxed = RelaxedNlp();
   if (relaxed == nullptr) return;
+  if (CanRetry() && TimeBudgetExceeded()) result.clock_cut = true;  // no relaxed NLP
   if (!TimeBudgetExceeded() && CanRetry()) {
     relaxed_.q = seed_;
     Backend(X_BEd, relaxed_, result.iterations, /*relaxed=*/true);
@@ -125,7 +130,11 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
             "RCM and the constraints";
       } else if (relaxed->Converged()) {
         // The pose is reached after all: the full NLP from there.
-        if (!TimeBudgetExceeded()) Backend(X_BEd, result, result.iterations);
+        if (TimeBudgetExceeded()) {
+          result.clock_cut = true;
+        } else {
+          Backend(X_BEd, result, result.iterations);
+        }
         if (result.status != SolveStatus::kConverged) {
           result.q = relaxed_.q;
           result.status = SolveStatus::kFallback;
