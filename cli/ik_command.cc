@@ -166,8 +166,8 @@ IkRun RunIk(const IkArguments& args) {
   const VectorX nominal = NominalConfiguration(model);
   // As a scenario file's rcm is checked (at its start): shaft links whose
   // origins coincide (a fixed joint without offset) leave eqs. 15-17
-  // undefined for every target.
-  if (rcm && !ShaftDefinedAt(model, *rcm, nominal)) {
+  // undefined for every target. Given seeds are checked as they are read.
+  if (rcm && seeds.empty() && !ShaftDefinedAt(model, *rcm, nominal)) {
     throw UsageError("--shaft-from '" + args.shaft_from + "' and --shaft-to '" + args.shaft_to +
                      "' have coincident origins at the joint-range midpoints: the shaft line "
                      "is undefined");

@@ -558,10 +558,17 @@ std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model)
   // Eqs. 15-17 need two distinct points on the shaft: links whose origins
   // coincide at q0 (e.g. joined by a fixed joint without offset) leave the
   // shaft line undefined from the first path point on. Without q0 (start:
-  // auto) the check is made where the start search begins.
+  // auto) the check is made where the start search begins, unless a joint
+  // between the shaft links can part them there (a prismatic joint at 0 of
+  // a symmetric range): the search's restarts start elsewhere.
   const bool at_q0 = scenario.start != StartMode::kAuto;
+  bool joint_between = false;
+  for (const Joint& joint : model.joints()) {
+    joint_between |= joint.frame > geometry->pre_frame && joint.frame <= geometry->post_frame;
+  }
   double shaft_length = 0.0;
-  if (!ShaftDefinedAt(model, *geometry, at_q0 ? scenario.q0 : NominalConfiguration(model),
+  if ((at_q0 || !joint_between) &&
+      !ShaftDefinedAt(model, *geometry, at_q0 ? scenario.q0 : NominalConfiguration(model),
                       &shaft_length)) {
     Fail(source, "rcm",
          "the origins of shaft links '" + rcm.shaft_from + "' and '" + rcm.shaft_to +

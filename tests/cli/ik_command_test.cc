@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -284,6 +285,19 @@ TEST_F(IkCommand, ASeedWhereTheShaftVanishes) {
   const CliRun run = Rcmik("ik --urdf " + urdf + " --base base --tip tip --targets " + one_target +
                            " --seeds " + inserted + rcm + " --solver hqp");
   EXPECT_EQ(run.exit_code, kOk) << run.err;
+  // With seeds given, the midpoints are not used and not checked: a
+  // symmetric insertion range, whose midpoint 0 closes the shaft, was refused.
+  std::ifstream in(urdf);
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string from = "lower=\"0\" upper=\"0.2\"";
+  text.replace(text.find(from), from.size(), "lower=\"-0.2\" upper=\"0.2\"");
+  const std::string symmetric = Write("symmetric.urdf", text);
+  const CliRun seeded = Rcmik("ik --urdf " + symmetric + " --base base --tip tip --targets " +
+                              one_target + " --seeds " + inserted + rcm + " --solver hqp");
+  EXPECT_EQ(seeded.exit_code, kOk) << seeded.err;
+  ExpectError(Rcmik("ik --urdf " + symmetric + " --base base --tip tip --targets " + one_target +
+                    rcm + " --solver hqp"),
+              kUsage, "have coincident origins at the joint-range midpoints");
 }
 
 // track's geometry.csv leaves p_rcm and the shaft fraction empty at a point

@@ -140,6 +140,40 @@ TEST(RcmInputTest, ShaftLinksThatCoincideAtQ0AreAnInputErrorNamingBothLinks) {
                     HasSubstr("coincide")));
 }
 
+// Without q0 (start: auto) the shaft is checked at the joint-range
+// midpoints, where the start search begins, unless a joint between the shaft
+// links can part them (the search's restarts start elsewhere): fixed joints
+// alone are refused at load; a prismatic joint at the midpoint 0 of a
+// symmetric range is not (it was, though restarts find starts).
+TEST(RcmInputTest, WithoutQ0OnlyShaftLinksThatAlwaysCoincideAreRefused) {
+  const TempDir dir;
+  dir.Write("coincident.urdf", testing::CoincidentShaftUrdf());
+  const std::string fixed =
+      dir.Write("fixed.yaml",
+                "chain: {urdf: coincident.urdf, base: base, tip: tip}\n"
+                "rcm: {trocar: [0.0, 0.05, 0.75], shaft_from: shaft_a, shaft_to: shaft_b}\n"
+                "path: {type: helix, center: [0.0, 0.0, 0.8], radius: 0.01, points: 10,\n"
+                "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
+  EXPECT_THAT(InputErrorMessage([&] { LoadScenario(fixed); }),
+              HasSubstr("coincide at the joint-range midpoints"));
+  dir.Write("symmetric.urdf", R"(<robot name="insertion">
+  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+  <joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-0.2" upper="0.2" effort="0" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
+    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
+</robot>)");
+  const std::string prismatic =
+      dir.Write("prismatic.yaml",
+                "chain: {urdf: symmetric.urdf, base: base, tip: tip}\n"
+                "rcm: {trocar: [0.0, 0.0, 0.4], shaft_from: a, shaft_to: b}\n"
+                "path: {type: helix, center: [0.0, 0.0, 0.5], radius: 0.01, points: 10,\n"
+                "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
+  EXPECT_NO_THROW(LoadScenario(prismatic));
+}
+
 TEST(RcmInputTest, FromLinksNamesTheLinks) {
   const Model model = Model::FromUrdfFile(DataFile("urdf/kc1.urdf"), "base_link", "link_ee");
   const Vector3 trocar(0.406, -0.024, 0.415);
