@@ -11,6 +11,7 @@
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/number.h"
 
 namespace rcmik::suite {
 namespace fs = std::filesystem;
@@ -163,6 +164,15 @@ RobotSpec ReadRobot(const Reader& r, const YAML::Node& node, const std::string& 
   try {
     const Model model = Model::FromUrdfFile(robot.urdf, robot.base, robot.tip);
     model.CheckConfiguration(robot.start, "start");
+    for (int i = 0; i < model.num_joints(); ++i) {
+      const Joint& joint = model.joints()[static_cast<std::size_t>(i)];
+      const double v = robot.start[i];
+      if (v < joint.lower || v > joint.upper) {
+        throw InputError("start[" + std::to_string(i) + "] (" + joint.name +
+                         "): " + FormatNumber(v) + " is outside the joint limits [" +
+                         FormatNumber(joint.lower) + ", " + FormatNumber(joint.upper) + "]");
+      }
+    }
     const RcmGeometry rcm =
         RcmGeometry::FromLinks(model, robot.shaft_from, robot.shaft_to, Vector3::Zero());
     (void)rcm;

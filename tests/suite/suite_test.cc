@@ -117,6 +117,13 @@ TEST(SuiteFile, BadInputNamesFileAndKey) {
   EXPECT_THAT(LoadError(link), HasSubstr("no_link"));
   const std::string start = EditedSuite(dir, "start: [0.0, -0.17,", "start: [0.0,");
   EXPECT_THAT(LoadError(start), HasSubstr("suite.yaml: robots[0]:"));
+  // Outside the limits (joint_4 of KC-1: [-2.66, 2.66]); it was accepted, or
+  // failed later naming a generated case's file.
+  const std::string outside =
+      EditedSuite(dir, "start: [0.0, -0.17, 0.0, 1.31,", "start: [0.0, -0.17, 0.0, 5.0,");
+  EXPECT_THAT(
+      LoadError(outside),
+      HasSubstr("suite.yaml: robots[0]: start[3] (joint_4): 5 is outside the joint limits"));
   const std::string yaml = WriteText(dir + "/broken.yaml", "robots: [\n");
   EXPECT_THAT(LoadError(yaml), HasSubstr("broken.yaml: YAML syntax error"));
   EXPECT_THAT(LoadError(dir + "/missing.yaml"), HasSubstr("missing.yaml: suite file not found"));
