@@ -311,6 +311,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   // more, so a point that converges or hands over there skips the Jacobians.
   bool trial_evaluated = false;
   int shaft_backtracks = -1;  // -1: no step taken yet
+  bool drift_allowed = true;
+  double below_before = std::numeric_limits<double>::infinity();
   for (;;) {
     if (!trial_evaluated) {
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
@@ -372,11 +374,17 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     // The guard's bands, for the share of a level below: the top level's
     // error ratio may not grow beyond max(its value, kPriorityBand); a
     // level between must fall (by kStallProgress) until it is in that band.
+    double below = 0.0;  // the largest error ratio of the levels below the top
     for (std::size_t k = 0; k < level_limits_.size(); ++k) {
       level_ratios_[k] = evaluation_->level_error_ratio(static_cast<int>(k));
       level_limits_[k] = std::max(
           k == 0 ? level_ratios_[k] : (1.0 - kStallProgress) * level_ratios_[k], kPriorityBand);
+      if (k > 0) below = std::max(below, level_ratios_[k]);
     }
+    // The top's second-order drift is let through (below) while the levels
+    // below fall from step to step; once they stop, never again this phase.
+    if (below > (1.0 - kStallProgress) * below_before) drift_allowed = false;
+    below_before = below;
     // A step that cuts the largest error ratio to kNewtonProgress of it is
     // converging: its excursions of the levels' errors (under that ratio) are transient.
     const double progress_limit = kNewtonProgress * merit;
@@ -402,6 +410,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       // never holds back the tasks that block convergence), then the rest
       // is halved, guarding the top level.
       int cutting = 0;  // the cut share being halved; num_cuts_: the rest
+      // The top level's error ratio at the rest's last trial (twice this alpha).
+      double previous_top = std::numeric_limits<double>::infinity();
       for (;;) {
         evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
         const bool converging = evaluation_->error_ratio() <= progress_limit;
@@ -414,7 +424,17 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
         // step only drags the levels above, a conflict: the share is cut).
         bool guarded = false;
         if (cutting == num_cuts_) {
-          guarded = converging || LevelsWithinBands(1);
+          // Or the top's excess fell by kSecondOrderShrink when the rest was
+          // halved: second order in the step, the drift that the top level's
+          // next step corrects (quadratically), not a conflict's pull; under
+          // a tight tolerance the band alone cut every step to nothing.
+          // Only while the levels below make progress from step to step
+          // (drift_allowed): under a conflict they stop, and the drift
+          // would drag the top along.
+          const double top = evaluation_->level_error_ratio(0);
+          guarded = converging || LevelsWithinBands(1) ||
+                    (drift_allowed && alpha > 0.0 && kSecondOrderShrink * top <= previous_top);
+          previous_top = top;
         } else if (const int lowest = cut_levels_[cutting]; lowest >= first_soft_level_) {
           guarded = converging && LevelsWithinBands(lowest - 1, /*from=*/1);
         } else {

@@ -36,7 +36,9 @@
 // keep the top (RCM) level's step whole and scale the rest of the step back
 // (halving, down to none of it) until the RCM error stays under
 // max(its current value, kPriorityBand tolerances) or the step converges (the
-// largest error ratio falls to kNewtonProgress of its value): a lower-priority
+// largest error ratio falls to kNewtonProgress of its value), or, while the
+// levels below keep falling from step to step, halving shrank the RCM's
+// excess by kSecondOrderShrink (a second-order drift): a lower-priority
 // task that cannot be met (a pose the RCM does not allow) can then not drag
 // the RCM with it, and the point ends `stalled` once the errors stop falling.
 // Before that, the rest's lower shares are cut from the bottom up, each
@@ -204,6 +206,11 @@ class IkSolver {
   // max(its value, kPriorityBand x rcm_error_max) (the Newton excursion of a
   // normal tracking step), never further.
   static constexpr double kPriorityBand = 10.0;
+  // ... or further, where halving the rest of the step shrank the top's
+  // error by this factor or more: an excess second order in the step (a
+  // drift shrinks by 4 per halving, a first-order pull by 2) that the top
+  // level's next Newton step removes.
+  static constexpr double kSecondOrderShrink = 3.0;
   // ... unless the step converges: the largest error ratio over the stack
   // falls to kNewtonProgress of its value (a Newton step's second-order RCM
   // excursion, 50-100 tolerances for a 9 mm path step on KC-2, is then

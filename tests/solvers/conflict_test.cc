@@ -62,6 +62,21 @@ TEST_P(StrictSolver, HoldsTheRcmAndReportsTheConflict) {
   }
 }
 
+// The same guard under a tight RCM tolerance, where the pose can be met: a
+// step's second-order RCM excursion does not shrink with the tolerance, and
+// a band of 10 tolerances (1e-8 m) cut every pose step to nothing (5 of 20
+// kc1_helix_rcm points converged at 1e-9 m). Every point converges now, and
+// the RCM holds to that tolerance by forward kinematics (Solve's check).
+TEST_P(StrictSolver, ConvergesUnderATightRcmTolerance) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc1_helix_rcm.yaml");
+  scenario.solver.max_time_ms = kTimeBudgetMs;
+  scenario.solver.rcm_error_max = 1e-9;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 20);
+  const TrackResult result = Track(GetParam(), instance);
+  EXPECT_EQ(result.summary.converged, result.summary.points) << GetParam();
+  EXPECT_LT(result.summary.max_rcm_error_m, 1e-9) << GetParam();
+}
+
 INSTANTIATE_TEST_SUITE_P(Conflict, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));
 
 TEST(WeightedSolver, TradesTheRcmForThePoseUnderConflict) {
