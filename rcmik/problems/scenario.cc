@@ -62,6 +62,19 @@ std::string CheckRotation(const Matrix3& R) {
 
 // ---- YAML reading: one Reader per file, every value read through it. ----
 
+// The keys a `tasks:` or `constraints:` entry may have (each type reads some:
+// TaskKeys).
+const std::vector<std::string>& TaskSpecKeys() {
+  static const std::vector<std::string> keys = {"type",      "weight", "damper", "frame",
+                                                "segment",   "sphere", "plane",  "min",
+                                                "reference", "axis"};
+  return keys;
+}
+bool IsTaskKey(const std::string& name) {
+  const std::vector<std::string>& keys = TaskSpecKeys();
+  return std::find(keys.begin(), keys.end(), name) != keys.end();
+}
+
 class Reader {
  public:
   Reader(std::string source, fs::path dir) : source_(std::move(source)), dir_(std::move(dir)) {}
@@ -75,19 +88,24 @@ class Reader {
   }
 
   // `node` must be a mapping whose keys are all in `allowed`, none twice.
+  // Every key of the mapping is one of `allowed`, once. With `of` (a task
+  // type), only the keys no task reads are checked, and named against its.
   void CheckMap(const YAML::Node& node, const std::string& key,
-                const std::vector<std::string>& allowed) const {
+                const std::vector<std::string>& allowed, const std::string& of = "") const {
     if (!node.IsMap()) Fail(node, key, "expected a mapping, got " + Describe(node));
     std::set<std::string> seen;
     for (const auto& entry : node) {
       const YAML::Node& name = entry.first;
       if (!name.IsScalar()) Fail(name, key, "keys must be plain names, got " + Describe(name));
       const std::string full = Join(key, name.Scalar());
+      if (!of.empty() && IsTaskKey(name.Scalar())) continue;
       if (std::none_of(allowed.begin(), allowed.end(),
                        [&](const std::string& a) { return name.Scalar() == a; })) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(name, full, "unknown key (expected one of: " + list + ")");
+        Fail(name, full,
+             of.empty() ? "unknown key (expected one of: " + list + ")"
+                        : "unknown key (a '" + of + "' task's keys: " + list + ")");
       }
       if (!seen.insert(name.Scalar()).second) Fail(name, full, "duplicate key");
     }
@@ -254,9 +272,11 @@ TaskSpec ReadTaskSpec(const Reader& r, const YAML::Node& node, const std::string
     spec.type = r.String(node, key);
     return spec;
   }
-  r.CheckMap(node, key,
-             {"type", "weight", "damper", "frame", "segment", "sphere", "plane", "min", "reference",
-              "axis"});
+  // With a known type, a key no task reads is named against that type's keys.
+  if (node.IsMap() && node["type"].IsScalar() && !TaskKeys(node["type"].Scalar()).empty()) {
+    r.CheckMap(node, key, TaskKeys(node["type"].Scalar()), /*of=*/node["type"].Scalar());
+  }
+  r.CheckMap(node, key, TaskSpecKeys());
   spec.type = r.String(r.Require(node, key, "type"), key + ".type");
   // A key of another task type would be ignored: refused, naming the type's keys.
   if (const std::vector<std::string> keys = TaskKeys(spec.type); !keys.empty()) {
@@ -312,7 +332,11 @@ std::vector<std::vector<TaskSpec>> ReadTasks(const Reader& r, const YAML::Node& 
     const std::string key = "tasks[" + std::to_string(k) + "]";
     const YAML::Node level = node[k];
     if (!level.IsSequence() || level.size() == 0) {
-      r.Fail(level, key, "expected a non-empty list of tasks");
+      // A task where a level is due: the list of tasks written flat.
+      r.Fail(level, key,
+             level.IsSequence() ? std::string("expected a non-empty list of tasks")
+                                : "expected a level, a list of tasks (tasks is a list of levels: "
+                                  "[[rcm], [pose]], not [rcm, pose])");
     }
     levels.emplace_back();
     for (std::size_t i = 0; i < level.size(); ++i) {

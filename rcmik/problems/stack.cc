@@ -201,12 +201,12 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const std::string where = "constraints[" + std::to_string(i) + "]";
     std::shared_ptr<const Task> task = MakeTask(constraints[i], context, where);
-    once(constraints[i], where);
     if (task->kind() != TaskKind::kInequality) {
       throw InputError(where + ": '" + constraints[i].type +
                        "' is not an inequality; constraints are inequalities (put tasks in "
                        "tasks:)");
     }
+    once(constraints[i], where);
     stack.constraints.push_back(
         Configure(std::move(task), constraints[i].weight, constraints[i].damper, settings));
   }

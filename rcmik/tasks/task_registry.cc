@@ -74,6 +74,9 @@ const struct {
     {"posture",
      {"reference"},
      [](const TaskSpec& s, const TaskBuildContext& c) {
+       if (s.reference.size() == 0) {
+         throw InputError("posture: missing required key reference (the joint values to pull to)");
+       }
        return std::make_unique<PostureTask>(c.model, s.reference);
      }},
     {"distance", {"damper", "frame", "segment", "sphere", "plane", "min"}, MakeDistance},

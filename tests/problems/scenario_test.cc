@@ -813,6 +813,20 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
        "constraints[0]: distance.segment: both ends are link 'link_ee'"},
       {base + "tasks:\n  - [rcm]\n  - [{type: axis, axis: [0, 0, 0]}]\n",
        "tasks[1][0]: axis: the tool axis must be a finite non-zero vector"},
+      // Messages from a helper's sweep: a flat list of tasks, a posture
+      // without its reference ("expected 9 joint values, got 0"), a task
+      // in constraints that is also in tasks (named a duplicate), a key no
+      // task reads (named against every task's keys).
+      {base + "tasks:\n  - rcm\n  - pose\n",
+       "tasks[0]: expected a level, a list of tasks (tasks is a list of levels: [[rcm], [pose]], "
+       "not [rcm, pose])"},
+      {base + "tasks:\n  - [rcm]\n  - [posture]\n",
+       "tasks[1][0]: posture: missing required key reference"},
+      {base + "tasks:\n  - [rcm]\n  - [pose]\nconstraints:\n  - pose\n",
+       "constraints[0]: 'pose' is not an inequality"},
+      {base + "constraints:\n  - {type: distance, frame: link_ee, " + plane + ", foo: 1}\n",
+       "constraints[0].foo: unknown key (a 'distance' task's keys: type, weight, damper, frame, "
+       "segment, sphere, plane, min)"},
       // With an RCM, a stack without the rcm task, or a paper task of weight
       // 0, converged every point without it (the RCM 0.15 m off).
       {base + "tasks:\n  - [pose]\n",
