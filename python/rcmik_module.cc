@@ -104,6 +104,12 @@ py::object ToPython(const nlohmann::ordered_json& j, bool arrays) {
   }
 }
 
+// A Python or numpy bool (numpy's has __index__, and is no Python bool).
+bool IsBool(const py::handle& value) {
+  return py::isinstance<py::bool_>(value) ||
+         py::cast<std::string>(py::type::of(value).attr("__name__")) == "bool_";
+}
+
 // values as a float64 array, or a ValueError naming the argument: numpy's
 // conversion fails on a non-number (ensure() then returns null with a
 // Python error set), and a complex value would lose its imaginary part.
@@ -112,6 +118,17 @@ py::array_t<double> Doubles(const py::handle& values, const std::string& name,
   if (py::isinstance<py::array>(values) &&
       py::reinterpret_borrow<py::array>(values).dtype().kind() == 'c') {
     Fail(name + ": expected " + expected + ", got complex values");
+  }
+  // A bool is no number here (numpy would read True as 1.0).
+  if (py::isinstance<py::array>(values)
+          ? py::reinterpret_borrow<py::array>(values).dtype().kind() == 'b'
+          : IsBool(values)) {
+    Fail(name + ": expected " + expected + ", got booleans");
+  }
+  if (py::isinstance<py::sequence>(values) && !py::isinstance<py::str>(values)) {
+    for (const py::handle item : py::reinterpret_borrow<py::sequence>(values)) {
+      if (IsBool(item)) Fail(name + ": expected " + expected + ", got booleans");
+    }
   }
   auto array = py::array_t<double, py::array::forcecast>::ensure(values);
   if (!array) {
@@ -132,17 +149,13 @@ VectorX Values(const py::handle& values, const std::string& name, Eigen::Index e
     Fail(name + ": expected " + std::to_string(expected) + " values, got " +
          std::to_string(v.size()));
   }
-  if (!v.allFinite()) Fail(name + ": non-finite value");
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) Fail(name + "[" + std::to_string(i) + "]: non-finite value");
+  }
   return v;
 }
 
 Vector3 Point(const py::handle& values, const std::string& name) { return Values(values, name, 3); }
-
-// A Python or numpy bool (numpy's has __index__, and is no Python bool).
-bool IsBool(const py::handle& value) {
-  return py::isinstance<py::bool_>(value) ||
-         py::cast<std::string>(py::type::of(value).attr("__name__")) == "bool_";
-}
 
 // An integer that fits an int, or a ValueError naming it: a Python int or
 // any integer type with __index__ (numpy's), not a bool.
@@ -463,6 +476,7 @@ class PySolver {
     d["solve_time_us"] = r.solve_time_us;
     d["limit_clamps"] = r.limit_clamps;
     d["limit_violation"] = r.limit_violation;
+    d["clock_cut"] = r.clock_cut;
     d["message"] = std::string(r.message);
     return d;
   }
@@ -543,7 +557,15 @@ PYBIND11_MODULE(_rcmik, m) {
            py::arg("name"), py::arg("chain"), py::arg("rcm") = py::none(),
            py::arg("settings") = py::none(), py::arg("tasks") = "", py::arg("constraints") = "")
       .def_property_readonly("name", &PySolver::name)
-      .def("set_trocar", &PySolver::SetTrocar, py::arg("trocar"))
+      .def("set_trocar", &PySolver::SetTrocar, py::arg("trocar"),
+           "Moves the trocar of the following solves to `trocar` ([x, y, z], m, base frame); "
+           "a solver without an rcm refuses it.")
       .def("solve", &PySolver::Solve, py::arg("target_position"), py::arg("target_rotation"),
-           py::arg("seed"));
+           py::arg("seed"),
+           "Solves one target pose from `seed` (n joint values, chain order): target_position "
+           "[3] (m, base frame), target_rotation 3 x 3 (rows). Returns a dict: q, status, "
+           "iterations, pose_error, rcm_error (m), manipulability, shaft_fraction (NaN without "
+           "an rcm), solve_time_us, limit_clamps, limit_violation, clock_cut (the clock decided "
+           "a stage: SolveResult::clock_cut), message. A failure is a status, never an "
+           "exception.");
 }

@@ -230,6 +230,7 @@ Json RunSuite(const SuiteArguments& args, std::ostream& progress) {
         try {
           Json result = RunCase(spec, c, solvers, args.out);
           int converged = 0, points = 0;
+          const int runs = static_cast<int>(result["runs"].size());
           for (const Json& run : result["runs"]) {
             converged += run["converged"].get<int>();
             points += run["points"].get<int>();
@@ -237,9 +238,10 @@ Json RunSuite(const SuiteArguments& args, std::ostream& progress) {
           const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
           std::lock_guard<std::mutex> lock(mutex);
           results[k] = std::move(result);
-          char line[96];
-          std::snprintf(line, sizeof(line), ": %d/%d points converged, %.1f s", converged, points,
-                        elapsed.count());
+          char line[128];
+          std::snprintf(line, sizeof(line),
+                        ": %d/%d points converged over its %d runs (solvers, off and on), %.1f s",
+                        converged, points, runs, elapsed.count());
           progress << "rcmik suite" << rank_text << ": [" << ++done << "/" << mine.size() << "] "
                    << c.id << line << "\n"
                    << std::flush;

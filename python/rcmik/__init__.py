@@ -91,8 +91,9 @@ class Solver(_Solver):
     those names hold, as lists (e.g. [["rcm"], ["position"]]) or YAML text;
     None: the solver's arrangement of the paper's tasks (`rcmik ik --tasks`
     reads the same). solve(target_position, target_rotation, seed) returns
-    a dict: q, status, iterations, errors, m, shaft_fraction (NaN without an
-    rcm), solve_time_us, message.
+    a dict: q, status, iterations, pose_error, rcm_error, manipulability,
+    shaft_fraction (NaN without an rcm), solve_time_us, limit_clamps,
+    limit_violation, clock_cut, message (Solver.solve's docstring).
     """
 
     def __init__(self, name, chain, rcm=None, settings=None, tasks=None, constraints=None):

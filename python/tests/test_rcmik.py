@@ -266,6 +266,13 @@ def test_argument_types(kc2_helix):
 
     chain = rcmik.load_chain(pathlib.Path(KC2), "base_link", "link_ee")
     assert chain.n == 11
+    # Booleans are not joint values (numpy read True as 1.0); a non-finite
+    # value is named by its index.
+    for q in ([True] + [0.0] * 10, np.zeros(11, dtype=bool)):
+        with pytest.raises(ValueError, match="q: expected a sequence of numbers, got booleans"):
+            rcmik.kinematics(chain, q)
+    with pytest.raises(ValueError, match=r"q\[3\]: non-finite value"):
+        rcmik.kinematics(chain, [0.0] * 3 + [float("nan")] + [0.0] * 7)
     result = rcmik.track(KC2_HELIX, "hqp", manipulability=np.False_, points=np.int64(3))
     assert result.summary["points"] == 3 and result.summary["manipulability"] is False
     rcmik.Solver("hqp", chain, settings={"max_iterations": np.int64(5), "dt": np.int32(1),
