@@ -33,17 +33,27 @@ std::string Join(const std::vector<std::string>& items, const std::string& separ
   return text;
 }
 
-std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requested) {
-  const std::vector<std::string> registered = SolverNames();
-  if (requested.empty()) return BackendSolverNames();
+}  // namespace
+
+void CheckSolverList(const std::vector<std::string>& requested, const std::string& where) {
   std::set<std::string> seen;
   for (const std::string& name : requested) {
-    if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
-      throw UsageError("--solvers: unknown solver '" + name +
-                       "' (registered: " + Join(registered, ", ") + ")");
+    // CreateSolver knows every name, composed ones too (restart:<base>,
+    // race:<a>+<b>), and says what is registered.
+    try {
+      CreateSolver(name);
+    } catch (const InputError& e) {
+      throw UsageError(where + ": " + e.what());
     }
-    if (!seen.insert(name).second) throw UsageError("--solvers: '" + name + "' given twice");
+    if (!seen.insert(name).second) throw UsageError(where + ": '" + name + "' given twice");
   }
+}
+
+namespace {
+
+std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requested) {
+  if (requested.empty()) return BackendSolverNames();
+  CheckSolverList(requested, "--solvers");
   return requested;
 }
 

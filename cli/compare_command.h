@@ -11,9 +11,13 @@
 
 namespace rcmik::cli {
 
+// Throws UsageError "<where>: ..." for a name that is no solver (composed
+// names, restart:<base> and race:<a>+<b>, included) or one given twice.
+void CheckSolverList(const std::vector<std::string>& requested, const std::string& where);
+
 struct CompareArguments {
   std::vector<std::string> scenarios;  // scenario files; empty: DefaultScenarios()
-  std::vector<std::string> solvers;    // registered names; empty: every registered solver
+  std::vector<std::string> solvers;    // solver names (CheckSolverList); empty: the backends
   std::optional<int> points;           // overrides every scenario's N; must be >= 1
   // Overrides every scenario's solver.max_time_ms (ms per path point, > 0):
   // e.g. 1e4 so that iteration budgets decide on a slow or loaded machine.

@@ -43,16 +43,8 @@ std::string Join(const std::vector<std::string>& items, const std::string& separ
 
 std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requested,
                                         const std::string& where) {
-  const std::vector<std::string> registered = SolverNames();
-  if (requested.empty()) return registered;
-  std::set<std::string> seen;
-  for (const std::string& name : requested) {
-    if (std::find(registered.begin(), registered.end(), name) == registered.end()) {
-      throw UsageError(where + ": unknown solver '" + name +
-                       "' (registered: " + Join(registered, ", ") + ")");
-    }
-    if (!seen.insert(name).second) throw UsageError(where + ": '" + name + "' given twice");
-  }
+  if (requested.empty()) return SolverNames();
+  cli::CheckSolverList(requested, where);
   return requested;
 }
 

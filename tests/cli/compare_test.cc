@@ -362,6 +362,21 @@ TEST_F(CompareTest, AStartThatCannotBeFoundFailsBeforeAnyRun) {
   EXPECT_EQ(progress.str(), "");
 }
 
+// Composed solver names run as track and ik run them (they were refused:
+// "unknown solver 'restart:hqp'").
+TEST_F(CompareTest, ComposedSolverNamesAreTaken) {
+  std::stringstream progress;
+  CompareArguments args = Reduced("composed");
+  args.scenarios = {Scenario("kc1_helix_rcm")};
+  args.solvers = {"restart:hqp"};
+  args.points = 2;
+  const Json summary = RunCompare(args, progress);
+  ASSERT_EQ(summary.at("runs").size(), 2u);
+  EXPECT_EQ(summary.at("runs")[0].at("solver"), "restart:hqp");
+  args.solvers = {"restart:nope"};
+  EXPECT_THROW(RunCompare(args, progress), UsageError);
+}
+
 TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {
   std::stringstream progress;
   CompareArguments args = Reduced("out");
