@@ -268,6 +268,7 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
   if (args.out.empty()) throw UsageError("--out: must not be empty");
   report.published = LoadPublishedTables(DataDir() + "/published/paper_tables.yaml");
   std::vector<ScenarioInstance> instances;
+  std::vector<VectorX> starts;  // each scenario's start, found once for all its runs
   std::set<std::string> names;
   for (const std::string& file : args.scenarios.empty() ? DefaultScenarios() : args.scenarios) {
     instances.push_back(LoadTrackScenario(file, args.points));
@@ -275,7 +276,7 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
     const ScenarioInstance& instance = instances.back();
     // A start that cannot be found (start: first_point or auto) fails here,
     // before any run, not after the scenarios before it have run.
-    StartConfiguration(instance);
+    starts.push_back(StartConfiguration(instance));
     if (!names.insert(instance.scenario.name).second) {
       throw UsageError("--scenarios: two scenarios named '" + instance.scenario.name + "'");
     }
@@ -325,7 +326,8 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
         const std::string dir =
             args.out + "/" + name + "/" + solver + (manipulability ? "_on" : "_off");
         const auto start = std::chrono::steady_clock::now();
-        const TrackResult result = RunTrackScenario(instance, solver, manipulability, dir);
+        const TrackResult result =
+            RunTrackScenario(instance, solver, manipulability, dir, &starts[k]);
         const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
         Json run = SummaryJson(result);
         if (entry.obstacle) AddClearance(result, run);

@@ -116,7 +116,8 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
       if (!std::isfinite(q[j])) {
         throw InputError(where + column + "value is not finite");
       }
-      if (const std::string outside = OutsideLimits(joint, q[j]); !outside.empty()) {
+      if (const std::string outside = OutsideJointLimits(q[j], joint.lower, joint.upper);
+          !outside.empty()) {
         throw InputError(where + column + outside);
       }
     }
@@ -130,12 +131,6 @@ std::vector<VectorX> ReadSeedsCsv(const std::string& file, const Model& model, i
                      std::to_string(targets) + " targets (one seed per target)");
   }
   return seeds;
-}
-
-std::string OutsideLimits(const Joint& joint, double value) {
-  if (value >= joint.lower && value <= joint.upper) return {};
-  return "value " + FormatNumber(value) + " is outside the limits [" + FormatNumber(joint.lower) +
-         ", " + FormatNumber(joint.upper) + "]";
 }
 
 IkRun RunIk(const IkArguments& args) {

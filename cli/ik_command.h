@@ -80,11 +80,6 @@ double ShaftFractionAt(const Model& model, const std::optional<RcmGeometry>& rcm
 std::string UndefinedShaftAt(const Model& model, const std::optional<RcmGeometry>& rcm,
                              const VectorX& q);
 
-// "value v is outside the limits [lower, upper]" (the seeds file's message,
-// and the Python Solver's for a seed) if `value` lies outside the joint's
-// limits, else empty.
-std::string OutsideLimits(const Joint& joint, double value);
-
 // Loads the chain, targets and seeds and solves every target. Throws
 // UsageError (bad flag value: budget or tolerance not > 0, unknown solver,
 // trocar without shaft links, a stack the solver cannot take) or InputError

@@ -104,6 +104,24 @@ int main(int argc, char** argv) {
 
   CLI::App* solvers = app.add_subcommand("solvers", "list the registered solvers");
 
+  // An option given without its value takes the next option as one (CLI11:
+  // `compare --scenarios --solvers hqp` read "--solvers" as a scenario file).
+  // No value of an rcmik option starts with "--": refused, naming the option.
+  const CLI::Validator not_an_option(
+      [](std::string& value) {
+        return value.rfind("--", 0) == 0 ? "expected a value, got the option " + value
+                                         : std::string();
+      },
+      "", "not an option");
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* option : sub->get_options({})) {
+      if (option->get_type_size() != 0 && !option->get_lnames().empty() &&
+          option->get_lnames().front() != "help") {
+        option->check(not_an_option);
+      }
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -135,7 +135,8 @@ std::string SetupRefusal(const ScenarioInstance& instance, const std::string& so
 }
 
 TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver_name,
-                             std::optional<bool> manipulability, const std::string& out) {
+                             std::optional<bool> manipulability, const std::string& out,
+                             const VectorX* start) {
   std::unique_ptr<IkSolver> solver;
   try {
     solver = CreateSolver(solver_name);
@@ -153,7 +154,8 @@ TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string
     if (file.empty() || what.rfind(file, 0) == 0) throw;
     throw InputError(file + ": " + what);
   }
-  TrackResult result = TrackPath(*solver, instance);
+  TrackResult result =
+      start != nullptr ? TrackPath(*solver, instance, *start) : TrackPath(*solver, instance);
   if (!out.empty()) {
     std::ofstream points = OpenForWriting(out, "points.csv");
     WritePointsCsv(result, points);

@@ -36,8 +36,11 @@ std::optional<bool> ParseOnOff(const std::string& text, const std::string& optio
 // `manipulability` overriding the scenario's setting, tracks the path and,
 // if `out` is not empty, writes out/points.csv (WritePointsCsv) and
 // out/geometry.csv (WriteGeometryCsv).
+// With `start`, the path starts there (TrackPath's overload: the scenario's
+// StartConfiguration, computed once by compare and suite for all their runs).
 TrackResult RunTrackScenario(const ScenarioInstance& instance, const std::string& solver,
-                             std::optional<bool> manipulability, const std::string& out);
+                             std::optional<bool> manipulability, const std::string& out,
+                             const VectorX* start = nullptr);
 
 // Empty if `solver` takes the scenario, else why not: the InputError of
 // SetupForScenario (e.g. a solver without inequalities on a distance

@@ -27,6 +27,7 @@
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/settings.h"
 #include "rcmik/solvers/registry.h"
@@ -273,6 +274,11 @@ TrackOutput Track(const Scenario& scenario, const std::string& solver,
   if (points && *points < 1) {
     Fail("points: must be >= 1 (got " + std::to_string(*points) + ")");
   }
+  try {
+    (void)CreateSolver(solver);  // named as the argument, not as track's --solver
+  } catch (const InputError& e) {
+    Fail(std::string("solver: ") + e.what());
+  }
   TrackResult result;
   nlohmann::ordered_json summary;
   {
@@ -449,7 +455,8 @@ class PySolver {
     // As `rcmik ik` checks a seeds file (the library itself clamps a seed).
     for (int j = 0; j < model_->num_joints(); ++j) {
       const Joint& joint = model_->joints()[static_cast<std::size_t>(j)];
-      if (const std::string outside = cli::OutsideLimits(joint, q0[j]); !outside.empty()) {
+      if (const std::string outside = OutsideJointLimits(q0[j], joint.lower, joint.upper);
+          !outside.empty()) {
         Fail("seed[" + std::to_string(j) + "] (joint " + joint.name + "): " + outside);
       }
     }

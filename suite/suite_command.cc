@@ -92,6 +92,7 @@ Json RunCase(const SuiteSpec& spec, const CaseSpec& c, const std::vector<std::st
   const std::string file = WriteCaseFiles(generated, dir);
   // The run uses the written file, so `rcmik track --scenario` reruns it exactly.
   const ScenarioInstance instance = InstantiateScenario(LoadScenario(file));
+  const VectorX start = StartConfiguration(instance);  // once for all the case's runs
   Json runs = Json::array(), refused = Json::array();
   for (const std::string& solver : solvers) {
     for (bool manipulability : {false, true}) {
@@ -105,8 +106,9 @@ Json RunCase(const SuiteSpec& spec, const CaseSpec& c, const std::vector<std::st
       }
       std::unique_lock<std::mutex> lock(thread_unsafe_mutex, std::defer_lock);
       if (ThreadUnsafe(solver)) lock.lock();
-      const TrackResult result = cli::RunTrackScenario(
-          instance, solver, manipulability, dir + "/" + solver + (manipulability ? "_on" : "_off"));
+      const TrackResult result =
+          cli::RunTrackScenario(instance, solver, manipulability,
+                                dir + "/" + solver + (manipulability ? "_on" : "_off"), &start);
       if (lock.owns_lock()) lock.unlock();
       Json run = cli::SummaryJson(result);
       run.erase("scenario");

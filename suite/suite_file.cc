@@ -166,11 +166,9 @@ RobotSpec ReadRobot(const Reader& r, const YAML::Node& node, const std::string& 
     model.CheckConfiguration(robot.start, "start");
     for (int i = 0; i < model.num_joints(); ++i) {
       const Joint& joint = model.joints()[static_cast<std::size_t>(i)];
-      const double v = robot.start[i];
-      if (v < joint.lower || v > joint.upper) {
-        throw InputError("start[" + std::to_string(i) + "] (" + joint.name +
-                         "): " + FormatNumber(v) + " is outside the joint limits [" +
-                         FormatNumber(joint.lower) + ", " + FormatNumber(joint.upper) + "]");
+      if (const std::string outside = OutsideJointLimits(robot.start[i], joint.lower, joint.upper);
+          !outside.empty()) {
+        throw InputError("start[" + std::to_string(i) + "] (" + joint.name + "): " + outside);
       }
     }
     const RcmGeometry rcm =

@@ -210,8 +210,10 @@ def test_bad_input_raises_value_error():
         rcmik.kinematics(chain, Q_KC2, trocar=TROCAR)
     with pytest.raises(ValueError) as error:
         rcmik.track(KC2_HELIX, "no_such_solver", points=2)
+    # The command line's message, naming the argument instead of its flag.
     assert str(error.value) == cli_error("track", "--scenario", KC2_HELIX, "--solver",
-                                         "no_such_solver", "--points", "2")
+                                         "no_such_solver", "--points", "2").replace(
+                                             "--solver: ", "solver: ", 1)
     with pytest.raises(ValueError, match="points: must be >= 1"):
         rcmik.track(KC2_HELIX, "hqp", points=0)
     with pytest.raises(ValueError, match="settings.bogus: unknown key"):
@@ -283,6 +285,9 @@ def test_argument_types(kc2_helix):
         rcmik.Solver("hqp", chain, settings={"max_iterations": np.True_})
     with pytest.raises(ValueError, match="manipulability: expected None, True or False, got 'on'"):
         rcmik.track(KC2_HELIX, "hqp", manipulability="on", points=2)
+    # An unknown solver is named as track's argument, not as the CLI's --solver.
+    with pytest.raises(ValueError, match=r"^solver: unknown solver 'bogus'"):
+        rcmik.track(KC2_HELIX, "bogus", points=2)
     with pytest.raises(ValueError, match=r"rcm: expected None or a dict"):
         rcmik.Solver("hqp", chain, [1, 2, 3])
     with pytest.raises(ValueError, match="rcm.shaft_from: expected a link name"):
@@ -335,8 +340,8 @@ def test_solver_object(name, kc2_helix):
     # A seed outside the limits is refused, as in an `rcmik ik` seeds file.
     outside = start.copy()
     outside[0] = chain.upper[0] + 1.0
-    with pytest.raises(ValueError, match=r"seed\[0\] \(joint joint_1\): value .* is outside the "
-                                         r"limits"):
+    with pytest.raises(ValueError, match=r"seed\[0\] \(joint joint_1\): .* is outside the "
+                                         r"joint limits"):
         solver.solve(target["position"], target["rotation"], outside)
 
 

@@ -63,4 +63,10 @@ std::string FormatNumber(double value) {
   return out.str();
 }
 
+std::string OutsideJointLimits(double value, double lower, double upper) {
+  if (value >= lower && value <= upper) return {};
+  return FormatNumber(value) + " is outside the joint limits [" + FormatNumber(lower) + ", " +
+         FormatNumber(upper) + "]";
+}
+
 }  // namespace rcmik

@@ -22,4 +22,9 @@ bool ParseNumber(std::string_view text, double& value);
 // "0.035"), so that a small value is not printed as 0.000010.
 std::string FormatNumber(double value);
 
+// The one message of a joint value outside its limits (a scenario's q0, a
+// suite robot's start, an ik seed, a Python seed; each prefixes its place):
+// "" if lower <= value <= upper, else "v is outside the joint limits [l, u]".
+std::string OutsideJointLimits(double value, double lower, double upper);
+
 }  // namespace rcmik

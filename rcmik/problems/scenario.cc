@@ -273,13 +273,14 @@ TaskSpec ReadTaskSpec(const Reader& r, const YAML::Node& node, const std::string
     return spec;
   }
   // With a known type, a key no task reads is named against that type's keys.
-  if (node.IsMap() && node["type"].IsScalar() && !TaskKeys(node["type"].Scalar()).empty()) {
-    r.CheckMap(node, key, TaskKeys(node["type"].Scalar()), /*of=*/node["type"].Scalar());
-  }
+  const std::vector<std::string> keys = node.IsMap() && node["type"].IsScalar()
+                                            ? TaskKeys(node["type"].Scalar())
+                                            : std::vector<std::string>{};
+  if (!keys.empty()) r.CheckMap(node, key, keys, /*of=*/node["type"].Scalar());
   r.CheckMap(node, key, TaskSpecKeys());
   spec.type = r.String(r.Require(node, key, "type"), key + ".type");
   // A key of another task type would be ignored: refused, naming the type's keys.
-  if (const std::vector<std::string> keys = TaskKeys(spec.type); !keys.empty()) {
+  if (!keys.empty()) {
     for (const auto& entry : node) {
       const std::string& name = entry.first.Scalar();
       if (std::find(keys.begin(), keys.end(), name) != keys.end()) continue;
@@ -546,10 +547,9 @@ void CheckQ0(const Scenario& scenario, const Model& model) {
     const Joint& joint = model.joints()[i];
     const std::string key = "q0[" + std::to_string(i) + "] (" + joint.name + ")";
     if (!std::isfinite(q0[i])) Fail(source, key, "is not finite");
-    if (q0[i] < joint.lower || q0[i] > joint.upper) {
-      Fail(source, key,
-           FormatNumber(q0[i]) + " is outside the joint limits [" + FormatNumber(joint.lower) +
-               ", " + FormatNumber(joint.upper) + "]");
+    if (const std::string outside = OutsideJointLimits(q0[i], joint.lower, joint.upper);
+        !outside.empty()) {
+      Fail(source, key, outside);
     }
   }
 }

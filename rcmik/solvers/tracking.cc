@@ -126,6 +126,10 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
 }
 
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
+  return TrackPath(solver, instance, StartConfiguration(instance));
+}
+
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const VectorX& start) {
   const Model& model = instance.model;
   TrackResult result;
   TrackSummary& s = result.summary;
@@ -135,7 +139,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   s.points = static_cast<int>(instance.path.size());
   s.min_manipulability = std::numeric_limits<double>::infinity();
 
-  VectorX seed = StartConfiguration(instance);
+  instance.model.CheckConfiguration(start, "start");
+  VectorX seed = start;
   const bool common_seed = instance.scenario.seeding == SeedingMode::kCommon;
   SolveResult solve;
   solve.q.resize(model.num_joints());
@@ -159,11 +164,11 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
     double predict_us = 0.0;
     const bool predict = predictor && met_in_a_row >= 2;
     if (predict) {
-      const auto start = std::chrono::steady_clock::now();
+      const auto clock_start = std::chrono::steady_clock::now();
       if (moving_trocar) predictor->SetTrocar(rcm->TrocarAt(static_cast<int>(i - 1)));
       predictor->Predict(instance.path[i - 1], last, seed, predicted_seed);
       predict_us =
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - clock_start)
               .count();
     }
     solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, &carried);

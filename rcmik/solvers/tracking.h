@@ -92,6 +92,10 @@ inline constexpr double kStartBudgetMs = 1e5;
 // rcmik/solvers/seed_predictor.h; its time counts in the point's solve_us).
 // `solver` must be set up for instance.model.
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
+// Same from `start`, StartConfiguration(instance) computed once by a caller
+// that tracks the scenario with several solvers (compare, suite): for
+// `start: auto` that is up to 16 solves of the first point per run.
+TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const VectorX& start);
 
 // Sets `solver` up for the scenario: its chain, RCM, `settings` and the
 // scenario's task stack (ScenarioStack for the solver's default layout).

@@ -255,6 +255,18 @@ TEST(CliScenarioTest, UnknownSolverName) {
               "--solver: ");
 }
 
+// An option given without its value: CLI11 took the next option as the
+// value ("--solvers" read as a scenario file).
+TEST(CliScenarioTest, AnOptionWithoutItsValueIsNamed) {
+  const TempDir dir;
+  ExpectError(Rcmik(dir, "compare --scenarios --solvers hqp --out " + (dir.path() / "c").string()),
+              kUsage, "--scenarios: expected a value, got the option --solvers");
+  ExpectError(Rcmik(dir, "track --scenario --solver hqp"), kUsage,
+              "--scenario: expected a value, got the option --solver");
+  ExpectError(Rcmik(dir, "suite --solvers --cases 1"), kUsage,
+              "--solvers: expected a value, got the option --cases");
+}
+
 TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
   const TempDir dir;
   const std::string scenario = DataFile("scenarios/kc1_helix_rcm.yaml");

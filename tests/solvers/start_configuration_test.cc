@@ -131,6 +131,24 @@ TEST(AutoStart, TrackingStartsFromIt) {
   EXPECT_LT((result.points.front().q - start).norm(), 1e-3);
 }
 
+// compare and suite find the start once and pass it to every run: the same
+// path as TrackPath finding it; a start of the wrong size is an InputError.
+TEST(AutoStart, AGivenStartTracksAsTheFoundOne) {
+  Scenario scenario = LoadScenario(AutoFile());
+  scenario.solver.max_time_ms = 1e5;  // the iterations decide, not the clock
+  const ScenarioInstance instance = InstantiateScenario(scenario, 5);
+  auto solver = CreateSolver("hqp");
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  const TrackResult found = TrackPath(*solver, instance);
+  const TrackResult given = TrackPath(*solver, instance, StartConfiguration(instance));
+  ASSERT_EQ(given.points.size(), found.points.size());
+  for (std::size_t i = 0; i < found.points.size(); ++i) {
+    EXPECT_EQ(given.points[i].status, found.points[i].status);
+    EXPECT_EQ(given.points[i].q, found.points[i].q);
+  }
+  EXPECT_THROW(TrackPath(*solver, instance, VectorX::Zero(2)), InputError);
+}
+
 // Constructed case: on this first point (R_down with the RCM) the LM solve
 // from the midpoints (all zero for KC-1: every range is symmetric, the arm
 // stretched upright) ends in a local minimum (pose error about 0.49) while
