@@ -5,11 +5,58 @@
 #include <limits>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/tasks/rcm_task.h"
 
 namespace rcmik {
 namespace {
 // A step that leaves the limits by more than this counts as a limit clamp.
 constexpr double kLimitSlack = 1e-9;
+// A target's rotation is a rotation when |R^T R - I| and |det R - 1| are
+// within this (the Python Solver's and the CSV paths' tolerance).
+constexpr double kRotationTolerance = 1e-6;
+
+// A stack given to Setup against Setup's other arguments, as BuildStack
+// checks a scenario's: at least one level, none empty, and the rcm task
+// exactly when an RCM is given, on its shaft. Without these a solve
+// "converged" on a stack with nothing to solve, without the RCM that the
+// evaluation then measured, or on a trocar at the base origin.
+std::string CheckStackArguments(const Stack& stack, const Model& model,
+                                const std::optional<RcmGeometry>& rcm) {
+  if (stack.levels.empty()) return "the stack has no level: nothing to solve";
+  const RcmTask* rcm_task = nullptr;
+  for (std::size_t k = 0; k < stack.levels.size(); ++k) {
+    if (stack.levels[k].empty()) return "level " + std::to_string(k) + " of the stack is empty";
+    for (const StackTask& t : stack.levels[k]) {
+      if (const auto* r = dynamic_cast<const RcmTask*>(t.task.get())) rcm_task = r;
+    }
+  }
+  const auto link = [&](int frame) { return model.frames()[static_cast<std::size_t>(frame)].link; };
+  if (rcm && rcm_task == nullptr) {
+    return "an RCM is given but no level holds the 'rcm' task: points would converge without "
+           "it (add rcm to a level, or give no RCM)";
+  }
+  if (!rcm && rcm_task != nullptr) {
+    return "the stack holds the 'rcm' task but no RCM (trocar and shaft) is given to Setup";
+  }
+  if (rcm &&
+      (rcm_task->pre_frame() != rcm->pre_frame || rcm_task->post_frame() != rcm->post_frame)) {
+    const int frames = static_cast<int>(model.frames().size());
+    const bool on_chain = rcm_task->pre_frame() < frames && rcm_task->post_frame() < frames;
+    return "the 'rcm' task's shaft (" +
+           (on_chain ? link(rcm_task->pre_frame()) + " -> " + link(rcm_task->post_frame())
+                     : std::string("frames of another chain")) +
+           ") is not the RCM's given to Setup (" + link(rcm->pre_frame) + " -> " +
+           link(rcm->post_frame) + ")";
+  }
+  return {};
+}
+
+bool IsRigid(const Pose& X) {
+  const Matrix3 R = X.linear();
+  return X.matrix().row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0), 0.0) &&
+         (R.transpose() * R - Matrix3::Identity()).norm() <= kRotationTolerance &&
+         std::abs(R.determinant() - 1.0) <= kRotationTolerance;
+}
 }  // namespace
 
 std::string_view ToString(SolveStatus status) {
@@ -39,6 +86,9 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   }
   Stack tasks;
   if (stack) {
+    if (const std::string message = CheckStackArguments(*stack, model, rcm); !message.empty()) {
+      throw InputError(std::string(name()) + ": " + message);
+    }
     tasks = Arrange(*stack);
   } else {
     const std::string shaft_from = rcm ? model.frames()[rcm->pre_frame].link : "";
@@ -94,6 +144,7 @@ bool IkSolver::TimeBudgetExceeded() const {
 void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
                      const OptimisationState* start) {
   start_ = std::chrono::steady_clock::now();
+  RequireSetup("Solve");
   const Model& model = problem_->model();
   // Read before result is written: start may be &result.optimisation.
   const double scale = start != nullptr ? start->objective_scale : 1.0;
@@ -111,7 +162,8 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
   result.clock_cut = false;
   result.message = "";
   const bool seed_ok = seed.size() == model.num_joints() && seed.allFinite();
-  if (!seed_ok || !X_BEd.matrix().allFinite()) {
+  const bool target_ok = X_BEd.matrix().allFinite() && IsRigid(X_BEd);
+  if (!seed_ok || !target_ok) {
     // Never move: a valid seed comes back as it is (clamped to the limits).
     if (seed_ok) {
       result.q = seed;
@@ -119,8 +171,11 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
       result.q.setZero();
     }
     result.status = SolveStatus::kNumericalError;
-    result.message =
-        seed_ok ? "the target is not finite" : "the seed is not finite or has the wrong size";
+    result.message = !seed_ok ? "the seed is not finite or has the wrong size"
+                     : X_BEd.matrix().allFinite()
+                         ? "the target is not a rigid transform (its rotation not orthonormal "
+                           "with determinant 1 within 1e-6, or its last row not [0 0 0 1])"
+                         : "the target is not finite";
   } else {
     // Start inside the limits: a seed outside them is clamped first.
     result.q = seed.cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits());
@@ -637,13 +692,30 @@ void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       "converged one from before the optimisation";
 }
 
+void IkSolver::RequireSetup(const char* call) const {
+  if (problem_ == nullptr) {
+    throw InputError(std::string(name()) + ": " + call + " before Setup (no chain to solve for)");
+  }
+}
+
 void IkSolver::SetTrocar(const Vector3& p_trocar_B) {
+  RequireSetup("SetTrocar");
+  if (!p_trocar_B.allFinite()) {
+    throw InputError(std::string(name()) + ": SetTrocar: the trocar is not finite");
+  }
   evaluation_->SetTrocar(p_trocar_B);
   OnTrocar(p_trocar_B);
 }
 
 StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
                           Eigen::Ref<VectorX> qdot) {
+  RequireSetup("Step");
+  const int n = problem_->model().num_joints();
+  if (q.size() != n || qdot.size() != n) {
+    throw InputError(std::string(name()) + ": Step: q and qdot need " + std::to_string(n) +
+                     " values (one per joint), got " + std::to_string(q.size()) + " and " +
+                     std::to_string(qdot.size()));
+  }
   optimising_ = settings().manipulability;
   evaluation_->Evaluate(q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/optimising_);
   return DoStep(qdot);

@@ -138,8 +138,10 @@ class IkSolver {
 
   // Prepares the solver for a chain and a task stack (rcmik/problems/stack.h);
   // without one, the paper's tasks in the solver's default_layout(). Throws
-  // InputError if the settings are invalid or the solver cannot take the
-  // stack (CheckStack). `model` must outlive the solver.
+  // InputError if the settings are invalid, the stack has no level or an
+  // empty one, holds the rcm task without `rcm` or not on its shaft links,
+  // lacks it with `rcm`, or the solver cannot take it (CheckStack). `model`
+  // must outlive the solver.
   void Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
              const SolverSettings& settings, const std::optional<Stack>& stack = std::nullopt);
 
@@ -149,8 +151,12 @@ class IkSolver {
   // The layout of the paper's tasks when the scenario gives no stack.
   virtual StackLayout default_layout() const { return StackLayout::kTwoLevel; }
 
-  // Solves one path point to tolerance from `seed` (n joint values). Never
-  // throws on numerical failure: the status says what happened. Does not
+  // Solves one path point to tolerance from `seed` (n joint values; one
+  // outside the limits is clamped onto them first). Never throws on
+  // numerical failure: the status says what happened; a seed of the wrong
+  // size or not finite, a target not finite or not a rigid transform
+  // (rotation within 1e-6 of orthonormal with det 1) end numerical_error
+  // without a step. Throws InputError before Setup. Does not
   // allocate once `result` has been through a Solve of this solver.
   // `start` is the state phase 2 starts from: a path passes the last
   // point's SolveResult::optimisation, as it passes its q as the seed
@@ -162,10 +168,12 @@ class IkSolver {
              const OptimisationState* start = nullptr);
 
   // The trocar of the following solves (a moving trocar, RcmSpec::TrocarAt);
-  // no effect without an RCM.
+  // no effect without an RCM. Throws InputError for a non-finite trocar or
+  // before Setup.
   void SetTrocar(const Vector3& p_trocar_B);
 
   // One control cycle at q: writes qdot. Evaluates the problem at q first.
+  // Throws InputError before Setup or if q or qdot has the wrong size.
   StepStatus Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q, Eigen::Ref<VectorX> qdot);
 
   // The problem definition (immutable after Setup) and this solver's own
@@ -341,6 +349,8 @@ class IkSolver {
   // Less than `fraction` of the iteration and time budgets spent; where the
   // time (or a wrapper's budget) says no, sets result.clock_cut.
   bool BudgetLeft(SolveResult& result, double fraction) const;
+  // Throws InputError naming `call` if Setup has not run.
+  void RequireSetup(const char* call) const;
 
   std::unique_ptr<const IkProblem> problem_;
   std::unique_ptr<IkEvaluation> evaluation_;  // of *problem_

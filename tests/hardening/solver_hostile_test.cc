@@ -17,14 +17,17 @@
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/problems/scenario.h"
+#include "rcmik/problems/stack.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/hardening/hardening_support.h"
+#include "tests/support/input_error_message.h"
 
 namespace rcmik {
 namespace {
 
 using testing::DataFile;
+using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -130,13 +133,100 @@ TEST_P(HostileInputs, NonFiniteTargetReturnsTheSeed) {
   EXPECT_EQ(result.q, instance.scenario.q0);
 }
 
-// A linear part that is not a rotation (scaled by 2): the pose error is then
-// meaningless, but the answer must still be safe.
+// A target that is not a rigid transform: its pose error is meaningless
+// (scaled by 2, every solver had "converged" at 0 iterations), so Solve
+// refuses it as a non-finite one, returning the seed.
 TEST_P(HostileInputs, TargetWhoseRotationIsNotARotation) {
   const ScenarioInstance instance = Instance();
   Pose scaled = instance.path[0];
   scaled.linear() *= 2.0;
-  Check(instance, {{"rotation scaled by 2", scaled, instance.scenario.q0}}, /*must_fail=*/false);
+  Pose sheared = instance.path[0];
+  sheared.linear()(0, 1) += 1e-3;
+  Pose mirrored = instance.path[0];
+  mirrored.linear().col(0) *= -1.0;
+  Pose last_row = instance.path[0];
+  last_row.matrix()(3, 0) = 0.5;
+  const std::vector<Hostile> cases = {{"rotation scaled by 2", scaled, instance.scenario.q0},
+                                      {"sheared by 1e-3", sheared, instance.scenario.q0},
+                                      {"determinant -1", mirrored, instance.scenario.q0},
+                                      {"last row not [0 0 0 1]", last_row, instance.scenario.q0}};
+  Check(instance, cases, /*must_fail=*/true);
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  for (const Hostile& c : cases) {
+    SolveResult result;
+    solver->Solve(c.target, c.seed, result);
+    EXPECT_EQ(result.status, SolveStatus::kNumericalError) << c.name;
+    EXPECT_THAT(result.message, HasSubstr("not a rigid transform")) << c.name;
+    EXPECT_EQ(result.q, c.seed) << c.name;
+  }
+  // Rounding within 1e-6 is a rotation.
+  Pose rounded = instance.path[0];
+  rounded.linear()(0, 1) += 1e-8;
+  SolveResult result;
+  solver->Solve(rounded, instance.scenario.q0, result);
+  EXPECT_EQ(std::string(result.message).find("rigid"), std::string::npos) << result.message;
+}
+
+// The library's calls against their arguments (a helper's sweep of the C++
+// API): a stack given to Setup must hold something to solve and the rcm
+// task exactly when an RCM is given, on its shaft; Solve, Step and
+// SetTrocar before Setup, Step with sizes other than the chain's and a
+// non-finite trocar are InputErrors, not a crash or a "converged".
+TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
+  const ScenarioInstance instance = Instance();
+  const SolverSettings& settings = instance.scenario.solver;
+  const Model& model = instance.model;
+  {
+    auto solver = CreateSolver(GetParam());
+    SolveResult result;
+    VectorX qdot(model.num_joints());
+    EXPECT_THAT(
+        InputErrorMessage([&] { solver->Solve(instance.path[0], instance.scenario.q0, result); }),
+        HasSubstr("Solve before Setup"));
+    EXPECT_THAT(
+        InputErrorMessage([&] { solver->Step(instance.path[0], instance.scenario.q0, qdot); }),
+        HasSubstr("Step before Setup"));
+    EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3::Zero()); }),
+                HasSubstr("SetTrocar before Setup"));
+  }
+  // A stack of these task types per level, on the shaft links from -> to ("" without an RCM).
+  const auto stack = [&](const std::vector<std::vector<std::string>>& types,
+                         const std::string& from, const std::string& to) {
+    std::vector<std::vector<TaskSpec>> levels;
+    for (const auto& level : types) {
+      levels.emplace_back();
+      for (const std::string& type : level) {
+        TaskSpec spec;
+        spec.type = type;
+        levels.back().push_back(spec);
+      }
+    }
+    return BuildStack(levels, {}, TaskBuildContext{model, from, to}, settings);
+  };
+  const auto setup = [&](const std::optional<RcmGeometry>& rcm, const Stack& tasks) {
+    return InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, rcm, settings, tasks); });
+  };
+  const Stack paper = stack({{"rcm"}, {"pose"}}, "interface_link", "pitch_link_1");
+  EXPECT_THAT(setup(instance.rcm, Stack{}), HasSubstr("the stack has no level"));
+  Stack empty_level = paper;
+  empty_level.levels.emplace_back();
+  EXPECT_THAT(setup(instance.rcm, empty_level), HasSubstr("level 2 of the stack is empty"));
+  EXPECT_THAT(setup(instance.rcm, stack({{"pose"}}, "", "")),
+              HasSubstr("no level holds the 'rcm' task"));
+  EXPECT_THAT(setup(std::nullopt, paper), HasSubstr("no RCM (trocar and shaft) is given"));
+  EXPECT_THAT(setup(instance.rcm, stack({{"rcm"}, {"pose"}}, "interface_link", "pitch_link_2")),
+              HasSubstr("(interface_link -> pitch_link_2) is not the RCM's given to Setup"));
+  EXPECT_EQ(setup(instance.rcm, paper), "<did not throw>");
+
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(model, instance.rcm, settings);
+  VectorX short_qdot(3);
+  EXPECT_THAT(
+      InputErrorMessage([&] { solver->Step(instance.path[0], instance.scenario.q0, short_qdot); }),
+      HasSubstr("Step: q and qdot need 11 values"));
+  EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3(kNaN, 0.0, 0.0)); }),
+              HasSubstr("the trocar is not finite"));
 }
 
 TEST_P(HostileInputs, TrocarFarFromAnyReachableShaft) {
