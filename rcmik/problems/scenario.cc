@@ -273,9 +273,10 @@ TaskSpec ReadTaskSpec(const Reader& r, const YAML::Node& node, const std::string
     return spec;
   }
   // With a known type, a key no task reads is named against that type's keys.
-  const std::vector<std::string> keys = node.IsMap() && node["type"].IsScalar()
-                                            ? TaskKeys(node["type"].Scalar())
-                                            : std::vector<std::string>{};
+  // (IsDefined first: yaml-cpp's IsScalar throws on a missing key's node.)
+  const bool typed = node.IsMap() && node["type"].IsDefined() && node["type"].IsScalar();
+  const std::vector<std::string> keys =
+      typed ? TaskKeys(node["type"].Scalar()) : std::vector<std::string>{};
   if (!keys.empty()) r.CheckMap(node, key, keys, /*of=*/node["type"].Scalar());
   r.CheckMap(node, key, TaskSpecKeys());
   spec.type = r.String(r.Require(node, key, "type"), key + ".type");

@@ -784,6 +784,11 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
       {base + "constraints:\n  - {type: distance, frame: link_ee}\n",
        "constraints[0]: distance: give exactly one of sphere and plane"},
       {base + "tasks:\n  - [rcm]\n  - []\n", "tasks[1]: expected a non-empty list of tasks"},
+      // A mapping without type (this was an internal error naming no file).
+      {base + "tasks:\n  - [rcm]\n  - [{weight: 2}]\n", "tasks[1][0].type: missing required key"},
+      {base + "tasks:\n  - [rcm]\n  - [{}]\n", "tasks[1][0].type: missing required key"},
+      {base + "constraints:\n  - {frame: link_ee, " + plane + "}\n",
+       "constraints[0].type: missing required key"},
       {base + "tasks:\n  - [manipulability]\n  - [rcm, pose]\n",
        "tasks[1][0]: 'rcm' is below an objective (manipulability)"},
       {base + "tasks:\n  - [rcm]\n  - [{type: pose, weight: 0}]\n",

@@ -14,10 +14,14 @@ bool Found(SolveStatus status) {
   return status == SolveStatus::kConverged || status == SolveStatus::kFallback;
 }
 
-// Distance to the tolerances of an unconverged answer (NaN counts as +inf).
-double Merit(const SolveResult& r, const SolverSettings& s, bool has_rcm) {
-  const double merit =
-      std::max(r.pose_error / s.max_error, has_rcm ? r.rcm_error / s.rcm_error_max : 0.0);
+// Distance to the tolerances of an unconverged answer: the largest error
+// ratio (error / tolerance) of the stack's blocking tasks and constraints at
+// it, from the solver's last evaluation (Solve re-verifies its q there by
+// FK). NaN counts as +inf. The pose and RCM errors alone had returned a
+// restart 28 cm through an obstacle (a distance constraint), and ranked a
+// position or axis stack by the orientation it leaves free.
+double Merit(const IkSolver& solver) {
+  const double merit = solver.evaluation().error_ratio();
   return merit >= 0.0 ? merit : std::numeric_limits<double>::infinity();
 }
 
@@ -119,7 +123,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       }
       if (mode_ == RaceMode::kSpeed || ++solutions >= kMaxSolutions) break;
     } else if (!found) {
-      const double merit = Merit(attempt_, s, has_rcm);
+      const double merit = Merit(*base_);
       if (!have_best || merit < best_merit) {
         best_q_ = attempt_.q;
         best_merit = merit;
@@ -314,8 +318,6 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
 
   // The winner: among the members that found an answer, a converged one
   // before a fallback one, then the first to finish (speed) or the best score.
-  const SolverSettings& s = settings();
-  const bool has_rcm = problem().has_rcm();
   int best = -1;
   double best_key = std::numeric_limits<double>::infinity();
   result.iterations = 0;
@@ -345,7 +347,7 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     best = -1;
     for (std::size_t i = 0; i < members_.size(); ++i) {
       if (!members_[i].racing) continue;
-      const double merit = Merit(members_[i].result, s, has_rcm);
+      const double merit = Merit(*members_[i].solver);
       if (best < 0 || merit < best_merit) {
         best_merit = merit;
         best = static_cast<int>(i);

@@ -103,6 +103,47 @@ TEST(Restart, UnreachableTargetEndsWithTheBudget) {
   EXPECT_LT(result.solve_time_us, 2000.0 + 50000.0);  // the budget plus scheduling slack
 }
 
+// No attempt converges (a position 1.1 m away, beyond reach): the one
+// returned is the closest by the stack's own error ratios. Ranked by the
+// full pose error, which counts the orientation a position stack leaves
+// free, restart:wqp returned an attempt farther from the position than the
+// single solve from the seed, its first attempt (0.0786 against 0.0770 m;
+// a helper's sweep found the same with a distance constraint crossed).
+TEST(Restart, TheClosestAttemptIsRankedByTheStacksTasks) {
+  const ScenarioInstance instance = Load("kc1_helix_rcm");
+  const SolverSettings settings = IkSettings(kNoClock, 600);
+  const Model& model = instance.model;
+  const TaskBuildContext context{model, "interface_link", "pitch_link"};
+  const std::optional<Stack> stack = StackFromYaml("[[rcm], [position]]", "", context, settings,
+                                                   StackLayout::kTwoLevel, "test", "test");
+  ASSERT_TRUE(stack.has_value());
+  Data data(model);
+  ForwardKinematics(model, data, instance.scenario.q0);
+  Pose far = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+  far.translation() += Vector3(0.5, 0.1, 1.0);
+  const auto distance = [&](const VectorX& q) {
+    ForwardKinematics(model, data, q);
+    return (data.X_BF[static_cast<std::size_t>(model.tip_frame())].translation() -
+            far.translation())
+        .norm();
+  };
+  for (const char* base : {"hqp", "wqp"}) {
+    SCOPED_TRACE(base);
+    auto single = CreateSolver(base);
+    single->Setup(model, instance.rcm, settings, stack);
+    SolveResult alone;
+    single->Solve(far, instance.scenario.q0, alone);
+    auto restart = CreateSolver(std::string("restart:") + base);
+    restart->Setup(model, instance.rcm, settings, stack);
+    SolveResult result;
+    restart->Solve(far, instance.scenario.q0, result);
+    ASSERT_EQ(result.status, SolveStatus::kMaxIterations) << result.message;
+    EXPECT_GE(LastRestarts(*restart), 1);
+    EXPECT_LE(restart->evaluation().error_ratio(), single->evaluation().error_ratio());
+    EXPECT_LE(distance(result.q), distance(alone.q));
+  }
+}
+
 TEST(Restart, ReproducibleWithAnIterationBudget) {
   RCMIK_REQUIRE_SOLVER("race_distance");
   const ScenarioInstance instance = Load("kc2_lissajous");
