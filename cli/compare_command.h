@@ -52,20 +52,17 @@ std::vector<std::string> StackScenarioNames();
 // ConflictScenarioNames(), then StackScenarioNames().
 std::vector<std::string> DefaultScenarios();
 
-// The clearance (m) below which a point counts as violating a distance
-// constraint in the report: min_clearance_m < -kClearanceTolerance.
-inline constexpr double kClearanceTolerance = 1e-6;
-
 // Runs every (scenario, solver, off/on) in that order, with one progress line
 // per run on `progress`, and writes into args.out:
 //   <scenario>/<solver>_<off|on>/points.csv and geometry.csv (as rcmik track),
 //   summary.json ({"machine": MachineJson(), "solvers": [the solvers, in
 //   order], "runs": [SummaryJson of each run], "refused": [...]}); a run of a scenario with
 //   distance constraints also has "min_clearance_m" (min over its points, null if no point has one)
-//   and "clearance_violations" (points below -kClearanceTolerance); a run of a scenario with a
-//   moving trocar has "rcm_violations" (points whose RCM error exceeds rcm_error_max). A solver
-//   that refuses the scenario at Setup (an InputError from SetupForScenario, e.g. nsp and
-//   inequalities) is not run: "refused" gets {"scenario", "solver", "manipulability", "refused":
+//   and "clearance_violations" (points whose clearance is below -max_error, the inequalities'
+//   tolerance, so that no converged point is one); a run of a scenario with a moving trocar has
+//   "rcm_violations" (points whose RCM error exceeds rcm_error_max). A solver that refuses the
+//   scenario at Setup (an InputError from SetupForScenario, e.g. nsp and inequalities) is not run:
+//   "refused" gets {"scenario", "solver", "manipulability", "refused":
 //   "<message>"} and results.md lists it as "refused: <message>"; figures/*.png
 //   (tools/plot_results.py; a warning on `progress` if it cannot run), results.md.
 // Validates every argument before the first run: UsageError for an unknown or

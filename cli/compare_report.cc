@@ -582,9 +582,8 @@ void WriteDistanceSection(const ReportInput& input, std::ostream& out) {
          "unconverged points are expected where the path passes the obstacle (the scenario "
          "file says where). Not part of Tables II and III. min clearance: the smallest over "
          "the run's points, mm (summary.json `min_clearance_m`); points violated: points whose "
-         "clearance is below -"
-      << FormatNumber(1e3 * 1e-6)
-      << " mm (`clearance_violations`); RCM errors in mm, pose errors |log6|.\n\n";
+         "clearance is below -max_error, the tolerance within which a converged point meets "
+         "an inequality (`clearance_violations`); RCM errors in mm, pose errors |log6|.\n\n";
   for (const ReportScenario& s : input.scenarios) {
     if (!s.obstacle) continue;
     out << "### `" << s.name << "`\n\n";

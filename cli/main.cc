@@ -113,11 +113,16 @@ int main(int argc, char** argv) {
                                          : std::string();
       },
       "", "not an option");
+  // An empty --out wrote nothing, silently.
+  const CLI::Validator not_empty(
+      [](std::string& value) { return value.empty() ? "must not be empty" : std::string(); }, "",
+      "not empty");
   for (CLI::App* sub : app.get_subcommands({})) {
     for (CLI::Option* option : sub->get_options({})) {
       if (option->get_type_size() != 0 && !option->get_lnames().empty() &&
           option->get_lnames().front() != "help") {
         option->check(not_an_option);
+        if (option->get_lnames().front() == "out") option->check(not_empty);
       }
     }
   }
@@ -145,6 +150,11 @@ int main(int argc, char** argv) {
     if (*solvers) PrintSolvers(std::cout);
     if (*suite) rcmik::suite::RunSuite(suite_args, std::cerr);
     if (*ik) std::cout << IkSummaryJson(RunIk(ik_args)).dump(2) << "\n";
+    // A result that did not reach stdout (a full disk, a closed pipe) is not a success.
+    if (!(std::cout << std::flush)) {
+      std::cerr << "rcmik: cannot write the output to stdout\n";
+      return kExitUsage;
+    }
     return kExitOk;
   } catch (const UsageError& e) {
     std::cerr << "rcmik: " << e.what() << "\n";

@@ -41,10 +41,17 @@ std::string Join(const std::vector<std::string>& items, const std::string& separ
   return text;
 }
 
+// `where` names --solvers (a bad name: exit 2) or the suite file's key (a
+// bad input file: exit 3, as its other keys).
 std::vector<std::string> CheckedSolvers(const std::vector<std::string>& requested,
-                                        const std::string& where) {
+                                        const std::string& where, bool in_file) {
   if (requested.empty()) return SolverNames();
-  cli::CheckSolverList(requested, where);
+  try {
+    cli::CheckSolverList(requested, where);
+  } catch (const cli::UsageError& e) {
+    if (in_file) throw InputError(e.what());
+    throw;
+  }
   return requested;
 }
 
@@ -186,8 +193,8 @@ Json RunSuite(const SuiteArguments& args, std::ostream& progress) {
   if (args.seed) spec.seed = static_cast<std::uint32_t>(*args.seed);
   const int cases_per = args.cases.value_or(spec.cases);
   const std::vector<std::string> solvers =
-      args.solvers.empty() ? CheckedSolvers(spec.solvers, suite_file + ": solvers")
-                           : CheckedSolvers(args.solvers, "--solvers");
+      args.solvers.empty() ? CheckedSolvers(spec.solvers, suite_file + ": solvers", true)
+                           : CheckedSolvers(args.solvers, "--solvers", false);
   const int jobs =
       args.jobs.value_or(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   const std::vector<CaseSpec> cases = EnumerateCases(spec, cases_per);

@@ -183,6 +183,7 @@ RobotSpec ReadRobot(const Reader& r, const YAML::Node& node, const std::string& 
 }  // namespace
 
 SuiteSpec LoadSuiteFile(const std::string& file) {
+  if (fs::is_directory(file)) throw InputError(file + ": is a directory, not a suite file");
   if (!fs::is_regular_file(file)) throw InputError(file + ": suite file not found");
   YAML::Node root;
   try {

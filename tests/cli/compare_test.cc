@@ -579,7 +579,7 @@ TEST_F(CompareTest, StackScenarioSectionsShowClearanceRcmAndRefusals) {
       ExpectPrinted(row[4], 1e3 * run.at("min_clearance_m").get<double>(), scenario + " clearance");
       EXPECT_EQ(row[5], std::to_string(run.at("clearance_violations").get<int>()));
       EXPECT_EQ(run.at("clearance_violations"), 0) << scenario;  // hqp keeps the constraint
-      EXPECT_GE(run.at("min_clearance_m").get<double>(), -kClearanceTolerance) << scenario;
+      EXPECT_GE(run.at("min_clearance_m").get<double>(), -1e-5) << scenario;  // max_error
       ExpectPrinted(row[6], 1e3 * run.at("max_rcm_error_m").get<double>(), scenario + " RCM");
       ExpectPrinted(row[7], run.at("avg_pose_error"), scenario + " pose");
     }

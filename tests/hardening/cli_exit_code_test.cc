@@ -267,6 +267,23 @@ TEST(CliScenarioTest, AnOptionWithoutItsValueIsNamed) {
               "--solvers: expected a value, got the option --cases");
 }
 
+// Output that cannot be written is not a success: stdout on a full device
+// (exit 0, the summary lost) and an empty --out (nothing written, silently).
+TEST(CliScenarioTest, OutputThatCannotBeWrittenIsAnError) {
+  const TempDir dir;
+  const std::string track = Track(DataFile("scenarios/kc1_helix_rcm.yaml"));
+  if (std::filesystem::exists("/dev/full")) {
+    const int status = std::system(
+        (std::string(RCMIK_CLI) + " " + track + " >/dev/full 2>" + (dir.path() / "err").string())
+            .c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == kUsage) << status;
+    std::stringstream err;
+    err << std::ifstream(dir.path() / "err").rdbuf();
+    EXPECT_THAT(err.str(), HasSubstr("cannot write the output to stdout"));
+  }
+  ExpectError(Rcmik(dir, track + " --out ''"), kUsage, "--out: must not be empty");
+}
+
 TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
   const TempDir dir;
   const std::string scenario = DataFile("scenarios/kc1_helix_rcm.yaml");

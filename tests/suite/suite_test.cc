@@ -335,6 +335,20 @@ TEST(Suite, BinaryExitCodes) {
   std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(message, HasSubstr("suite.yaml: families[0]: unknown family 'spiral'"));
   EXPECT_FALSE(fs::exists(out + "/suite.json"));
+  // The file's solvers are the file's input (exit 2 before, the command line's code), and a
+  // directory is named as one.
+  EXPECT_EQ(
+      run("--suite " + EditedSuite(out, "solvers: [hqp, nsp, ipopt]", "solvers: [hqp, nosuch]")),
+      cli::kExitInputFile);
+  std::ifstream solvers(out + "/err.txt");
+  const std::string unknown((std::istreambuf_iterator<char>(solvers)),
+                            std::istreambuf_iterator<char>());
+  EXPECT_THAT(unknown, HasSubstr("suite.yaml: solvers: unknown solver 'nosuch'"));
+  EXPECT_EQ(run("--suite " + out), cli::kExitInputFile);
+  std::ifstream directory(out + "/err.txt");
+  const std::string said((std::istreambuf_iterator<char>(directory)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_THAT(said, HasSubstr("is a directory, not a suite file"));
 }
 
 }  // namespace
