@@ -135,6 +135,7 @@ Stack PaperStack(const Model& model, const std::string& shaft_from, const std::s
       break;
   }
   Stack stack;
+  stack.chain_joints = model.joint_names();
   for (auto& level : levels) {
     if (!level.empty()) stack.levels.push_back(std::move(level));
   }
@@ -145,6 +146,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const std::vector<TaskSpec>& constraints, const TaskBuildContext& context,
                  const SolverSettings& settings) {
   Stack stack;
+  stack.chain_joints = context.model.joint_names();
   bool objective_above = false;  // an objective in a higher level
   // The entries given so far: one with the same type and fields as an
   // earlier one (weights and dampers aside) is the same task twice, its rows

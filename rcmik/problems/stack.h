@@ -39,6 +39,11 @@ struct StackTask {
 struct Stack {
   std::vector<std::vector<StackTask>> levels;  // highest priority first
   std::vector<StackTask> constraints;          // inequalities, held at every level
+  // The joint names of the chain the tasks were built for (their frame
+  // indices are that chain's): set by PaperStack and BuildStack, checked by
+  // IkSolver::Setup against its model; empty for a stack put together by
+  // hand (unchecked).
+  std::vector<std::string> chain_joints;
 
   int num_levels() const { return static_cast<int>(levels.size()); }
   // True if some task or constraint has this registry type.

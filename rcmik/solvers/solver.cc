@@ -23,6 +23,11 @@ constexpr double kRotationTolerance = 1e-6;
 std::string CheckStackArguments(const Stack& stack, const Model& model,
                                 const std::optional<RcmGeometry>& rcm) {
   if (stack.levels.empty()) return "the stack has no level: nothing to solve";
+  if (!stack.chain_joints.empty() && stack.chain_joints != model.joint_names()) {
+    return "the stack was built for another chain (" + std::to_string(stack.chain_joints.size()) +
+           " joints, " + stack.chain_joints.front() + " ... " + stack.chain_joints.back() +
+           ") than Setup's (" + std::to_string(model.num_joints()) + " joints)";
+  }
   const RcmTask* rcm_task = nullptr;
   for (std::size_t k = 0; k < stack.levels.size(); ++k) {
     if (stack.levels[k].empty()) return "level " + std::to_string(k) + " of the stack is empty";

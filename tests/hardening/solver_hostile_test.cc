@@ -218,6 +218,15 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   EXPECT_THAT(setup(instance.rcm, stack({{"rcm"}, {"pose"}}, "interface_link", "pitch_link_2")),
               HasSubstr("(interface_link -> pitch_link_2) is not the RCM's given to Setup"));
   EXPECT_EQ(setup(instance.rcm, paper), "<did not throw>");
+  // A stack built for another chain: its frame indices are that chain's.
+  const Model kc1 = Model::FromUrdfFile(DataFile("urdf/kc1.urdf"), "base_link", "link_ee");
+  TaskSpec pose;
+  pose.type = "pose";
+  const Stack kc1_stack = BuildStack({{pose}}, {}, TaskBuildContext{kc1, "", ""}, settings);
+  EXPECT_THAT(InputErrorMessage([&] {
+                CreateSolver(GetParam())->Setup(model, std::nullopt, settings, kc1_stack);
+              }),
+              HasSubstr("the stack was built for another chain (9 joints"));
 
   auto solver = CreateSolver(GetParam());
   solver->Setup(model, instance.rcm, settings);
