@@ -40,6 +40,7 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["avg_rcm_error_m"] = s.avg_rcm_error_m;
   j["max_rcm_error_m"] = s.max_rcm_error_m;
   j["rcm_undefined_points"] = s.rcm_undefined_points;
+  j["rcm_beyond_shaft_points"] = s.rcm_beyond_shaft_points;
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;
   j["joint_limit_violations"] = s.joint_limit_violations;
@@ -115,7 +116,7 @@ void WriteGeometryCsv(const ScenarioInstance& instance, const TrackResult& resul
       }
       WriteXyz(out, p.trocar);
       out << ',';
-      if (defined) out << rcm_state.shaft_fraction;
+      if (defined) out << p.shaft_fraction;
     }
     out << "\n";
   }

@@ -10,7 +10,9 @@
 #include <ostream>
 #include <sstream>
 
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/number.h"
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/restoration.h"
@@ -159,6 +161,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   // Phase 2's state, carried like the seed (IkSolver::Solve). The default
   // one starts afresh, as no state does: tau = 1 and a model of no size.
   OptimisationState carried;
+  Data data(model);  // for the shaft fraction at each returned q, outside the timing
+  RcmState rcm_state(model);
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -187,6 +191,15 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     p.min_clearance_m = solve.min_clearance;
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
+    p.shaft_fraction = std::numeric_limits<double>::quiet_NaN();
+    if (instance.rcm && p.q.allFinite()) {
+      RcmGeometry at_point = *instance.rcm;
+      at_point.p_trocar_B = p.trocar;
+      ForwardKinematics(model, data, p.q);
+      if (ComputeRcm(model, data, at_point, rcm_state, /*with_jacobian=*/false)) {
+        p.shaft_fraction = rcm_state.shaft_fraction;
+      }
+    }
     if (solve.status == SolveStatus::kConverged || solve.status == SolveStatus::kFallback) {
       if (!common_seed) {
         last = seed;
@@ -210,6 +223,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     } else {
       ++s.rcm_undefined_points;
     }
+    s.rcm_beyond_shaft_points += p.shaft_fraction < 0.0 || p.shaft_fraction > 1.0 ? 1 : 0;
     s.avg_pose_error += p.pose_error;
     s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
     total_iterations += p.iterations;

@@ -24,6 +24,9 @@ struct PointRecord {
   int limit_clamps = 0;
   double min_clearance_m = 0.0;      // SolveResult::min_clearance (+inf without constraints)
   Vector3 trocar = Vector3::Zero();  // the point's trocar (m, base frame; zero without RCM)
+  // Where p_rcm, the shaft line's point nearest the trocar, lies at q: 0 at
+  // p_pre, 1 at p_post (NaN without an RCM or where it is undefined).
+  double shaft_fraction = 0.0;
   VectorX q;
 };
 
@@ -44,6 +47,11 @@ struct TrackSummary {
   // to 1e300 m).
   double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
   int rcm_undefined_points = 0;
+  // Points whose shaft_fraction is outside [0, 1]: the RCM error (eq. 17)
+  // measures the trocar to the shaft's line, as in the paper, and there the
+  // line meets the trocar beyond the segment between the shaft links (a
+  // trocar past the wrist, or on the line's extension behind p_pre).
+  int rcm_beyond_shaft_points = 0;
   double avg_pose_error = 0.0, max_pose_error = 0.0;
   // Points whose solver's own q left the limits (> 1e-9) before Solve
   // clamped it (SolveResult::limit_violation); the returned q never does.

@@ -469,6 +469,44 @@ TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
 // RCM error's average and maximum are over the other points. Its status is
 // numerical_error whatever the solver said (point 3 fails max_iterations at
 // the lower limits, where the shaft is closed too).
+// The RCM error measures the trocar to the shaft's line (eq. 17); a trocar on
+// that line 5 cm beyond p_post is met with the tool's wrist, not its shaft,
+// at every point, which the summary counts (a helper's sweep: such runs
+// "converged" with nothing to tell them from a trocar on the shaft).
+TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
+  Scenario scenario = LoadScenario(DataFile("scenarios/kc1_helix_rcm.yaml"));
+  scenario.solver.max_time_ms = 1e5;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 4);
+  auto solver = CreateSolver("hqp");
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  const TrackResult on_shaft = TrackPath(*solver, instance);
+  EXPECT_EQ(on_shaft.summary.rcm_beyond_shaft_points, 0);
+  for (const PointRecord& p : on_shaft.points) {
+    EXPECT_TRUE(p.shaft_fraction >= 0.0 && p.shaft_fraction <= 1.0) << p.shaft_fraction;
+  }
+
+  // The tip held where it is at q0, with the trocar on the shaft's line 5 cm
+  // beyond p_post: q0 meets both, so every point converges at once.
+  Data data(instance.model);
+  ForwardKinematics(instance.model, data, instance.scenario.q0);
+  const Vector3 pre = data.X_BF[static_cast<std::size_t>(instance.rcm->pre_frame)].translation();
+  const Vector3 post = data.X_BF[static_cast<std::size_t>(instance.rcm->post_frame)].translation();
+  scenario.rcm->trocar = post + 0.05 * (post - pre).normalized();
+  scenario.start = StartMode::kQ0;
+  RcmGeometry beyond_rcm = *instance.rcm;
+  beyond_rcm.p_trocar_B = scenario.rcm->trocar;
+  const Pose tip = data.X_BF[static_cast<std::size_t>(instance.model.tip_frame())];
+  const ScenarioInstance held{scenario, instance.model, beyond_rcm, std::vector<Pose>(3, tip)};
+  solver->Setup(held.model, held.rcm, held.scenario.solver);
+  const TrackResult beyond = TrackPath(*solver, held);
+  const double expected = 1.0 + 0.05 / (post - pre).norm();
+  for (const PointRecord& p : beyond.points) {
+    EXPECT_EQ(p.status, SolveStatus::kConverged);
+    EXPECT_NEAR(p.shaft_fraction, expected, 1e-6);
+  }
+  EXPECT_EQ(beyond.summary.rcm_beyond_shaft_points, 3);
+}
+
 TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
   const InsertionArm arm;
   Scenario scenario;
