@@ -22,6 +22,7 @@
 #include "rcmik/solvers/tracking.h"
 #include "tests/hardening/hardening_support.h"
 #include "tests/support/input_error_message.h"
+#include "tests/support/stack_of_types.h"
 
 namespace rcmik {
 namespace {
@@ -78,6 +79,21 @@ class HostileInputs : public ::testing::TestWithParam<std::string> {
       }
     }
   }
+
+  // Every case fails the same way: numerical_error with `message`, the seed returned unmoved.
+  void ExpectRefused(const ScenarioInstance& instance, const std::vector<Hostile>& cases,
+                     const std::string& message) {
+    Check(instance, cases, /*must_fail=*/true);
+    auto solver = CreateSolver(GetParam());
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+    for (const Hostile& c : cases) {
+      SolveResult result;
+      solver->Solve(c.target, c.seed, result);
+      EXPECT_EQ(result.status, SolveStatus::kNumericalError) << c.name;
+      EXPECT_THAT(result.message, HasSubstr(message)) << c.name;
+      EXPECT_EQ(result.q, c.seed) << c.name;
+    }
+  }
 };
 
 TEST_P(HostileInputs, TargetsFarOutsideTheWorkspace) {
@@ -109,14 +125,7 @@ TEST_P(HostileInputs, NonFiniteTargetsAreANumericalError) {
     cases.push_back({"translation " + std::to_string(bad), translation, q0});
     cases.push_back({"rotation " + std::to_string(bad), rotation, q0});
   }
-  Check(instance, cases, /*must_fail=*/true);
-  auto solver = CreateSolver(GetParam());
-  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
-  for (const Hostile& c : cases) {
-    SolveResult result;
-    solver->Solve(c.target, c.seed, result);
-    EXPECT_EQ(result.status, SolveStatus::kNumericalError) << c.name;
-  }
+  ExpectRefused(instance, cases, "the target is not finite");
 }
 
 // On a non-finite target Solve returns the seed (finite and inside the
@@ -150,16 +159,9 @@ TEST_P(HostileInputs, TargetWhoseRotationIsNotARotation) {
                                       {"sheared by 1e-3", sheared, instance.scenario.q0},
                                       {"determinant -1", mirrored, instance.scenario.q0},
                                       {"last row not [0 0 0 1]", last_row, instance.scenario.q0}};
-  Check(instance, cases, /*must_fail=*/true);
+  ExpectRefused(instance, cases, "not a rigid transform");
   auto solver = CreateSolver(GetParam());
   solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
-  for (const Hostile& c : cases) {
-    SolveResult result;
-    solver->Solve(c.target, c.seed, result);
-    EXPECT_EQ(result.status, SolveStatus::kNumericalError) << c.name;
-    EXPECT_THAT(result.message, HasSubstr("not a rigid transform")) << c.name;
-    EXPECT_EQ(result.q, c.seed) << c.name;
-  }
   // Rounding within 1e-6 is a rotation.
   Pose rounded = instance.path[0];
   rounded.linear()(0, 1) += 1e-8;
@@ -193,16 +195,7 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   // A stack of these task types per level, on the shaft links from -> to ("" without an RCM).
   const auto stack = [&](const std::vector<std::vector<std::string>>& types,
                          const std::string& from, const std::string& to) {
-    std::vector<std::vector<TaskSpec>> levels;
-    for (const auto& level : types) {
-      levels.emplace_back();
-      for (const std::string& type : level) {
-        TaskSpec spec;
-        spec.type = type;
-        levels.back().push_back(spec);
-      }
-    }
-    return BuildStack(levels, {}, TaskBuildContext{model, from, to}, settings);
+    return testing::StackOfTypes(model, types, from, to, settings);
   };
   const auto setup = [&](const std::optional<RcmGeometry>& rcm, const Stack& tasks) {
     return InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, rcm, settings, tasks); });

@@ -16,6 +16,7 @@
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/stack_of_types.h"
 
 namespace rcmik {
 namespace {
@@ -39,20 +40,9 @@ bool WithinLimits(const Model& model, const VectorX& q) {
 // A stack of the given task types per level (rcmik/problems/stack.h), with the
 // scenario's gains.
 Stack Levels(const ScenarioInstance& instance, const std::vector<std::vector<std::string>>& types) {
-  std::vector<std::vector<TaskSpec>> levels;
-  for (const auto& level : types) {
-    levels.emplace_back();
-    for (const std::string& type : level) {
-      TaskSpec spec;
-      spec.type = type;
-      levels.back().push_back(spec);
-    }
-  }
   const Scenario& s = instance.scenario;
-  return BuildStack(levels, {},
-                    TaskBuildContext{instance.model, s.rcm ? s.rcm->shaft_from : "",
-                                     s.rcm ? s.rcm->shaft_to : ""},
-                    s.solver);
+  return testing::StackOfTypes(instance.model, types, s.rcm ? s.rcm->shaft_from : "",
+                               s.rcm ? s.rcm->shaft_to : "", s.solver);
 }
 
 // A strict cascade over `types`.
