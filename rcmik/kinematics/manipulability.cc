@@ -1,6 +1,7 @@
 #include "rcmik/kinematics/manipulability.h"
 
 #include <cmath>
+#include <limits>
 
 namespace rcmik {
 namespace {
@@ -64,6 +65,12 @@ double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<Vect
   // kernel (packing, blocking) costs more than the arithmetic at n ~ 10.
   Eigen::Matrix<double, Rows, Rows> A = Eigen::Matrix<double, Rows, Rows>::Zero();
   for (Eigen::Index i = 0; i < Js.cols(); ++i) A.noalias() += Js.col(i) * Js.col(i).transpose();
+  // J J^T not finite (a Jacobian of 1e160 m, from a URDF origin of 1e308):
+  // m is unknown, not 0 (the failed factorisation read as singular).
+  if (!A.allFinite()) {
+    if (gradient != nullptr) gradient->setConstant(std::numeric_limits<double>::quiet_NaN());
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   SmallCholesky<Rows> cholesky;
   double m = 0.0;
   if (cholesky.Factor(A)) m = cholesky.DiagonalProduct();  // sqrt(det A) = prod diag(L)

@@ -31,7 +31,8 @@ class ManipulabilityWorkspace {
   Matrix6X B_;  // A^-1 J
 };
 
-// m of a frame Jacobian J (6 x n). Returns 0 when J J^T is singular (e.g. n < rows).
+// m of a frame Jacobian J (6 x n). Returns 0 when J J^T is singular (e.g. n < rows),
+// NaN when it is not finite (overflow); the gradient below is then NaN too.
 double Manipulability(const Eigen::Ref<const Matrix6X>& J,
                       ManipulabilityKind kind = ManipulabilityKind::kFull);
 

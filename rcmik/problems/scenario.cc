@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -228,9 +229,28 @@ class Reader {
     if (!node.IsDefined() || node.IsNull()) return "nothing (null)";
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
-    if (node.Tag() == "!") return "the string '" + node.Scalar() + "' (quoted)";
-    if (!Plain(node)) return "'" + node.Scalar() + "' tagged " + node.Tag();
-    return "'" + node.Scalar() + "'";
+    if (node.Tag() == "!") return "the string '" + Printable(node.Scalar()) + "' (quoted)";
+    if (!Plain(node)) return "'" + Printable(node.Scalar()) + "' tagged " + node.Tag();
+    return "'" + Printable(node.Scalar()) + "'";
+  }
+
+  // A scalar for a one-line message: bytes outside printable ASCII as \xHH
+  // (a binary file read as YAML printed as garbled text), at most 60 shown.
+  static std::string Printable(const std::string& text) {
+    constexpr std::size_t kShown = 60;
+    std::string out;
+    for (std::size_t i = 0; i < text.size() && i < kShown; ++i) {
+      const auto byte = static_cast<unsigned char>(text[i]);
+      if (byte >= 0x20 && byte < 0x7f) {
+        out += static_cast<char>(byte);
+      } else {
+        char escaped[8];
+        std::snprintf(escaped, sizeof(escaped), "\\x%02x", byte);
+        out += escaped;
+      }
+    }
+    if (text.size() > kShown) out += "... (" + std::to_string(text.size()) + " characters)";
+    return out;
   }
 
   std::string source_;
