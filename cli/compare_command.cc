@@ -186,23 +186,6 @@ std::vector<std::string> Constraints(const Scenario& scenario) {
   return constraints;
 }
 
-// The smallest clearance over the run's points (null if no point has one)
-// and the points below -tolerance: the scenario's max_error, within which an
-// inequality counts as met (rcmik/problems/stack.cc), so that a converged
-// point is never also a violation (at 1e-6 one was, at -6.7e-6 m).
-void AddClearance(const TrackResult& result, double tolerance, Json& run) {
-  double lowest = INFINITY;
-  int violations = 0;
-  for (const PointRecord& p : result.points) {
-    if (!std::isfinite(p.min_clearance_m)) continue;
-    lowest = std::min(lowest, p.min_clearance_m);
-    violations += p.min_clearance_m < -tolerance ? 1 : 0;
-  }
-  run["min_clearance_m"] = std::isfinite(lowest) ? Json(lowest) : Json(nullptr);
-  run["clearance_violations"] = violations;
-}
-
-// The points whose RCM error (from their own, moving, trocar) exceeds rcm_error_max.
 void AddRcmViolations(const TrackResult& result, double rcm_error_max, Json& run) {
   int violations = 0;
   for (const PointRecord& p : result.points) violations += p.rcm_error_m > rcm_error_max ? 1 : 0;
@@ -332,7 +315,6 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
             RunTrackScenario(instance, solver, manipulability, dir, &starts[k]);
         const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
         Json run = SummaryJson(result);
-        if (entry.obstacle) AddClearance(result, entry.max_error, run);
         if (entry.moving_trocar) AddRcmViolations(result, entry.rcm_error_max, run);
         runs.push_back(run);
         char line[64];

@@ -56,10 +56,9 @@ std::vector<std::string> DefaultScenarios();
 // per run on `progress`, and writes into args.out:
 //   <scenario>/<solver>_<off|on>/points.csv and geometry.csv (as rcmik track),
 //   summary.json ({"machine": MachineJson(), "solvers": [the solvers, in
-//   order], "runs": [SummaryJson of each run], "refused": [...]}); a run of a scenario with
-//   distance constraints also has "min_clearance_m" (min over its points, null if no point has one)
-//   and "clearance_violations" (points whose clearance is below -max_error, the inequalities'
-//   tolerance, so that no converged point is one); a run of a scenario with a moving trocar has
+//   order], "runs": [SummaryJson of each run, with a distance task's "min_clearance_m" and
+//   "clearance_violations" (TrackSummary)], "refused": [...]}); a run of a scenario with a
+//   moving trocar also has
 //   "rcm_violations" (points whose RCM error exceeds rcm_error_max). A solver that refuses the
 //   scenario at Setup (an InputError from SetupForScenario, e.g. nsp and inequalities) is not run:
 //   "refused" gets {"scenario", "solver", "manipulability", "refused":

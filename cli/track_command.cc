@@ -1,5 +1,6 @@
 #include "cli/track_command.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -41,6 +42,12 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["max_rcm_error_m"] = s.max_rcm_error_m;
   j["rcm_undefined_points"] = s.rcm_undefined_points;
   j["rcm_beyond_shaft_points"] = s.rcm_beyond_shaft_points;
+  if (s.has_clearance) {
+    j["min_clearance_m"] = std::isfinite(s.min_clearance_m)
+                               ? nlohmann::ordered_json(s.min_clearance_m)
+                               : nlohmann::ordered_json(nullptr);  // no point has one
+    j["clearance_violations"] = s.clearance_violations;
+  }
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;
   j["joint_limit_violations"] = s.joint_limit_violations;

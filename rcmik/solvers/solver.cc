@@ -372,7 +372,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   bool trial_evaluated = false;
   int shaft_backtracks = -1;  // -1: no step taken yet
   bool drift_allowed = true;
-  double below_before = std::numeric_limits<double>::infinity();
+  // Levels 1 .. levels_in_step - 1 had a share in the last step taken (-1: none yet).
+  int levels_in_step = -1;
   for (;;) {
     if (!trial_evaluated) {
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
@@ -428,23 +429,30 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       steps_since_best = 0;
     } else if (++steps_since_best >= kStallWindow) {
       result.status = SolveStatus::kStalled;
-      result.message = "the pose and RCM errors stopped falling";
+      result.message = "the errors of the blocking tasks (pose, RCM, constraints) stopped falling";
       break;
+    }
+    // The top's second-order drift is let through (below) while the levels
+    // below that the last step moved fall from step to step; once they stop,
+    // never again this phase. A level whose share the guard cut whole need
+    // not fall (with it, [[rcm], [axis], [pose]] under nsp lost the rule at
+    // the pose's stagnation and kept the axis 0.6 rad off; a helper's sweep).
+    if (levels_in_step > 1) {
+      double below = 0.0, before = 0.0;  // largest error ratios of those levels, now and then
+      for (int k = 1; k < levels_in_step; ++k) {
+        below = std::max(below, evaluation_->level_error_ratio(k));
+        before = std::max(before, level_ratios_[k]);
+      }
+      if (below > (1.0 - kStallProgress) * before) drift_allowed = false;
     }
     // The guard's bands, for the share of a level below: the top level's
     // error ratio may not grow beyond max(its value, kPriorityBand); a
     // level between must fall (by kStallProgress) until it is in that band.
-    double below = 0.0;  // the largest error ratio of the levels below the top
     for (std::size_t k = 0; k < level_limits_.size(); ++k) {
       level_ratios_[k] = evaluation_->level_error_ratio(static_cast<int>(k));
       level_limits_[k] = std::max(
           k == 0 ? level_ratios_[k] : (1.0 - kStallProgress) * level_ratios_[k], kPriorityBand);
-      if (k > 0) below = std::max(below, level_ratios_[k]);
     }
-    // The top's second-order drift is let through (below) while the levels
-    // below fall from step to step; once they stop, never again this phase.
-    if (below > (1.0 - kStallProgress) * below_before) drift_allowed = false;
-    below_before = below;
     // A step that cuts the largest error ratio to kNewtonProgress of it is
     // converging: its excursions of the levels' errors (under that ratio) are transient.
     const double progress_limit = kNewtonProgress * merit;
@@ -519,6 +527,11 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
         }
         clamped = TrialPoint(result.q, alpha, true);
       }
+    }
+    // The levels whose shares this step kept: all but those of a share cut whole.
+    levels_in_step = problem_->stack().num_levels();
+    for (int c = 0; c < num_cuts_; ++c) {
+      if (cut_[c] >= 1.0) levels_in_step = std::min(levels_in_step, cut_levels_[c]);
     }
     q_step_start_ = result.q;
     shaft_backtracks = 0;

@@ -140,6 +140,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   s.manipulability = solver.settings().manipulability;
   s.points = static_cast<int>(instance.path.size());
   s.min_manipulability = std::numeric_limits<double>::infinity();
+  s.has_clearance = solver.problem().stack().Has("distance");
+  s.min_clearance_m = std::numeric_limits<double>::infinity();
 
   instance.model.CheckConfiguration(start, "start");
   VectorX seed = start;
@@ -224,6 +226,10 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
       ++s.rcm_undefined_points;
     }
     s.rcm_beyond_shaft_points += p.shaft_fraction < 0.0 || p.shaft_fraction > 1.0 ? 1 : 0;
+    if (std::isfinite(p.min_clearance_m)) {
+      s.min_clearance_m = std::min(s.min_clearance_m, p.min_clearance_m);
+      s.clearance_violations += p.min_clearance_m < -instance.scenario.solver.max_error ? 1 : 0;
+    }
     s.avg_pose_error += p.pose_error;
     s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
     total_iterations += p.iterations;
@@ -243,6 +249,8 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   } else {
     s.min_manipulability = 0.0;
   }
+  if (!std::isfinite(s.min_clearance_m))
+    s.min_clearance_m = std::numeric_limits<double>::quiet_NaN();
   s.solve_us = SummariseTimes(std::move(times));
   return result;
 }

@@ -52,6 +52,13 @@ struct TrackSummary {
   // line meets the trocar beyond the segment between the shaft links (a
   // trocar past the wrist, or on the line's extension behind p_pre).
   int rcm_beyond_shaft_points = 0;
+  // With distance tasks or constraints (has_clearance): the smallest
+  // clearance over the points (PointRecord::min_clearance_m; NaN if no point
+  // has one), and the points below -max_error, the tolerance within which a
+  // converged point meets an inequality, so that none of them is one.
+  bool has_clearance = false;
+  double min_clearance_m = 0.0;
+  int clearance_violations = 0;
   double avg_pose_error = 0.0, max_pose_error = 0.0;
   // Points whose solver's own q left the limits (> 1e-9) before Solve
   // clamped it (SolveResult::limit_violation); the returned q never does.

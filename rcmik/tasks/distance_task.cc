@@ -17,7 +17,8 @@ struct DistanceWorkspace final : TaskWorkspace {
   Matrix6X J_a, J_b;
 };
 
-// |p - o| below this has no direction: the distance is not differentiable.
+// |p - o| below this has no direction: the distance is not differentiable
+// there, and its rows take one of its subgradients (Evaluate).
 constexpr double kMinCentreDistance = 1e-12;
 
 }  // namespace
@@ -94,8 +95,19 @@ bool DistanceTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace,
   const Vector3 p = a + t * ab;
   const Vector3 offset = p - sphere_.center_B;
   const double centre_distance = offset.norm();
-  if (centre_distance < kMinCentreDistance) return false;
-  const Vector3 u = offset / centre_distance;
+  // At the centre every unit direction is a subgradient of |p - o|: one
+  // across the segment (the base axis least along it, crossed with it), or
+  // the base's z for a point. The value, -radius - min, is well defined (it
+  // had made the point numerical_error, its clearance unreported).
+  Vector3 u = offset / centre_distance;
+  if (centre_distance < kMinCentreDistance) {
+    u = Vector3::UnitZ();
+    if (length2 > 0.0) {
+      Eigen::Index axis = 0;
+      ab.cwiseAbs().minCoeff(&axis);
+      u = ab.cross(Vector3::Unit(axis)).normalized();
+    }
+  }
   value[0] = centre_distance - sphere_.radius - min_;
   if (!ctx.with_jacobian) return true;
   jacobian.row(0).noalias() = (1.0 - t) * u.transpose() * J_a->topRows(3);

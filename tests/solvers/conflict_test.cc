@@ -38,7 +38,7 @@ ScenarioInstance ConflictScenario(bool manipulability) {
 
 TrackResult Track(const std::string& solver_name, const ScenarioInstance& instance) {
   auto solver = CreateSolver(solver_name);
-  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  SetupForScenario(*solver, instance, instance.scenario.solver);  // with the scenario's stack
   return TrackPath(*solver, instance);
 }
 
@@ -75,6 +75,43 @@ TEST_P(StrictSolver, ConvergesUnderATightRcmTolerance) {
   const TrackResult result = Track(GetParam(), instance);
   EXPECT_EQ(result.summary.converged, result.summary.points) << GetParam();
   EXPECT_LT(result.summary.max_rcm_error_m, 1e-9) << GetParam();
+}
+
+// The same conflict with the stack reversed, [[pose], [rcm]]: now the pose is
+// the top level and holds at every point, the RCM giving way. nsp had lost
+// the pose (0.02-0.21) too: the guard's top step was its first round clamped
+// to the bounds, not saturated for the top level alone (a helper's sweep).
+TEST_P(StrictSolver, AReversedStackHoldsItsTopLevel) {
+  Scenario scenario =
+      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc1_conflict_rcm.yaml");
+  scenario.solver.manipulability = false;
+  scenario.solver.max_time_ms = kTimeBudgetMs;
+  scenario.solver.max_iterations = kMaxIterations;
+  TaskSpec pose, rcm;
+  pose.type = "pose";
+  rcm.type = "rcm";
+  scenario.tasks = {{pose}, {rcm}};
+  const ScenarioInstance instance = InstantiateScenario(scenario, kPathPoints);
+  const TrackResult result = Track(GetParam(), instance);
+  for (const PointRecord& p : result.points) {
+    EXPECT_LT(p.pose_error, scenario.solver.max_error) << GetParam() << " point " << p.index;
+    EXPECT_NE(p.status, SolveStatus::kConverged) << GetParam() << " point " << p.index;
+  }
+}
+
+// A level whose rows a lower one repeats, [[rcm], [axis], [pose]] (the pose
+// holds the axis's rows), every point reachable: the guard cuts the pose
+// level's share while the axis is far off, and that level's stagnation is
+// no conflict with the top. nsp stalled every point with the axis 0.6 rad
+// off: the drift rule had stopped there (tests/data/iiwa_rcm_axis_pose.yaml).
+TEST_P(StrictSolver, ALevelThatALowerOneRepeatsConverges) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/iiwa_rcm_axis_pose.yaml");
+  scenario.solver.max_time_ms = kTimeBudgetMs;
+  for (bool manipulability : {false, true}) {
+    scenario.solver.manipulability = manipulability;
+    const TrackResult result = Track(GetParam(), InstantiateScenario(scenario, 10));
+    EXPECT_EQ(result.summary.converged, 10) << GetParam() << " manipulability " << manipulability;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Conflict, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));

@@ -327,6 +327,25 @@ TEST_F(TaskMeaning, DistanceIsTheClearanceLeft) {
                                               {(a + b) / 2 + 0.02 * side, 0.005}, 0.0);
   auto ws4 = shaft.MakeWorkspace(model_);
   EXPECT_NEAR(Evaluate(shaft, Pose::Identity(), Vector3::Zero(), *ws4)[0], 0.015, 1e-12);
+  // At the sphere's centre the clearance is -radius - min and its row a unit
+  // subgradient: across the segment, the base's z for a point (the task had
+  // been invalid there, its point numerical_error and its clearance unreported).
+  for (const bool segment : {false, true}) {
+    const Vector3 centre = segment ? Vector3((a + b) / 2) : p;
+    const DistanceTask at_centre =
+        segment ? DistanceTask::ToSphere(model_, "interface_link", "pitch_link_1", {centre, 0.01},
+                                         0.002)
+                : DistanceTask::ToSphere(model_, "link_ee", "", {centre, 0.01}, 0.002);
+    auto ws5 = at_centre.MakeWorkspace(model_);
+    VectorX value5(1);
+    MatrixX jacobian(1, model_.num_joints());
+    ASSERT_TRUE(at_centre.Evaluate({model_, data_, q_, Pose::Identity(), Vector3::Zero()}, *ws5,
+                                   value5, jacobian))
+        << segment;
+    EXPECT_NEAR(value5[0], -0.012, 1e-12) << segment;
+    EXPECT_TRUE(jacobian.allFinite()) << segment;
+    EXPECT_GT(jacobian.norm(), 0.0) << segment;
+  }
 }
 
 TEST_F(TaskMeaning, JointLimitsAndPosture) {

@@ -251,6 +251,14 @@ StepStatus NullSpaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
   // prefix within the bounds is that step (the first round of its own
   // cascade, which would saturate nothing); the others are solved again.
   saturated_.setConstant(false);
+  // The top level's own step likewise, saturated for it alone where its
+  // first round leaves the bounds (clamped instead, it stalled a pose above
+  // the RCM that nsp reaches with the pose alone; a helper's sweep).
+  if (first_soft_level() > 1 && WorstViolation(x_top_) >= 0) {
+    if (!SaturatingCascade(1, /*with_objectives=*/false)) return StepStatus::kNumericalError;
+    x_top_ = x_;
+    saturated_.setConstant(false);
+  }
   for (int k = 1; k + 1 < first_soft_level(); ++k) {
     if (x_levels_[k].allFinite() && WorstViolation(x_levels_[k]) < 0) continue;
     if (!SaturatingCascade(k + 1, /*with_objectives=*/false)) return StepStatus::kNumericalError;
