@@ -672,5 +672,30 @@ TEST(StrictSolvers, AnOppositeAxisBelowTheRcmAndPosition) {
   }
 }
 
+// nsp takes a joint_limits task (its saturation keeps those limits at every
+// level; it had refused the task, saying so), and the path is the same with
+// and without it, on a level and as a constraint.
+TEST(NullSpace, TakesTheJointLimitsItsSaturationKeeps) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  scenario.solver.max_time_ms = 1000.0;  // iterations decide, not the machine's load
+  const ScenarioInstance instance = InstantiateScenario(scenario, 6);
+  const auto track = [&](const Stack& stack) {
+    auto solver = CreateSolver("nsp");
+    solver->Setup(instance.model, instance.rcm, instance.scenario.solver, stack);
+    return TrackPath(*solver, instance);
+  };
+  const TrackResult without = track(Levels(instance, {{"rcm"}, {"pose"}}));
+  const TrackResult level = track(Levels(instance, {{"rcm"}, {"pose", "joint_limits"}}));
+  Stack with_constraint = Levels(instance, {{"rcm"}, {"pose"}});
+  with_constraint.constraints = Levels(instance, {{"rcm", "joint_limits"}}).levels[0];
+  with_constraint.constraints.erase(with_constraint.constraints.begin());  // the joint_limits entry
+  const TrackResult constraint = track(with_constraint);
+  for (std::size_t i = 0; i < without.points.size(); ++i) {
+    EXPECT_EQ(level.points[i].q, without.points[i].q) << "point " << i;
+    EXPECT_EQ(constraint.points[i].q, without.points[i].q) << "point " << i;
+  }
+  EXPECT_EQ(without.summary.converged, without.summary.points);
+}
+
 }  // namespace
 }  // namespace rcmik

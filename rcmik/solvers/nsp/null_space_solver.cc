@@ -27,15 +27,24 @@ void NullSpaceSolver::Level::Resize(int k, int n) {
 }
 
 std::string NullSpaceSolver::CheckStack(const Stack& stack) const {
+  // joint_limits is taken: the saturation keeps those limits at every level
+  // anyway (it had been refused with a message saying so).
+  auto refused = [](const StackTask& t) {
+    return t.task->kind() == TaskKind::kInequality && t.task->type() != "joint_limits";
+  };
   auto refuse = [](const std::string& where, const StackTask& t) {
     return where + " '" + std::string(t.task->type()) +
-           "' is an inequality: null-space projection takes none (the joint limits only, by "
-           "saturation); use hqp, hqp3 or wqp";
+           "' is an inequality: null-space projection takes none but joint_limits (which its "
+           "saturation keeps); use hqp, hqp3 or wqp";
   };
-  if (!stack.constraints.empty()) return refuse("constraints[0]", stack.constraints[0]);
+  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
+    if (refused(stack.constraints[j])) {
+      return refuse("constraints[" + std::to_string(j) + "]", stack.constraints[j]);
+    }
+  }
   for (std::size_t k = 0; k < stack.levels.size(); ++k) {
     for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
-      if (stack.levels[k][i].task->kind() == TaskKind::kInequality) {
+      if (refused(stack.levels[k][i])) {
         return refuse("tasks[" + std::to_string(k) + "][" + std::to_string(i) + "]",
                       stack.levels[k][i]);
       }
