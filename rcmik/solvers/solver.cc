@@ -556,6 +556,16 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) return;
     const double before = worst_ratio();
     if (before < 0.5) return;
+    // The level with the largest ratio is the one these steps correct; the
+    // levels above it stay within their bands (max(ratio, kPriorityBand)):
+    // a step that only lowered the largest ratio had traded a met position
+    // level for the axis level below it (5 cm, nsp on [[rcm], [position],
+    // [axis], [pose]]; a helper's sweep).
+    int worst_level = 0;
+    for (int j = 0; j <= upper; ++j) {
+      level_ratios_[j] = evaluation_->level_error_ratio(j);
+      if (level_ratios_[j] > level_ratios_[worst_level]) worst_level = j;
+    }
     const StepStatus status = DoStep(qdot_);
     ++result.iterations;
     if (status != StepStatus::kOk || !LevelStep(upper, level_step_) || !level_step_.allFinite()) {
@@ -566,8 +576,11 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     const bool clamped = ClampTrial();
     evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
     // Only while these levels agree: a step that does not lower their
-    // largest error ratio is not taken.
+    // largest error ratio, or drags a level above the one it corrects, is not taken.
     if (!evaluation_->rcm_valid() || !(worst_ratio() < before)) return;
+    for (int j = 0; j < worst_level; ++j) {
+      if (evaluation_->level_error_ratio(j) > std::max(level_ratios_[j], kPriorityBand)) return;
+    }
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
   }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <string>
 
+#include "rcmik/kinematics/data.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
@@ -111,6 +112,35 @@ TEST_P(StrictSolver, ALevelThatALowerOneRepeatsConverges) {
     scenario.solver.manipulability = manipulability;
     const TrackResult result = Track(GetParam(), InstantiateScenario(scenario, 10));
     EXPECT_EQ(result.summary.converged, 10) << GetParam() << " manipulability " << manipulability;
+  }
+}
+
+// Four levels on the same file, [[rcm], [position], [axis], [pose,
+// manipulability]]: the position holds at every point. nsp had lost it by up
+// to 6 cm: an unconverged point's hold of the upper levels took steps that
+// lowered the largest of their ratios, the axis's, and dragged the met
+// position with them (a helper's sweep).
+TEST_P(StrictSolver, TheHoldOfTheUpperLevelsKeepsEachOfThem) {
+  Scenario scenario = LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/iiwa_rcm_axis_pose.yaml");
+  scenario.solver.max_time_ms = kTimeBudgetMs;
+  TaskSpec rcm, position, axis, pose, manipulability;
+  rcm.type = "rcm";
+  position.type = "position";
+  axis.type = "axis";
+  pose.type = "pose";
+  manipulability.type = "manipulability";
+  scenario.tasks = {{rcm}, {position}, {axis}, {pose, manipulability}};
+  const ScenarioInstance instance = InstantiateScenario(scenario, 6);
+  const TrackResult result = Track(GetParam(), instance);
+  Data data(instance.model);
+  for (const PointRecord& p : result.points) {
+    ForwardKinematics(instance.model, data, p.q);
+    const Vector3 tip =
+        data.X_BF[static_cast<std::size_t>(instance.model.tip_frame())].translation();
+    EXPECT_LT((tip - instance.path[static_cast<std::size_t>(p.index)].translation()).norm(),
+              2.0 * scenario.solver.max_error)
+        << GetParam() << " point " << p.index;
+    EXPECT_LT(p.rcm_error_m, scenario.solver.rcm_error_max) << GetParam() << " point " << p.index;
   }
 }
 
