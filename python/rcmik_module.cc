@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/compare_command.h"
 #include "cli/exit_codes.h"
 #include "cli/ik_command.h"
 #include "cli/kinematics_command.h"
@@ -27,6 +28,7 @@
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/model.h"
 #include "rcmik/kinematics/rcm.h"
+#include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/number.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/settings.h"
@@ -274,11 +276,7 @@ TrackOutput Track(const Scenario& scenario, const std::string& solver,
   if (points && *points < 1) {
     Fail("points: must be >= 1 (got " + std::to_string(*points) + ")");
   }
-  try {
-    (void)CreateSolver(solver);  // named as the argument, not as track's --solver
-  } catch (const InputError& e) {
-    Fail(std::string("solver: ") + e.what());
-  }
+  cli::CheckSolverList({solver}, "solver");  // named as the argument, not as track's --solver
   TrackResult result;
   nlohmann::ordered_json summary;
   {
@@ -446,10 +444,7 @@ class PySolver {
     } catch (const py::cast_error&) {
       Fail("target_rotation: expected a 3 x 3 matrix");
     }
-    if (!R.allFinite() || (R.transpose() * R - Matrix3::Identity()).norm() > 1e-6 ||
-        R.determinant() < 0.0) {
-      Fail("target_rotation: not a rotation matrix (tolerance 1e-6)");
-    }
+    if (!IsRotation(R)) Fail("target_rotation: not a rotation matrix (tolerance 1e-6)");
     X_BEd.linear() = R;
     const VectorX q0 = Values(seed, "seed", model_->num_joints());
     // As `rcmik ik` checks a seeds file (the library itself clamps a seed).

@@ -74,6 +74,14 @@ bool UnitDirection(const Vector3& v, double min_norm, Vector3& unit) {
   return true;
 }
 
+double OrthonormalityDefect(const Matrix3& R) {
+  return (R.transpose() * R - Matrix3::Identity()).norm();
+}
+
+bool IsRotation(const Matrix3& R) {
+  return R.allFinite() && OrthonormalityDefect(R) <= kRotationTolerance && R.determinant() > 0.0;
+}
+
 Vector3 Log3(const Matrix3& R) {
   const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
   const Vector3 s = 0.5 * Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));

@@ -19,6 +19,14 @@ Matrix3 Skew(const Vector3& v);
 // entries near 1e155 and more, and a vector divided by it became zero.
 bool UnitDirection(const Vector3& v, double min_norm, Vector3& unit);
 
+// |R^T R - I| (Frobenius) up to which a 3 x 3 matrix is a rotation: the one
+// test of scenario orientations, Python targets and IkSolver::Solve's.
+inline constexpr double kRotationTolerance = 1e-6;
+// |R^T R - I| (Frobenius): how far R is from orthonormal.
+double OrthonormalityDefect(const Matrix3& R);
+// R is finite, OrthonormalityDefect(R) <= kRotationTolerance and det R > 0.
+bool IsRotation(const Matrix3& R);
+
 Vector3 Log3(const Matrix3& R);
 Matrix3 Exp3(const Vector3& w);
 Vector6 Log6(const Pose& X);

@@ -19,6 +19,7 @@
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/joint_sampler.h"
 #include "rcmik/problems/number.h"
 
@@ -27,8 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// |R^T R - I| (Frobenius) above which an orientation is not a rotation.
-constexpr double kRotationTolerance = 1e-6;
 // Largest N accepted for a generated path (guards against typos like 1e9).
 
 // The name used in messages for a scenario that did not come from a file.
@@ -51,12 +50,11 @@ std::string ResolvePath(const fs::path& dir, const std::string& path) {
 // Frobenius norm of R^T R - I, or a negative determinant: not a rotation.
 std::string CheckRotation(const Matrix3& R) {
   if (!R.allFinite()) return "has a non-finite entry";
-  const double orthogonality = (R.transpose() * R - Matrix3::Identity()).norm();
-  const double det = R.determinant();
-  if (orthogonality > kRotationTolerance || det < 0.0) {
-    return "is not a rotation matrix (|R^T R - I| = " + FormatNumber(orthogonality) +
-           ", det = " + FormatNumber(det) + "; rows are [[r00, r01, r02], [r10, r11, r12], " +
-           "[r20, r21, r22]], tolerance " + FormatNumber(kRotationTolerance) + ")";
+  if (!IsRotation(R)) {
+    return "is not a rotation matrix (|R^T R - I| = " + FormatNumber(OrthonormalityDefect(R)) +
+           ", det = " + FormatNumber(R.determinant()) +
+           "; rows are [[r00, r01, r02], [r10, r11, r12], " + "[r20, r21, r22]], tolerance " +
+           FormatNumber(kRotationTolerance) + ")";
   }
   return {};
 }

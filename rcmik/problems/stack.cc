@@ -189,11 +189,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
   // With an RCM (shaft frames), a stack without the rcm task would report
   // points converged (and RCM errors) that the RCM never constrained.
   if (!context.shaft_from.empty() && !levels.empty()) {
-    bool has_rcm = false;
-    for (const auto& level : stack.levels) {
-      for (const StackTask& t : level) has_rcm |= t.task->type() == "rcm";
-    }
-    if (!has_rcm) {
+    if (!stack.Has("rcm")) {
       throw InputError(
           "tasks: no level holds the 'rcm' task, though an RCM is given (rcm: or --trocar): "
           "points would converge without it; add rcm to a level, e.g. [[rcm], [pose]], or "

@@ -5,16 +5,13 @@
 #include <limits>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
 #include "rcmik/tasks/rcm_task.h"
 
 namespace rcmik {
 namespace {
 // A step that leaves the limits by more than this counts as a limit clamp.
 constexpr double kLimitSlack = 1e-9;
-// A target's rotation is a rotation when |R^T R - I| and |det R - 1| are
-// within this (the Python Solver's and the CSV paths' tolerance).
-constexpr double kRotationTolerance = 1e-6;
-
 // A stack given to Setup against Setup's other arguments, as BuildStack
 // checks a scenario's: at least one level, none empty, and the rcm task
 // exactly when an RCM is given, on its shaft. Without these a solve
@@ -56,10 +53,10 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
   return {};
 }
 
+// A rotation (IsRotation) with |det R - 1| within its tolerance too, and a last row [0 0 0 1].
 bool IsRigid(const Pose& X) {
   const Matrix3 R = X.linear();
-  return X.matrix().row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0), 0.0) &&
-         (R.transpose() * R - Matrix3::Identity()).norm() <= kRotationTolerance &&
+  return X.matrix().row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0), 0.0) && IsRotation(R) &&
          std::abs(R.determinant() - 1.0) <= kRotationTolerance;
 }
 }  // namespace
@@ -559,7 +556,7 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     // The level with the largest ratio is the one these steps correct; the
     // levels above it stay within their bands (max(ratio, kPriorityBand)):
     // a step that only lowered the largest ratio had traded a met position
-    // level for the axis level below it (5 cm, nsp on [[rcm], [position],
+    // level for the axis level below it (up to 6 cm, nsp on [[rcm], [position],
     // [axis], [pose]]; a helper's sweep).
     int worst_level = 0;
     for (int j = 0; j <= upper; ++j) {
