@@ -273,8 +273,9 @@ TrackOutput Track(const Scenario& scenario, const std::string& solver,
   }
   std::optional<int> points;
   if (!points_value.is_none()) points = Integer(points_value, "points");
-  if (points && *points < 1) {
-    Fail("points: must be >= 1 (got " + std::to_string(*points) + ")");
+  if (points && (*points < 1 || *points > kMaxPathPoints)) {
+    Fail("points: must be between 1 and " + std::to_string(kMaxPathPoints) + " (got " +
+         std::to_string(*points) + ")");
   }
   cli::CheckSolverList({solver}, "solver");  // named as the argument, not as track's --solver
   TrackResult result;

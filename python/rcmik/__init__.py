@@ -36,17 +36,29 @@ __all__ = [
 ]
 
 
+def _path(value, key):
+    """A file path argument as a str; ValueError naming `key` otherwise."""
+    if not isinstance(value, (str, os.PathLike)):
+        raise ValueError(f"{key}: expected a file path, got {value!r}")
+    return os.fspath(value)
+
+
+def _name(value, key, what):
+    """A name argument (a link, a solver); ValueError naming `key` otherwise."""
+    if not isinstance(value, str):
+        raise ValueError(f"{key}: expected {what}, got {value!r}")
+    return value
+
+
 def load_chain(urdf, base, tip):
     """The chain of a URDF file from link `base` to link `tip`."""
-    for key, value in (("base", base), ("tip", tip)):
-        if not isinstance(value, str):
-            raise ValueError(f"{key}: expected a link name, got {value!r}")
-    return _load_chain(os.fspath(urdf), base, tip)
+    return _load_chain(_path(urdf, "urdf"), _name(base, "base", "a link name"),
+                       _name(tip, "tip", "a link name"))
 
 
 def load_scenario(path):
     """A scenario file (docs/scenarios.md lists the keys)."""
-    return _load_scenario(os.fspath(path))
+    return _load_scenario(_path(path, "path"))
 
 
 def scenario_from_dict(d, base_dir=None, name="<dict>"):
@@ -54,7 +66,8 @@ def scenario_from_dict(d, base_dir=None, name="<dict>"):
 
     The dict is written as YAML and read by the scenario file loader, so the
     keys, checks and messages are those of a file; `name` stands for the file
-    in messages and summaries. Relative paths (chain.urdf, path.file)
+    in messages, and the scenario's name (Scenario.name, the summaries'
+    "scenario") is its stem, as for a file: "a/b.yaml" gives "b". Relative paths (chain.urdf, path.file)
     resolve against `base_dir` (default: the current directory).
     """
     import yaml  # python3-yaml
@@ -74,9 +87,9 @@ def track(scenario, solver, manipulability=None, points=None):
     Returns a TrackResult: .summary is the dict `rcmik track` prints, .points
     a dict of numpy arrays keyed like points.csv's columns (q as (N, n)).
     """
-    if isinstance(scenario, (str, os.PathLike)):
-        scenario = load_scenario(scenario)
-    return _track(scenario, solver, manipulability, points)
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(_path(scenario, "scenario"))
+    return _track(scenario, _name(solver, "solver", "a solver name"), manipulability, points)
 
 
 class Solver(_Solver):
@@ -97,7 +110,9 @@ class Solver(_Solver):
     """
 
     def __init__(self, name, chain, rcm=None, settings=None, tasks=None, constraints=None):
-        super().__init__(name, chain, rcm, settings, _yaml_text(tasks, "tasks"),
+        if not isinstance(chain, Chain):
+            raise ValueError(f"chain: expected a Chain (rcmik.load_chain), got {chain!r}")
+        super().__init__(_name(name, "name", "a solver name"), chain, rcm, settings, _yaml_text(tasks, "tasks"),
                          _yaml_text(constraints, "constraints"))
 
 

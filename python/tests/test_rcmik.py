@@ -214,8 +214,11 @@ def test_bad_input_raises_value_error():
     assert str(error.value) == cli_error("track", "--scenario", KC2_HELIX, "--solver",
                                          "no_such_solver", "--points", "2").replace(
                                              "--solver: ", "solver: ", 1)
-    with pytest.raises(ValueError, match="points: must be >= 1"):
+    with pytest.raises(ValueError, match="points: must be between 1 and 1000000 \\(got 0\\)"):
         rcmik.track(KC2_HELIX, "hqp", points=0)
+    # The upper bound in the same words (it was the library's "points override").
+    with pytest.raises(ValueError, match="points: must be between 1 and 1000000 \\(got 1000001\\)"):
+        rcmik.track(KC2_HELIX, "hqp", points=1000001)
     with pytest.raises(ValueError, match="settings.bogus: unknown key"):
         rcmik.Solver("hqp", chain, settings={"bogus": 1})
     # Every solver: key of a scenario file is a settings key (this one was refused).
@@ -300,6 +303,18 @@ def test_argument_types(kc2_helix):
         rcmik.Solver("hqp", chain, settings={1: 1.0})
     with pytest.raises(ValueError, match="tip: expected a link name"):
         rcmik.load_chain(KC2, "base_link", None)
+    # None for a path, a chain or a name is named too (a helper's sweep: it
+    # was pybind's TypeError, a dump of the signatures).
+    with pytest.raises(ValueError, match="urdf: expected a file path, got None"):
+        rcmik.load_chain(None, "base_link", "link_ee")
+    with pytest.raises(ValueError, match="chain: expected a Chain"):
+        rcmik.Solver("hqp", None)
+    with pytest.raises(ValueError, match="name: expected a solver name, got None"):
+        rcmik.Solver(None, chain)
+    with pytest.raises(ValueError, match="scenario: expected a file path, got None"):
+        rcmik.track(None, "hqp")
+    with pytest.raises(ValueError, match="solver: expected a solver name, got None"):
+        rcmik.track(KC2_HELIX, None)
     # A number given as a Python string is a quoted number, however written
     # ('1e-5' was taken as a number, '0.00001' refused).
     _, keys = kc2_helix

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -175,8 +176,14 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
           throw InputError(where + ": <limit> lower/upper must be finite");
         }
         if (joint.lower > joint.upper) {
-          throw InputError(where + ": <limit> lower (" + std::to_string(joint.lower) +
-                           ") is above upper (" + std::to_string(joint.upper) + ")");
+          // Every digit: two limits a rounding apart print alike at 6 digits.
+          const auto digits = [](double x) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%.17g", x);
+            return std::string(text);
+          };
+          throw InputError(where + ": <limit> lower (" + digits(joint.lower) +
+                           ") is above upper (" + digits(joint.upper) + ")");
         }
       }
       if (uj->limits) {

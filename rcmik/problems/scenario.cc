@@ -150,10 +150,11 @@ class Reader {
     long long value = 0;
     const char* end = text.data() + text.size();
     const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (text.empty() || ptr != end || ec != std::errc()) {
+    if (text.empty() || ptr != end || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
       Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
     }
-    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    if (ec == std::errc::result_out_of_range || value < std::numeric_limits<int>::min() ||
+        value > std::numeric_limits<int>::max()) {
       Fail(node, key, "integer out of range: " + node.Scalar());
     }
     return static_cast<int>(value);

@@ -55,6 +55,16 @@ StackTask Configure(std::shared_ptr<const Task> task, double weight, double damp
 
 // Whether two entries give the same rows: the same type and the same fields
 // of that type (TaskKeys), weights and dampers aside.
+// x and y point the same way (or, with `opposite`, along the same line):
+// a task's rows take a direction only normalised.
+bool SameDirection(const Vector3& x, const Vector3& y, bool opposite) {
+  constexpr double kTolerance = 1e-12;
+  const double nx = x.norm(), ny = y.norm();
+  if (!(nx > 0.0) || !(ny > 0.0)) return x == y;
+  const Vector3 ux = x / nx, uy = y / ny;
+  return (ux - uy).norm() <= kTolerance || (opposite && (ux + uy).norm() <= kTolerance);
+}
+
 bool SameRows(const TaskSpec& a, const TaskSpec& b) {
   const auto same_sphere = [](const std::optional<Sphere>& x, const std::optional<Sphere>& y) {
     return x.has_value() == y.has_value() &&
@@ -62,11 +72,14 @@ bool SameRows(const TaskSpec& a, const TaskSpec& b) {
   };
   const auto same_plane = [](const std::optional<HalfSpace>& x, const std::optional<HalfSpace>& y) {
     return x.has_value() == y.has_value() &&
-           (!x || (x->point_B == y->point_B && x->normal_B == y->normal_B));
+           (!x || (x->point_B == y->point_B && SameDirection(x->normal_B, y->normal_B, false)));
   };
-  return a.type == b.type && a.axis_E == b.axis_E && a.reference.size() == b.reference.size() &&
-         a.reference == b.reference && a.frame == b.frame && a.segment_end == b.segment_end &&
-         a.min == b.min && same_sphere(a.sphere, b.sphere) && same_plane(a.plane, b.plane);
+  // An axis and its opposite make the same task: the tool axis on the
+  // target's, each flipped.
+  return a.type == b.type && SameDirection(a.axis_E, b.axis_E, a.type == "axis") &&
+         a.reference.size() == b.reference.size() && a.reference == b.reference &&
+         a.frame == b.frame && a.segment_end == b.segment_end && a.min == b.min &&
+         same_sphere(a.sphere, b.sphere) && same_plane(a.plane, b.plane);
 }
 
 }  // namespace
@@ -148,6 +161,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
   Stack stack;
   stack.chain_joints = context.model.joint_names();
   bool objective_above = false;  // an objective in a higher level
+  bool soft_above = false;       // a soft task (a posture, every joint's row) in a higher level
   // The entries given so far: one with the same type and fields as an
   // earlier one (weights and dampers aside) is the same task twice, its rows
   // repeated (dependent equality rows).
@@ -175,6 +189,13 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                          "' is below an objective (manipulability); objectives go in the last "
                          "levels");
       }
+      if (soft_above) {
+        // Its rows fix every joint and it never blocks convergence: a strict
+        // solver gives a task below it nothing, and that task never converges.
+        throw InputError(where + ": '" + spec.type +
+                         "' is below a posture, which sets every joint: it would get nothing; a "
+                         "posture goes in the last levels");
+      }
       const TypeParameters paper = ParametersOf(*task, spec.damper, settings);
       if (!(paper.weight > 0.0)) {
         throw InputError(where + ": the weight of '" + spec.type + "' multiplies " +
@@ -183,7 +204,10 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
       }
       level.push_back(Configure(std::move(task), spec.weight, spec.damper, settings));
     }
-    for (const StackTask& t : level) objective_above |= t.task->kind() == TaskKind::kObjective;
+    for (const StackTask& t : level) {
+      objective_above |= t.task->kind() == TaskKind::kObjective;
+      soft_above |= t.task->kind() == TaskKind::kEquality && !t.blocks_convergence();
+    }
     stack.levels.push_back(std::move(level));
   }
   // With an RCM (shaft frames), a stack without the rcm task would report

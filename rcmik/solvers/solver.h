@@ -163,7 +163,11 @@ class IkSolver {
   // (TrackPath). Without it (or with a scale outside (0, 1], or a model of
   // another size) phase 2 starts afresh: tau = 1, which asks for the
   // objectives' whole gain K_r, and no curvature model. `start` may be
-  // &result.optimisation.
+  // &result.optimisation. A Solve does not depend on the solves before it
+  // (OnSolveStart), except for ipopt's, which starts from the multipliers of
+  // the last one that ended at an optimum (IpoptOptions::warm_start): its
+  // answer to one (target, seed) may depend on their order, on an
+  // unreachable target as far as another local minimum of the violation.
   void Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, SolveResult& result,
              const OptimisationState* start = nullptr);
 

@@ -121,7 +121,7 @@ TEST_F(CliBadJointTest, LowerLimitAboveUpper) {
   const std::string urdf =
       EditedKc1("lower=\"-2.41\" upper=\"2.41\"", "lower=\"2.41\" upper=\"-2.41\"");
   ExpectError(Rcmik(dir_, Kinematics(urdf)), kInputFile,
-              ": <limit> lower (2.410000) is above upper");
+              ": <limit> lower (2.4100000000000001) is above upper (-2.4100000000000001)");
 }
 
 TEST_F(CliBadJointTest, NonFiniteOrigin) {

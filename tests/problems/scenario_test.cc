@@ -583,6 +583,11 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"PointsNotAnInteger",
                   {{"points: 100", "points: 100.5"}},
                   "path.points: expected an integer, got '100.5'"},
+        // An integer too long for 64 bits is out of range like one of 40 bits
+        // (a helper's sweep: it was "expected an integer").
+        ErrorCase{"PointsBeyondAnyInteger",
+                  {{"points: 100", "points: 99999999999999999999999"}},
+                  "path.points: integer out of range: 99999999999999999999999"},
         ErrorCase{"MaxIterationsNotAnInteger",
                   {{"max_iterations: 10000", "max_iterations: many"}},
                   "solver.max_iterations: expected an integer, got 'many'"},
@@ -791,6 +796,11 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
        "constraints[0].type: missing required key"},
       {base + "tasks:\n  - [manipulability]\n  - [rcm, pose]\n",
        "tasks[1][0]: 'rcm' is below an objective (manipulability)"},
+      // A posture above a task (a helper's sweep: hqp, hqp3 and nsp stalled
+      // every point of [[rcm], [posture], [pose]] with the pose 5 cm off).
+      {base + "tasks:\n  - [rcm]\n  - [{type: posture, reference: [0, 0, 0, 1, 0, 1, 0, 0, 0]}]\n"
+              "  - [pose]\n",
+       "tasks[2][0]: 'pose' is below a posture, which sets every joint: it would get nothing"},
       {base + "tasks:\n  - [rcm]\n  - [{type: pose, weight: 0}]\n",
        "tasks[1][0].weight: must be a finite number > 0"},
       {base + "constraints:\n  - {type: distance, frame: link_ee, " + plane + ", damper: 2}\n",
@@ -814,6 +824,16 @@ TEST_F(ScenarioFileTest, StackKeysBadInputNameTheFileAndEntry) {
        "tasks[1][0]: the same 'rcm' task as tasks[0][0] (the same fields)"},
       {base + "tasks:\n  - [rcm]\n  - [{type: axis}, {type: axis, axis: [0, 0, 1]}]\n",
        "tasks[1][1]: the same 'axis' task as tasks[1][0] (the same fields)"},
+      // The same axis and plane normal given at another length or, for the
+      // axis, flipped (a helper's sweep).
+      {base + "tasks:\n  - [rcm]\n  - [{type: axis}, {type: axis, axis: [0, 0, 2]}]\n",
+       "tasks[1][1]: the same 'axis' task as tasks[1][0] (the same fields)"},
+      {base + "tasks:\n  - [rcm]\n  - [{type: axis}, {type: axis, axis: [0, 0, -1]}]\n",
+       "tasks[1][1]: the same 'axis' task as tasks[1][0] (the same fields)"},
+      {base + "constraints:\n  - {type: distance, frame: link_ee, " + plane +
+           "}\n  - {type: distance, frame: link_ee, plane: {point: [0, 0, 0.2], normal: [0, 0, "
+           "2]}}\n",
+       "constraints[1]: the same 'distance' task as constraints[0] (the same fields)"},
       {base + "constraints:\n  - {type: distance, segment: [link_ee, link_ee], " + plane + "}\n",
        "constraints[0]: distance.segment: both ends are link 'link_ee'"},
       {base + "tasks:\n  - [rcm]\n  - [{type: axis, axis: [0, 0, 0]}]\n",
