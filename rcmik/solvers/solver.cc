@@ -389,7 +389,13 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       result.status = SolveStatus::kConverged;
       return false;
     }
-    if (handover_ratio > 0.0 && evaluation_->error_ratio() <= handover_ratio &&
+    // Only after a step: a seed already within the band (a path step of a
+    // few tolerances, a robot of millimetres) takes its correction here, or
+    // phase 2's first step is mostly that correction, along which m falls,
+    // and the phase ends at once (a helper's sweep: avg m 34 % below the
+    // run without the optimisation on a 0.1 m arm).
+    const bool stepped = shaft_backtracks >= 0;
+    if (handover_ratio > 0.0 && stepped && evaluation_->error_ratio() <= handover_ratio &&
         evaluation_->inequality_error_ratio() <= 1.0 &&
         (!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
         BudgetLeft(result, kHandoverBudget)) {

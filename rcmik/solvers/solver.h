@@ -14,8 +14,8 @@
 // from converging:
 //   1. correct: steps with the optimisation off until the pose and RCM
 //      errors are under tolerance (the "without optimization" solver) or,
-//      with the optimisation on, until they are within kHandoverBand
-//      tolerances (early in the budgets: kHandoverBudget);
+//      with the optimisation on, until a step has brought them within
+//      kHandoverBand tolerances (early in the budgets: kHandoverBudget);
 //   2. optimise: at most manipulability_steps steps with it on, whose
 //      objective target is scaled by a trust region (objective_scale(),
 //      starting where the last point of a path left it: Solve; with a
@@ -206,9 +206,10 @@ class IkSolver {
   // 3's Gauss-Newton steps take such errors under tolerance in one or two
   // iterations (docs/manipulability.md).
   static constexpr double kOptimisationBand = 100.0;
-  // Phase 1 hands over to phase 2 once every task error is within this many
-  // tolerances (after one Newton step of a normal tracking point): phase 2's
-  // steps correct the rest as they optimise, and phase 3 converges.
+  // Phase 1 hands over to phase 2 once a step has brought every task error
+  // within this many tolerances (after one Newton step of a normal tracking
+  // point; a seed already within them takes that step too): phase 2's steps
+  // correct the rest as they optimise, and phase 3 converges.
   static constexpr double kHandoverBand = kOptimisationBand;
   // ... while at most this fraction of the iteration and time budgets is
   // spent (phase 2 stops at half of them): a point that then fails phase 3 is

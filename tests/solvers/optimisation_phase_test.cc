@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <string>
 
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/model.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
@@ -216,6 +218,42 @@ TEST(OptimisationPhase, APointTheClockDecidedIsFlagged) {
       }
       EXPECT_EQ(result.summary.clock_cut_points, budget_ms < 1.0 ? 4 : 0) << where;
     }
+  }
+}
+
+// A seed whose errors are already within the band of phase 2 (a path step
+// of a few tolerances: a robot of millimetres at the default tolerances, or
+// loose tolerances) is corrected by one step of phase 1 before phase 2
+// climbs. Handed over at once, phase 2's first step was mostly that
+// correction, along which m fell, so the phase ended there and the point
+// kept the correction alone (a helper's sweep: avg m 34 % below the run
+// without the optimisation on a 0.1 m arm). So on the free paths m climbs
+// as far with tolerances 100 times looser as with the scenario's (measured
+// before: kc1_lissajous 0.432410 against 0.432933). (On an RCM path the
+// looser band itself, 100 tolerances of 1e-3, lets phase 3's correction
+// undo part of the climb: docs/manipulability.md.)
+TEST(OptimisationPhase, ASeedWithinTheBandIsCorrectedBeforeTheClimb) {
+  for (const char* scenario_name : {"kc1_lissajous", "kc2_lissajous"}) {
+    Scenario scenario =
+        LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + scenario_name + ".yaml");
+    scenario.solver.max_time_ms = 1e4;
+    double avg_m[2] = {0.0, 0.0};  // at the scenario's tolerances, at 100 times them
+    for (int loose = 0; loose < 2; ++loose) {
+      Scenario s = scenario;
+      if (loose == 1) {
+        s.solver.max_error *= 100.0;
+        s.solver.rcm_error_max *= 100.0;
+      }
+      const ScenarioInstance instance = InstantiateScenario(s, 40);
+      auto hqp = CreateSolver("hqp");
+      SetupForScenario(*hqp, instance, s.solver);
+      const TrackResult result = TrackPath(*hqp, instance);
+      EXPECT_EQ(result.summary.converged, 40) << scenario_name << " loose " << loose;
+      avg_m[loose] = result.summary.avg_manipulability;
+    }
+    std::printf("%s: avg m %.6f at the scenario's tolerances, %.6f at 100 times them\n",
+                scenario_name, avg_m[0], avg_m[1]);
+    EXPECT_GT(avg_m[1], (1.0 - 1e-4) * avg_m[0]) << scenario_name;
   }
 }
 
