@@ -84,6 +84,13 @@ bool SameRows(const TaskSpec& a, const TaskSpec& b) {
 
 }  // namespace
 
+std::vector<std::string> ChainLinks(const Model& model) {
+  std::vector<std::string> links;
+  links.reserve(model.frames().size());
+  for (const Frame& frame : model.frames()) links.push_back(frame.link);
+  return links;
+}
+
 bool Stack::Has(std::string_view type) const {
   for (const auto& level : levels) {
     for (const StackTask& t : level) {
@@ -148,7 +155,7 @@ Stack PaperStack(const Model& model, const std::string& shaft_from, const std::s
       break;
   }
   Stack stack;
-  stack.chain_joints = model.joint_names();
+  stack.chain_links = ChainLinks(model);
   for (auto& level : levels) {
     if (!level.empty()) stack.levels.push_back(std::move(level));
   }
@@ -159,7 +166,7 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const std::vector<TaskSpec>& constraints, const TaskBuildContext& context,
                  const SolverSettings& settings) {
   Stack stack;
-  stack.chain_joints = context.model.joint_names();
+  stack.chain_links = ChainLinks(context.model);
   bool objective_above = false;  // an objective in a higher level
   bool soft_above = false;       // a soft task (a posture, every joint's row) in a higher level
   // The entries given so far: one with the same type and fields as an

@@ -1,7 +1,7 @@
 // A stack of tasks is data (issue 12): priority levels, highest first, each a
 // list of tasks with weights, plus constraints (inequalities) held at every
 // level. The solvers consume it (each says at Setup which tasks and kinds it
-// can take: IkSolver::Supports), and the convergence check reads it.
+// can take: IkSolver::CheckStack), and the convergence check reads it.
 //
 // The paper's stack is PaperStack: [[rcm], [pose, manipulability]] with
 // Table I's weights and gains in rcmik's form (rcmik/problems/settings.h); hqp3's
@@ -39,11 +39,13 @@ struct StackTask {
 struct Stack {
   std::vector<std::vector<StackTask>> levels;  // highest priority first
   std::vector<StackTask> constraints;          // inequalities, held at every level
-  // The joint names of the chain the tasks were built for (their frame
-  // indices are that chain's): set by PaperStack and BuildStack, checked by
-  // IkSolver::Setup against its model; empty for a stack put together by
-  // hand (unchecked).
-  std::vector<std::string> chain_joints;
+  // The link of every frame of the chain the tasks were built for, base to
+  // tip (their frame indices are that chain's): set by PaperStack and
+  // BuildStack, checked by IkSolver::Setup against its model; empty for a
+  // stack put together by hand (unchecked). The joint names alone did not
+  // tell a chain cut at another tip from its own (a helper's sweep: a
+  // stack for kc2 to yaw_link on kc2 to link_ee converged 1.5 cm off).
+  std::vector<std::string> chain_links;
 
   int num_levels() const { return static_cast<int>(levels.size()); }
   // True if some task or constraint has this registry type.
@@ -51,6 +53,9 @@ struct Stack {
   // True if any task or constraint is an inequality.
   bool HasInequalities() const;
 };
+
+// The link of every frame of `model`, base to tip (Stack::chain_links).
+std::vector<std::string> ChainLinks(const Model& model);
 
 // Throws InputError naming the gain if the paper's stack would leave out its
 // RCM task (K_t1 = 0, with an RCM) or its pose task (K_t2 = 0).

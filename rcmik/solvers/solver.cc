@@ -20,16 +20,39 @@ constexpr double kLimitSlack = 1e-9;
 std::string CheckStackArguments(const Stack& stack, const Model& model,
                                 const std::optional<RcmGeometry>& rcm) {
   if (stack.levels.empty()) return "the stack has no level: nothing to solve";
-  if (!stack.chain_joints.empty() && stack.chain_joints != model.joint_names()) {
-    return "the stack was built for another chain (" + std::to_string(stack.chain_joints.size()) +
-           " joints, " + stack.chain_joints.front() + " ... " + stack.chain_joints.back() +
-           ") than Setup's (" + std::to_string(model.num_joints()) + " joints)";
+  if (!stack.chain_links.empty() && stack.chain_links != ChainLinks(model)) {
+    return "the stack was built for another chain (" + std::to_string(stack.chain_links.size()) +
+           " frames, " + stack.chain_links.front() + " ... " + stack.chain_links.back() +
+           ") than Setup's (" + std::to_string(model.num_frames()) + " frames, " +
+           model.base_link() + " ... " + model.tip_link() + ")";
   }
+  // A stack put together by hand: each entry a task, weight, gain and tolerance.
+  const auto check_entry = [](const StackTask& t, const std::string& where) -> std::string {
+    if (t.task == nullptr) return where + " holds no task";
+    const std::string named = where + " ('" + std::string(t.task->type()) + "')";
+    if (!(std::isfinite(t.weight) && t.weight > 0.0)) {
+      return named + ": the weight must be finite and > 0";
+    }
+    if (!(std::isfinite(t.gain) && t.gain >= 0.0)) {
+      return named + ": the gain must be finite and >= 0";
+    }
+    if (!(t.tolerance > 0.0)) return named + ": the tolerance must be > 0 (+inf: never blocks)";
+    return {};
+  };
   const RcmTask* rcm_task = nullptr;
   for (std::size_t k = 0; k < stack.levels.size(); ++k) {
     if (stack.levels[k].empty()) return "level " + std::to_string(k) + " of the stack is empty";
-    for (const StackTask& t : stack.levels[k]) {
+    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
+      const StackTask& t = stack.levels[k][i];
+      const std::string where = "level " + std::to_string(k) + ", task " + std::to_string(i);
+      if (std::string message = check_entry(t, where); !message.empty()) return message;
       if (const auto* r = dynamic_cast<const RcmTask*>(t.task.get())) rcm_task = r;
+    }
+  }
+  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
+    const std::string where = "constraint " + std::to_string(j);
+    if (std::string message = check_entry(stack.constraints[j], where); !message.empty()) {
+      return message;
     }
   }
   const auto link = [&](int frame) { return model.frames()[static_cast<std::size_t>(frame)].link; };
@@ -85,6 +108,20 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
                      const SolverSettings& settings, const std::optional<Stack>& stack) {
   if (const std::string message = settings.Validate(); !message.empty()) {
     throw InputError(std::string(name()) + ": solver." + message);
+  }
+  // An RcmGeometry set by hand (FromLinks checks its own): frame indices out
+  // of the chain had crashed Setup or converged 0.58 m off (a helper's sweep).
+  if (rcm) {
+    if (!(rcm->pre_frame >= 0 && rcm->pre_frame < rcm->post_frame &&
+          rcm->post_frame < model.num_frames())) {
+      throw InputError(std::string(name()) + ": the RCM's shaft frames (" +
+                       std::to_string(rcm->pre_frame) + ", " + std::to_string(rcm->post_frame) +
+                       ") are not two frames of the chain in order, 0 <= pre < post < " +
+                       std::to_string(model.num_frames()) + " (RcmGeometry::FromLinks)");
+    }
+    if (!rcm->p_trocar_B.allFinite()) {
+      throw InputError(std::string(name()) + ": the RCM's trocar is not finite");
+    }
   }
   Stack tasks;
   if (stack) {
@@ -749,6 +786,12 @@ StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
     throw InputError(std::string(name()) + ": Step: q and qdot need " + std::to_string(n) +
                      " values (one per joint), got " + std::to_string(q.size()) + " and " +
                      std::to_string(qdot.size()));
+  }
+  // As Solve: a target that is not a rigid transform gets no step (a
+  // helper's sweep: a rotation scaled by 3 had qdot of norm 2.5).
+  if (!X_BEd.matrix().allFinite() || !IsRigid(X_BEd)) {
+    qdot.setZero();
+    return StepStatus::kNumericalError;
   }
   optimising_ = settings().manipulability;
   evaluation_->Evaluate(q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/optimising_);

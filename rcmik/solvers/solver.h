@@ -1,7 +1,8 @@
 // The one plugin interface of every IK solver family.
 //
 // A solver is created by name from the registry (rcmik/solvers/registry.h), set up
-// once for a chain (all allocation happens there), then asked to Solve one
+// once for a chain (all of a differential solver's allocation happens
+// there; the NLP libraries allocate as they solve), then asked to Solve one
 // path point at a time from a seed. Solve is the same for every solver (the
 // non-virtual interface): it validates, times, iterates q <- q + qdot dt with
 // the solver's Step until the pose and RCM errors are under tolerance or the
@@ -138,10 +139,13 @@ class IkSolver {
 
   // Prepares the solver for a chain and a task stack (rcmik/problems/stack.h);
   // without one, the paper's tasks in the solver's default_layout(). Throws
-  // InputError if the settings are invalid, the stack has no level or an
-  // empty one, holds the rcm task without `rcm` or not on its shaft links,
-  // lacks it with `rcm`, or the solver cannot take it (CheckStack). `model`
-  // must outlive the solver.
+  // InputError if the settings are invalid, `rcm`'s frames are not two
+  // frames of the chain in order or its trocar is not finite, the stack was
+  // built for another chain (Stack::chain_links), has no level or an empty
+  // one, an entry without a task or with a weight, gain or tolerance out of
+  // range, holds the rcm task without `rcm` or not on its shaft links, lacks
+  // it with `rcm`, or the solver cannot take it (CheckStack). `model` must
+  // outlive the solver.
   void Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
              const SolverSettings& settings, const std::optional<Stack>& stack = std::nullopt);
 
@@ -156,8 +160,12 @@ class IkSolver {
   // numerical failure: the status says what happened; a seed of the wrong
   // size or not finite, a target not finite or not a rigid transform
   // (rotation within 1e-6 of orthonormal with det 1) end numerical_error
-  // without a step. Throws InputError before Setup. Does not
-  // allocate once `result` has been through a Solve of this solver.
+  // without a step. Throws InputError before Setup. A differential solver
+  // (hqp, hqp3, wqp, nsp, and restarts or races of them only) does not
+  // allocate once `result` has been through a Solve of it
+  // (solver_allocation_test); the NLP backends do, inside their libraries
+  // (a helper counted per solve on kc2_helix_rcm: nlopt 1, ceres about
+  // 1,040, ipopt about 5,270), and so do restarts and races with them.
   // `start` is the state phase 2 starts from: a path passes the last
   // point's SolveResult::optimisation, as it passes its q as the seed
   // (TrackPath). Without it (or with a scale outside (0, 1], or a model of
@@ -177,7 +185,9 @@ class IkSolver {
   void SetTrocar(const Vector3& p_trocar_B);
 
   // One control cycle at q: writes qdot. Evaluates the problem at q first.
-  // Throws InputError before Setup or if q or qdot has the wrong size.
+  // Throws InputError before Setup or if q or qdot has the wrong size; a
+  // target not finite or not a rigid transform (as Solve's) gets qdot = 0
+  // and kNumericalError.
   StepStatus Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q, Eigen::Ref<VectorX> qdot);
 
   // The problem definition (immutable after Setup) and this solver's own

@@ -219,7 +219,39 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   EXPECT_THAT(InputErrorMessage([&] {
                 CreateSolver(GetParam())->Setup(model, std::nullopt, settings, kc1_stack);
               }),
-              HasSubstr("the stack was built for another chain (9 joints"));
+              HasSubstr("the stack was built for another chain (13 frames"));
+  // ... or for the same joints cut at another tip (a helper's sweep: kc2 to
+  // yaw_link on kc2 to link_ee converged 1.5 cm off, or read a frame past
+  // the end).
+  const Model short_kc2 = Model::FromUrdfFile(DataFile("urdf/kc2.urdf"), "base_link", "yaw_link");
+  const Stack short_stack = BuildStack({{pose}}, {}, TaskBuildContext{short_kc2, "", ""}, settings);
+  EXPECT_THAT(InputErrorMessage([&] {
+                CreateSolver(GetParam())->Setup(model, std::nullopt, settings, short_stack);
+              }),
+              HasSubstr("the stack was built for another chain (14 frames, base_link ... "
+                        "yaw_link) than Setup's (15 frames, base_link ... link_ee)"));
+  // Entries put together by hand: no task, a weight or tolerance out of range.
+  Stack no_task = paper;
+  no_task.levels[1].emplace_back();
+  EXPECT_THAT(setup(instance.rcm, no_task), HasSubstr("level 1, task 1 holds no task"));
+  Stack nan_weight = paper;
+  nan_weight.levels[1][0].weight = kNaN;
+  EXPECT_THAT(setup(instance.rcm, nan_weight),
+              HasSubstr("level 1, task 0 ('pose'): the weight must be finite and > 0"));
+  Stack nan_tolerance = paper;
+  nan_tolerance.levels[1][0].tolerance = kNaN;
+  EXPECT_THAT(setup(instance.rcm, nan_tolerance),
+              HasSubstr("level 1, task 0 ('pose'): the tolerance must be > 0"));
+  // An RcmGeometry set by hand with frames off the chain (it had crashed,
+  // thrown bad_alloc or converged 0.58 m off).
+  for (const auto& [pre, post] : {std::pair{3, 99}, {3, 15}, {-1, 5}, {-5, -2}, {5, 5}, {6, 4}}) {
+    RcmGeometry bad = *instance.rcm;
+    bad.pre_frame = pre;
+    bad.post_frame = post;
+    EXPECT_THAT(InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, bad, settings); }),
+                HasSubstr("are not two frames of the chain in order"))
+        << pre << " " << post;
+  }
 
   auto solver = CreateSolver(GetParam());
   solver->Setup(model, instance.rcm, settings);
@@ -229,6 +261,12 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
       HasSubstr("Step: q and qdot need 11 values"));
   EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3(kNaN, 0.0, 0.0)); }),
               HasSubstr("the trocar is not finite"));
+  // Step refuses a target Solve refuses: no motion (it had taken a step).
+  Pose scaled = instance.path[0];
+  scaled.linear() *= 3.0;
+  VectorX qdot = VectorX::Constant(model.num_joints(), 1.0);
+  EXPECT_EQ(solver->Step(scaled, instance.scenario.q0, qdot), StepStatus::kNumericalError);
+  EXPECT_TRUE(qdot.isZero(0.0));
 }
 
 TEST_P(HostileInputs, TrocarFarFromAnyReachableShaft) {

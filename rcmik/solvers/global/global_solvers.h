@@ -52,7 +52,8 @@
 //
 // Threads: a race owns one solver per member and one thread per member but
 // the first, created in Setup and parked on a condition variable between
-// solves; Solve allocates nothing once the results are sized. At most one
+// solves; Solve allocates nothing of its own once the results are sized
+// (its members' NLP libraries do: IkSolver::Solve). At most one
 // member may be `ipopt` (Ipopt's MUMPS linear solver is not thread-safe).
 // Step (one control cycle) is the linearised minimum-norm step of the NLP
 // backends (LinearisedStep, rcmik/solvers/restoration.h).
