@@ -786,7 +786,9 @@ void WriteDifferences(const ReportInput& input, std::ostream& out) {
   }
   out << "\nAn unconverged point still counts in the averages above with the q the solver "
          "returned; the next point is seeded with the last converged or fallback q (both meet "
-         "the tolerances).\n\n";
+         "the tolerances; a scenario's `seeding: predicted` moves that q by the path's "
+         "predicted motion, `seeding: common` seeds every point with the start instead: "
+         "docs/scenarios.md).\n\n";
   // The points the clock decided (clock_cut_points: ended at the time
   // budget, or a stage of them cut short by it).
   std::string load_dependent;

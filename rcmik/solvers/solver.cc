@@ -6,6 +6,7 @@
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/se3.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/tasks/rcm_task.h"
 
 namespace rcmik {
@@ -76,6 +77,44 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
   return {};
 }
 
+// A step corrects the fraction gain x dt of an equality's error (J qdot =
+// -K_r c, q <- q + qdot dt) and lets an inequality's clearance shrink by the
+// fraction damper x dt (J qdot >= -damper c): at 2 or more a step overshoots
+// a task by as much as it corrects it, and beyond 1 it may cross the
+// constraint (a helper's sweep: dt = 2 stalled every point of kc1_helix_rcm
+// with the RCM 1 cm off). Objectives ask a rate, not a fraction.
+std::string CheckStepFractions(const Stack& stack, double dt) {
+  const auto check = [&](const StackTask& t, const std::string& where) -> std::string {
+    const double fraction = t.gain * dt;
+    const std::string named = where + " ('" + std::string(t.task->type()) + "'): its ";
+    if (t.task->kind() == TaskKind::kEquality && !(fraction < 2.0)) {
+      return named + "gain x dt is " + FormatNumber(t.gain) + " x " + FormatNumber(dt) +
+             ": each step would overshoot its error by as much as it corrects it; keep gain "
+             "(solver.gains.K_r1 for rcm, K_r2 for the pose tasks, 1 for posture) x dt < 2";
+    }
+    if (t.task->kind() == TaskKind::kInequality && !(fraction <= 1.0)) {
+      return named + "damper x dt is " + FormatNumber(t.gain) + " x " + FormatNumber(dt) +
+             ": a step could cross the constraint; keep damper x dt <= 1";
+    }
+    return {};
+  };
+  for (std::size_t k = 0; k < stack.levels.size(); ++k) {
+    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
+      const std::string where = "level " + std::to_string(k) + ", task " + std::to_string(i);
+      if (std::string message = check(stack.levels[k][i], where); !message.empty()) {
+        return message;
+      }
+    }
+  }
+  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
+    if (std::string message = check(stack.constraints[j], "constraint " + std::to_string(j));
+        !message.empty()) {
+      return message;
+    }
+  }
+  return {};
+}
+
 // A rotation (IsRotation) with |det R - 1| within its tolerance too, and a last row [0 0 0 1].
 bool IsRigid(const Pose& X) {
   const Matrix3 R = X.linear();
@@ -133,6 +172,9 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
     const std::string shaft_from = rcm ? model.frames()[rcm->pre_frame].link : "";
     const std::string shaft_to = rcm ? model.frames()[rcm->post_frame].link : "";
     tasks = PaperStack(model, shaft_from, shaft_to, settings, default_layout());
+  }
+  if (const std::string message = CheckStepFractions(tasks, settings.dt); !message.empty()) {
+    throw InputError(std::string(name()) + ": " + message);
   }
   if (const std::string message = CheckStack(tasks); !message.empty()) {
     throw InputError(std::string(name()) + ": " + message);

@@ -261,6 +261,29 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
       HasSubstr("Step: q and qdot need 11 values"));
   EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3(kNaN, 0.0, 0.0)); }),
               HasSubstr("the trocar is not finite"));
+  // A step would overshoot a task (gain x dt >= 2) or could cross a
+  // constraint (damper x dt > 1): dt = 2 had stalled every point of
+  // kc1_helix_rcm with the RCM 1 cm off (a helper's sweep).
+  SolverSettings long_dt = settings;
+  long_dt.dt = 2.0;
+  EXPECT_THAT(
+      InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt); }),
+      HasSubstr("level 0, task 0 ('rcm'): its gain x dt is 1 x 2: each step would overshoot"));
+  long_dt.dt = 1.5;  // the equalities' 1.5 is within 2; a damper of 1 is not within 1
+  const TaskBuildContext context{model, "interface_link", "pitch_link_1"};
+  TaskSpec plane = TaskSpec{};
+  plane.type = "distance";
+  plane.frame = "link_ee";
+  plane.plane = HalfSpace{Vector3(0.0, 0.0, -1.0), Vector3::UnitZ()};
+  plane.damper = 1.0;
+  TaskSpec rcm_spec, pose_spec;
+  rcm_spec.type = "rcm";
+  pose_spec.type = "pose";
+  const Stack with_plane = BuildStack({{rcm_spec}, {pose_spec}}, {plane}, context, long_dt);
+  EXPECT_THAT(InputErrorMessage([&] {
+                CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt, with_plane);
+              }),
+              HasSubstr("constraint 0 ('distance'): its damper x dt is 1 x 1.5"));
   // Step refuses a target Solve refuses: no motion (it had taken a step).
   Pose scaled = instance.path[0];
   scaled.linear() *= 3.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/solvers/registry.h"
@@ -14,16 +15,25 @@ bool Found(SolveStatus status) {
   return status == SolveStatus::kConverged || status == SolveStatus::kFallback;
 }
 
-// Distance to the tolerances of an unconverged answer: the largest error
-// ratio (error / tolerance) of the stack's blocking tasks and constraints at
-// it, from the solver's last evaluation (Solve re-verifies its q there by
-// FK). NaN counts as +inf. The pose and RCM errors alone had returned a
-// restart 28 cm through an obstacle (a distance constraint), and ranked a
-// position or axis stack by the orientation it leaves free.
-double Merit(const IkSolver& solver) {
-  const double merit = solver.evaluation().error_ratio();
-  return merit >= 0.0 ? merit : std::numeric_limits<double>::infinity();
+// Distance to the tolerances of an unconverged answer, from the solver's last
+// evaluation (Solve re-verifies its q there by FK), compared in order: how
+// far the inequalities (distance constraints) are violated beyond their
+// tolerance, then the largest error ratio (error / tolerance) of the stack's
+// blocking tasks. NaN counts as +inf. So an attempt through an obstacle
+// loses to one that keeps clear: the largest ratio alone had preferred a tip
+// 0.39 m through a plane at pose error 1.06 to a clear attempt at 4.03 (a
+// helper's sweep), as the pose and RCM errors alone had returned a restart
+// 28 cm through one and ranked a position or axis stack by the orientation
+// it leaves free.
+std::pair<double, double> Merit(const IkSolver& solver) {
+  const auto ratio = [](double r) {
+    return r >= 0.0 ? r : std::numeric_limits<double>::infinity();
+  };
+  const IkEvaluation& e = solver.evaluation();
+  return {std::max(0.0, ratio(e.inequality_error_ratio()) - 1.0), ratio(e.error_ratio())};
 }
+constexpr std::pair<double, double> kNoMerit{std::numeric_limits<double>::infinity(),
+                                             std::numeric_limits<double>::infinity()};
 
 // Smaller is better, among answers that were found.
 double Score(RaceMode mode, const SolveResult& r, const VectorX& seed) {
@@ -100,7 +110,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   SolveStatus found_status = SolveStatus::kConverged;
   int solutions = 0;
   double best_score = std::numeric_limits<double>::infinity();
-  double best_merit = std::numeric_limits<double>::infinity();
+  std::pair<double, double> best_merit = kNoMerit;
   bool have_best = false;
   SolveStatus budget_status = SolveStatus::kTimeBudget;
   for (;;) {
@@ -123,7 +133,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       }
       if (mode_ == RaceMode::kSpeed || ++solutions >= kMaxSolutions) break;
     } else if (!found) {
-      const double merit = Merit(*base_);
+      const std::pair<double, double> merit = Merit(*base_);
       if (!have_best || merit < best_merit) {
         best_q_ = attempt_.q;
         best_merit = merit;
@@ -343,11 +353,11 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   winner_ = best;
   if (best < 0) {
     // No answer: the closest member's point, with the budget that ended it.
-    double best_merit = std::numeric_limits<double>::infinity();
+    std::pair<double, double> best_merit = kNoMerit;
     best = -1;
     for (std::size_t i = 0; i < members_.size(); ++i) {
       if (!members_[i].racing) continue;
-      const double merit = Merit(*members_[i].solver);
+      const std::pair<double, double> merit = Merit(*members_[i].solver);
       if (best < 0 || merit < best_merit) {
         best_merit = merit;
         best = static_cast<int>(i);

@@ -81,15 +81,18 @@ void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
       return;
     }
     restoration_iterations = iterations;
-    result.q = seed_;
     if (TimeBudgetExceeded()) {
       // The restoration was cut by the clock: nothing is known about the
-      // point (not an infeasibility).
+      // point (not an infeasibility). Its iterate is returned, as a cut
+      // backend's is: each LM step lowered the hard rows' residual, the
+      // constraints' hinges included (the seed had been returned after
+      // hundreds of iterations, a helper's sweep).
       result.iterations = iterations;
       result.status = SolveStatus::kTimeBudget;
-      result.message = "the time budget ran out in the restoration; the seed is returned";
+      result.message = "the time budget ran out in the restoration; its last iterate is returned";
       return;
     }
+    result.q = seed_;
     if (RelaxedNlp() != nullptr) {
       // With inequalities, hard rows the LM cannot meet are most likely a
       // pose the constraints do not allow: the relaxed NLP next (step 4),

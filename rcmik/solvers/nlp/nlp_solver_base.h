@@ -11,7 +11,8 @@
 //      Restoration::kFarStart, the Restoration (rcmik/solvers/restoration.h) runs
 //      first and the backend solves from the restored point (kFallback at
 //      the restored point if that solve does not converge); if the clock
-//      cuts the restoration, the seed is returned as kTimeBudget; if the
+//      cuts the restoration, its last iterate (each LM step lowers the hard
+//      rows' residual) is returned as kTimeBudget; if the
 //      restoration fails on a stack with inequalities, step 4 follows at
 //      once (hard rows the LM cannot meet from there are most likely a pose
 //      the constraints do not allow; the full NLP would spend the budget on

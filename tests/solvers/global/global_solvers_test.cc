@@ -144,6 +144,41 @@ TEST(Restart, TheClosestAttemptIsRankedByTheStacksTasks) {
   }
 }
 
+// An attempt through an obstacle loses to one that keeps clear, however
+// far the latter's pose: ranked by the largest error ratio alone, a race
+// and nlopt_restart had returned a tip 0.39 m through a plane (a helper's
+// sweep; restart:nlopt here 5 cm before the fix). (Not restart:ipopt here: within 600 iterations
+// each of its attempts ends through the plane, docs/nlp_solvers.md.)
+TEST(Restart, AnAttemptThroughAnObstacleLosesToOneThatKeepsClear) {
+  const ScenarioInstance instance = Load("kc1_lissajous");
+  const SolverSettings settings = IkSettings(kNoClock, 600);
+  const Model& model = instance.model;
+  const TaskBuildContext context{model, "", ""};
+  const std::optional<Stack> stack = StackFromYaml(
+      "[[pose]]",
+      "[{type: distance, frame: link_ee, plane: {point: [0, 0, 0], normal: [0, 0, 1]}, min: 0.01}]",
+      context, settings, StackLayout::kTwoLevel, "test", "test");
+  ASSERT_TRUE(stack.has_value());
+  // The sweep's target, beyond the plane: no attempt converges.
+  Pose below = Pose::Identity();
+  below.linear() = Eigen::Quaterniond(0.7943114111938554, 0.4002738117305264, 0.456999224661954,
+                                      -0.0014022654220388904)
+                       .normalized()
+                       .toRotationMatrix();
+  below.translation() = Vector3(0.5124661790522719, -0.07061797506972091, -0.7760932324163223);
+  const VectorX seed = NominalConfiguration(model);
+  for (const char* base : {"hqp", "nlopt"}) {
+    SCOPED_TRACE(base);
+    if (!SolverAvailable(base)) continue;  // an optional backend
+    auto restart = CreateSolver(std::string("restart:") + base);
+    restart->Setup(model, std::nullopt, settings, stack);
+    SolveResult result;
+    restart->Solve(below, seed, result);
+    EXPECT_NE(result.status, SolveStatus::kConverged);
+    EXPECT_GE(result.min_clearance, -settings.max_error) << result.message;
+  }
+}
+
 TEST(Restart, ReproducibleWithAnIterationBudget) {
   RCMIK_REQUIRE_SOLVER("race_distance");
   const ScenarioInstance instance = Load("kc2_lissajous");
