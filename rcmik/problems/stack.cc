@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/number.h"
 #include "rcmik/tasks/manipulability_task.h"
 #include "rcmik/tasks/pose_task.h"
@@ -53,18 +54,17 @@ StackTask Configure(std::shared_ptr<const Task> task, double weight, double damp
   return t;
 }
 
-// Whether two entries give the same rows: the same type and the same fields
-// of that type (TaskKeys), weights and dampers aside.
 // x and y point the same way (or, with `opposite`, along the same line):
 // a task's rows take a direction only normalised.
 bool SameDirection(const Vector3& x, const Vector3& y, bool opposite) {
   constexpr double kTolerance = 1e-12;
-  const double nx = x.norm(), ny = y.norm();
-  if (!(nx > 0.0) || !(ny > 0.0)) return x == y;
-  const Vector3 ux = x / nx, uy = y / ny;
+  Vector3 ux, uy;
+  if (!UnitDirection(x, 0.0, ux) || !UnitDirection(y, 0.0, uy)) return x == y;
   return (ux - uy).norm() <= kTolerance || (opposite && (ux + uy).norm() <= kTolerance);
 }
 
+// Whether two entries give the same rows: the same type and the same fields
+// of that type (TaskKeys), weights and dampers aside.
 bool SameRows(const TaskSpec& a, const TaskSpec& b) {
   const auto same_sphere = [](const std::optional<Sphere>& x, const std::optional<Sphere>& y) {
     return x.has_value() == y.has_value() &&

@@ -13,6 +13,27 @@ namespace rcmik {
 namespace {
 // A step that leaves the limits by more than this counts as a limit clamp.
 constexpr double kLimitSlack = 1e-9;
+// The first problem `check(entry, where)` finds over the stack's entries,
+// named "level k, task i" or "constraint j"; empty if none.
+template <typename Check>
+std::string FirstEntryProblem(const Stack& stack, const Check& check) {
+  for (std::size_t k = 0; k < stack.levels.size(); ++k) {
+    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
+      const std::string where = "level " + std::to_string(k) + ", task " + std::to_string(i);
+      if (std::string message = check(stack.levels[k][i], where); !message.empty()) {
+        return message;
+      }
+    }
+  }
+  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
+    if (std::string message = check(stack.constraints[j], "constraint " + std::to_string(j));
+        !message.empty()) {
+      return message;
+    }
+  }
+  return {};
+}
+
 // A stack given to Setup against Setup's other arguments, as BuildStack
 // checks a scenario's: at least one level, none empty, and the rcm task
 // exactly when an RCM is given, on its shaft. Without these a solve
@@ -43,18 +64,12 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
   const RcmTask* rcm_task = nullptr;
   for (std::size_t k = 0; k < stack.levels.size(); ++k) {
     if (stack.levels[k].empty()) return "level " + std::to_string(k) + " of the stack is empty";
-    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
-      const StackTask& t = stack.levels[k][i];
-      const std::string where = "level " + std::to_string(k) + ", task " + std::to_string(i);
-      if (std::string message = check_entry(t, where); !message.empty()) return message;
+    for (const StackTask& t : stack.levels[k]) {
       if (const auto* r = dynamic_cast<const RcmTask*>(t.task.get())) rcm_task = r;
     }
   }
-  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
-    const std::string where = "constraint " + std::to_string(j);
-    if (std::string message = check_entry(stack.constraints[j], where); !message.empty()) {
-      return message;
-    }
+  if (std::string message = FirstEntryProblem(stack, check_entry); !message.empty()) {
+    return message;
   }
   const auto link = [&](int frame) { return model.frames()[static_cast<std::size_t>(frame)].link; };
   if (rcm && rcm_task == nullptr) {
@@ -98,27 +113,15 @@ std::string CheckStepFractions(const Stack& stack, double dt) {
     }
     return {};
   };
-  for (std::size_t k = 0; k < stack.levels.size(); ++k) {
-    for (std::size_t i = 0; i < stack.levels[k].size(); ++i) {
-      const std::string where = "level " + std::to_string(k) + ", task " + std::to_string(i);
-      if (std::string message = check(stack.levels[k][i], where); !message.empty()) {
-        return message;
-      }
-    }
-  }
-  for (std::size_t j = 0; j < stack.constraints.size(); ++j) {
-    if (std::string message = check(stack.constraints[j], "constraint " + std::to_string(j));
-        !message.empty()) {
-      return message;
-    }
-  }
-  return {};
+  return FirstEntryProblem(stack, check);
 }
 
-// A rotation (IsRotation) with |det R - 1| within its tolerance too, and a last row [0 0 0 1].
+// Finite, a rotation (IsRotation) with |det R - 1| within its tolerance too,
+// and a last row [0 0 0 1]: a target Solve and Step take.
 bool IsRigid(const Pose& X) {
   const Matrix3 R = X.linear();
-  return X.matrix().row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0), 0.0) && IsRotation(R) &&
+  return X.matrix().allFinite() &&
+         X.matrix().row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0), 0.0) && IsRotation(R) &&
          std::abs(R.determinant() - 1.0) <= kRotationTolerance;
 }
 }  // namespace
@@ -243,7 +246,7 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
   result.clock_cut = false;
   result.message = "";
   const bool seed_ok = seed.size() == model.num_joints() && seed.allFinite();
-  const bool target_ok = X_BEd.matrix().allFinite() && IsRigid(X_BEd);
+  const bool target_ok = IsRigid(X_BEd);
   if (!seed_ok || !target_ok) {
     // Never move: a valid seed comes back as it is (clamped to the limits).
     if (seed_ok) {
@@ -831,7 +834,7 @@ StepStatus IkSolver::Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q,
   }
   // As Solve: a target that is not a rigid transform gets no step (a
   // helper's sweep: a rotation scaled by 3 had qdot of norm 2.5).
-  if (!X_BEd.matrix().allFinite() || !IsRigid(X_BEd)) {
+  if (!IsRigid(X_BEd)) {
     qdot.setZero();
     return StepStatus::kNumericalError;
   }
