@@ -174,6 +174,13 @@ void IkEvaluation::UpdateErrorRatios() {
   }
 }
 
+std::pair<double, double> IkEvaluation::shortfall() const {
+  const auto ratio = [](double r) {
+    return r >= 0.0 ? r : std::numeric_limits<double>::infinity();
+  };
+  return {std::max(0.0, ratio(inequality_error_ratio_) - 1.0), ratio(error_ratio_)};
+}
+
 bool IkEvaluation::Converged() const {
   if (has_rcm() && !rcm_valid_) return false;
   auto met = [](const StackTask& t, const TaskRows& rows) {

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/manipulability.h"
@@ -140,6 +141,17 @@ class IkEvaluation {
   // The same over the inequality tasks and constraints alone (0 without
   // any): how far the hard constraints are violated, in tolerances.
   double inequality_error_ratio() const { return inequality_error_ratio_; }
+
+  // How far the last Evaluate's q is from an answer, to rank unconverged
+  // ones (smaller is better, compared in order): how far the inequalities
+  // (distance constraints) are violated beyond their tolerance, then the
+  // largest error ratio of the blocking tasks. NaN counts as +inf. So a q
+  // through an obstacle loses to one that keeps clear: the largest ratio
+  // alone had preferred a tip 0.39 m through a plane at pose error 1.06 to a
+  // clear attempt at 4.03 (a helper's sweep of the restarts), as the pose
+  // and RCM errors alone had returned a restart 28 cm through one and ranked
+  // a position or axis stack by the orientation it leaves free.
+  std::pair<double, double> shortfall() const;
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max;
   // after an Evaluate with tasks.

@@ -15,23 +15,9 @@ bool Found(SolveStatus status) {
   return status == SolveStatus::kConverged || status == SolveStatus::kFallback;
 }
 
-// Distance to the tolerances of an unconverged answer, from the solver's last
-// evaluation (Solve re-verifies its q there by FK), compared in order: how
-// far the inequalities (distance constraints) are violated beyond their
-// tolerance, then the largest error ratio (error / tolerance) of the stack's
-// blocking tasks. NaN counts as +inf. So an attempt through an obstacle
-// loses to one that keeps clear: the largest ratio alone had preferred a tip
-// 0.39 m through a plane at pose error 1.06 to a clear attempt at 4.03 (a
-// helper's sweep), as the pose and RCM errors alone had returned a restart
-// 28 cm through one and ranked a position or axis stack by the orientation
-// it leaves free.
-std::pair<double, double> Merit(const IkSolver& solver) {
-  const auto ratio = [](double r) {
-    return r >= 0.0 ? r : std::numeric_limits<double>::infinity();
-  };
-  const IkEvaluation& e = solver.evaluation();
-  return {std::max(0.0, ratio(e.inequality_error_ratio()) - 1.0), ratio(e.error_ratio())};
-}
+// How far an unconverged answer is from the tolerances, from the solver's
+// last evaluation (Solve re-verifies its q there by FK).
+std::pair<double, double> Merit(const IkSolver& solver) { return solver.evaluation().shortfall(); }
 constexpr std::pair<double, double> kNoMerit{std::numeric_limits<double>::infinity(),
                                              std::numeric_limits<double>::infinity()};
 

@@ -46,6 +46,22 @@ void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {
   SolvePoseNlp(X_BEd, result);
   if (result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback) return;
   KeepConstraints(X_BEd, result);
+  if (result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback) return;
+  KeepTheSeedIfCloser(X_BEd, result);
+}
+
+void NlpSolverBase::KeepTheSeedIfCloser(const Pose& X_BEd, SolveResult& result) {
+  // A non-finite q is Solve's to replace (by the seed, as kNumericalError).
+  if (!result.q.allFinite() || result.q == seed_) return;
+  IkEvaluation& evaluation = mutable_evaluation();
+  evaluation.Evaluate(result.q, X_BEd, /*with_tasks=*/false);
+  const std::pair<double, double> reached = evaluation.shortfall();
+  evaluation.Evaluate(seed_, X_BEd, /*with_tasks=*/false);
+  if (!(evaluation.shortfall() < reached)) return;
+  result.q = seed_;
+  result.message =
+      "the solve ended farther from the tolerances than its seed, which is returned (the status "
+      "says how the solve ended)";
 }
 
 void NlpSolverBase::Backend(const Pose& X_BEd, SolveResult& result, int spent, bool relaxed,

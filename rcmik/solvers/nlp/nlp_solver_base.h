@@ -40,7 +40,14 @@
 //      the seed keeps, the seed is returned (status unchanged, `message`
 //      says so). So a returned q crosses a constraint by more than its
 //      tolerance only if the seed did and the budget ran out or the relaxed
-//      NLP failed.
+//      NLP failed;
+//   5. a point still neither kConverged nor kFallback returns the seed
+//      instead if the seed is closer to an answer (IkEvaluation::shortfall,
+//      the ranking of the restarts), status unchanged and `message` saying
+//      so: an interior-point or penalty iterate cut by a budget, or one that
+//      gave up the RCM for the pose, can be far worse than where the point
+//      started (ipopt had returned the shaft 0.15-0.36 m off the trocar where
+//      the seed kept it; a helper's sweep).
 //
 // The stack: every backend builds its problem from IkProblem::stack(); the
 // NLP has no priorities (rcmik/solvers/nlp/point_nlp.h). CheckStack here accepts
@@ -108,8 +115,9 @@ class NlpSolverBase : public IkSolver {
                                          const std::string& why);
 
  private:
-  void SolvePoseNlp(const Pose& X_BEd, SolveResult& result);     // steps 2-3
-  void KeepConstraints(const Pose& X_BEd, SolveResult& result);  // step 4
+  void SolvePoseNlp(const Pose& X_BEd, SolveResult& result);         // steps 2-3
+  void KeepConstraints(const Pose& X_BEd, SolveResult& result);      // step 4
+  void KeepTheSeedIfCloser(const Pose& X_BEd, SolveResult& result);  // step 5
   // RunBackend (or, `relaxed`, RunRelaxed) with the budget max_iterations
   // leaves after `spent` iterations, at most `cap`; none left:
   // kMaxIterations without a solve. result.iterations is then `spent` plus

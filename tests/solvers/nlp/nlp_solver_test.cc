@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
@@ -143,6 +144,42 @@ TEST_P(NlpUnreachableTest, TrocarOneMetreFromTheShaft) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpUnreachableTest,
                          ::testing::Values("nlopt", "ceres", "ipopt"));
+
+// A point a backend does not converge returns nothing farther from the
+// tolerances (IkEvaluation::shortfall) than its seed, the point before it
+// (NlpSolverBase, step 5): on the oblique arm's path, points where the pose
+// and the RCM cannot both be met, ipopt had ended at the pose with the shaft
+// 4-15 cm off the trocar its seed had kept.
+class NlpSeedTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpSeedTest, AnUnconvergedPointIsNoFartherFromTheTolerancesThanItsSeed) {
+  Scenario scenario =
+      LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/oblique_lissajous_rcm.yaml");
+  UseTestBudgets(scenario);
+  const ScenarioInstance instance = InstantiateScenario(scenario, 30);
+  auto solver = MakeBackend(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  IkEvaluation at_seed(solver->problem());
+  VectorX seed = instance.scenario.q0;
+  SolveResult result;
+  int unconverged = 0;
+  for (std::size_t i = 0; i < instance.path.size(); ++i) {
+    solver->Solve(instance.path[i], seed, result);
+    if (result.status != SolveStatus::kConverged && result.status != SolveStatus::kFallback) {
+      ++unconverged;
+      at_seed.Evaluate(seed, instance.path[i], /*with_tasks=*/false);
+      const std::pair<double, double> reached = solver->evaluation().shortfall();
+      EXPECT_LE(reached, at_seed.shortfall())
+          << "point " << i << " (" << ToString(result.status) << "): error ratio " << reached.second
+          << " against the seed's " << at_seed.shortfall().second << "; RCM error "
+          << result.rcm_error << " m";
+    }
+    seed = result.q;
+  }
+  EXPECT_GT(unconverged, 0) << "the path no longer has the points it tests";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpSeedTest, ::testing::Values("nlopt", "ceres", "ipopt"));
 
 // A tiny time budget ends in kTimeBudget (or converged / fallback, on a fast machine)
 // within a bounded wall time: each backend checks the clock at least once per
