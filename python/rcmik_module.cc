@@ -113,6 +113,27 @@ bool IsBool(const py::handle& value) {
          py::cast<std::string>(py::type::of(value).attr("__name__")) == "bool_";
 }
 
+// A str or bytes, or an array or (nested) sequence holding one.
+bool HoldsText(const py::handle& values) {
+  if (py::isinstance<py::str>(values) || py::isinstance<py::bytes>(values)) return true;
+  if (py::isinstance<py::array>(values)) {
+    const py::array array = py::reinterpret_borrow<py::array>(values);
+    const char kind = array.dtype().kind();
+    if (kind == 'U' || kind == 'S') return true;
+    if (kind != 'O') return false;
+    for (const py::handle item : array.attr("flat")) {
+      if (HoldsText(item)) return true;
+    }
+    return false;
+  }
+  if (py::isinstance<py::sequence>(values)) {
+    for (const py::handle item : py::reinterpret_borrow<py::sequence>(values)) {
+      if (HoldsText(item)) return true;
+    }
+  }
+  return false;
+}
+
 // values as a float64 array, or a ValueError naming the argument: numpy's
 // conversion fails on a non-number (ensure() then returns null with a
 // Python error set), and a complex value would lose its imaginary part.
@@ -133,6 +154,9 @@ py::array_t<double> Doubles(const py::handle& values, const std::string& name,
       if (IsBool(item)) Fail(name + ": expected " + expected + ", got booleans");
     }
   }
+  // Nor is text (numpy parses '0.5' as 0.5; the scenario files refuse a
+  // quoted number, a helper's sweep found strings solved here).
+  if (HoldsText(values)) Fail(name + ": expected " + expected + ", got strings");
   auto array = py::array_t<double, py::array::forcecast>::ensure(values);
   if (!array) {
     PyErr_Clear();
@@ -301,11 +325,16 @@ std::string Key(const py::handle& key, const std::string& dict) {
 SolverSettings SettingsFromDict(const py::dict& d) {
   SolverSettings s;
   const auto number = [](const py::handle& v, const std::string& key) {
-    // A Python float or int, or numpy's (np.float64 is a float, np.int64 has __index__).
-    if (IsBool(v) || !(PyFloat_Check(v.ptr()) || PyIndex_Check(v.ptr()))) {
-      Fail("settings." + key + ": expected a number, got " + std::string(py::repr(v)));
+    // A Python float or int, or numpy's (np.float64 is a float, np.int64 has
+    // __index__, np.float32 and np.float16 are numpy.floating).
+    const bool numpy_float = py::isinstance(v, py::module_::import("numpy").attr("floating"));
+    if (IsBool(v) || !(PyFloat_Check(v.ptr()) || PyIndex_Check(v.ptr()) || numpy_float)) {
+      Fail("settings." + key + ": expected a number, got " + std::string(py::repr(v)) + " (" +
+           std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
     }
-    if (PyFloat_Check(v.ptr())) return py::cast<double>(v);
+    if (PyFloat_Check(v.ptr()) || numpy_float) {
+      return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(v)));
+    }
     const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
     const double value = index ? PyLong_AsDouble(index.ptr()) : 0.0;
     if (!index || PyErr_Occurred() != nullptr) {

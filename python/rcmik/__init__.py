@@ -145,11 +145,13 @@ def _quoting_dumper():
 
 
 def _plain(value):
-    """numpy scalars and arrays in a scenario dict as plain Python values."""
+    """numpy scalars and arrays, and paths, in a scenario dict as plain Python values."""
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
     if hasattr(value, "tolist"):  # numpy array or scalar
         return _plain(value.tolist())
+    if isinstance(value, os.PathLike):  # pathlib.Path: a path as a file has it
+        return os.fspath(value)
     return value

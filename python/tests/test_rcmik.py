@@ -151,7 +151,10 @@ def test_scenario_from_dict_equals_file(kc2_helix):
     scenario_file, keys = kc2_helix
     with open(KC2_HELIX) as f:
         relative = yaml.safe_load(f)["chain"]["urdf"]
-    keys = dict(keys, chain=dict(keys["chain"], urdf=relative))  # against base_dir
+    # against base_dir; a pathlib.Path is a path (it was yaml's RepresenterError)
+    import pathlib
+
+    keys = dict(keys, chain=dict(keys["chain"], urdf=pathlib.Path(relative)))
     keys["path"] = dict(keys["path"], center=np.array(keys["path"]["center"]))  # numpy is fine
     scenario = rcmik.scenario_from_dict(keys, base_dir=os.path.dirname(KC2_HELIX),
                                         name="kc2_helix_rcm")
@@ -276,12 +279,22 @@ def test_argument_types(kc2_helix):
     for q in ([True] + [0.0] * 10, np.zeros(11, dtype=bool)):
         with pytest.raises(ValueError, match="q: expected a sequence of numbers, got booleans"):
             rcmik.kinematics(chain, q)
+    # Nor are strings, however given (numpy parsed them as numbers; a helper's sweep).
+    for q in (["0.0"] * 11, np.zeros(11).astype(str), np.zeros(11).astype(bytes),
+              np.array([0.0] * 10 + ["0.0"], dtype=object)):
+        with pytest.raises(ValueError, match="q: expected a sequence of numbers, got strings"):
+            rcmik.kinematics(chain, q)
     with pytest.raises(ValueError, match=r"q\[3\]: non-finite value"):
         rcmik.kinematics(chain, [0.0] * 3 + [float("nan")] + [0.0] * 7)
     result = rcmik.track(KC2_HELIX, "hqp", manipulability=np.False_, points=np.int64(3))
     assert result.summary["points"] == 3 and result.summary["manipulability"] is False
     rcmik.Solver("hqp", chain, settings={"max_iterations": np.int64(5), "dt": np.int32(1),
                                          "manipulability": np.True_})
+    # numpy's float32 is a number too (it was "expected a number, got 1e-05").
+    rcmik.Solver("hqp", chain, settings={"max_error": np.float32(1e-5),
+                                         "gains": {"K_d1": np.float32(0.1)}})
+    with pytest.raises(ValueError, match=r"settings.max_error: expected a number, got '1e-5' \(str\)"):
+        rcmik.Solver("hqp", chain, settings={"max_error": "1e-5"})
     with pytest.raises(ValueError, match="points: expected an integer, got 3.0"):
         rcmik.track(KC2_HELIX, "hqp", points=np.float64(3.0))
     with pytest.raises(ValueError, match="settings.max_iterations: expected an integer"):

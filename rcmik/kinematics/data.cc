@@ -1,8 +1,10 @@
 #include "rcmik/kinematics/data.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+#include <string>
+
+#include "rcmik/kinematics/input_error.h"
 
 namespace rcmik {
 
@@ -41,10 +43,27 @@ void RotateAboutAxis(const Frame& frame, double angle, Eigen::Ref<Matrix3> R) {
   R.col(c) = co * rc - s * rb;
 }
 
+// Data of another model, read or written past its end, would corrupt
+// memory: a mismatch is an InputError (three comparisons per call).
+void CheckData(const Model& model, const Data& data, const char* function) {
+  if (static_cast<int>(data.X_BF.size()) != model.num_frames() ||
+      data.axis_B.cols() != model.num_joints()) {
+    throw InputError(std::string(function) + ": the Data holds " +
+                     std::to_string(data.X_BF.size()) + " frames and " +
+                     std::to_string(data.axis_B.cols()) + " joints, the model " +
+                     std::to_string(model.num_frames()) + " and " +
+                     std::to_string(model.num_joints()) + ": a Data of another model");
+  }
+}
+
 }  // namespace
 
 void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q) {
-  assert(q.size() == model.num_joints());
+  CheckData(model, data, "ForwardKinematics");
+  if (q.size() != model.num_joints()) {
+    throw InputError("ForwardKinematics: q has " + std::to_string(q.size()) +
+                     " values, the chain " + std::to_string(model.num_joints()) + " joints");
+  }
   const std::vector<Frame>& frames = model.frames();
   data.X_BF[0].setIdentity();
   for (int k = 1; k < model.num_frames(); ++k) {
@@ -64,8 +83,12 @@ void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Ve
 }
 
 void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<Matrix6X> J) {
-  assert(frame >= 0 && frame < model.num_frames());
-  assert(J.cols() == model.num_joints());
+  CheckData(model, data, "FrameJacobian");
+  if (frame < 0 || frame >= model.num_frames() || J.cols() != model.num_joints()) {
+    throw InputError("FrameJacobian: frame " + std::to_string(frame) + " of " +
+                     std::to_string(model.num_frames()) + ", J with " + std::to_string(J.cols()) +
+                     " columns for " + std::to_string(model.num_joints()) + " joints");
+  }
   const Vector3 p_BF = data.X_BF[frame].translation();
   for (int j = 0; j < model.num_joints(); ++j) {
     const Joint& joint = model.joints()[j];

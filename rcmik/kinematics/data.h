@@ -21,13 +21,15 @@ struct Data {
 };
 
 // Fills data.X_BF, data.axis_B and data.origin_B. q: n joint values in chain order
-// (rad or m). Sizes are checked only in debug builds; validate user input with
-// Model::CheckConfiguration.
+// (rad or m). Throws InputError if q is not of size n or data is not of this
+// model's size (values are not checked: validate user input with
+// Model::CheckConfiguration).
 void ForwardKinematics(const Model& model, Data& data, const Eigen::Ref<const VectorX>& q);
 
 // J (6 x n): geometric Jacobian of frame `frame`, rows [linear; angular] of the
 // frame's origin, expressed in the base frame. Columns of joints that do not move
-// the frame are zero. Requires ForwardKinematics at the same q.
+// the frame are zero. Requires ForwardKinematics at the same q. Throws
+// InputError for a frame out of range, J not 6 x n, or data of another size.
 void FrameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<Matrix6X> J);
 
 // The frame Jacobians of one configuration, each computed once: Get(frame)

@@ -68,6 +68,7 @@ Pose ToPose(const urdf::Pose& p, const std::string& where) {
 
 Model Model::FromUrdfFile(const std::string& path, const std::string& base_link,
                           const std::string& tip_link) {
+  RequireReadableFile(path, "a URDF file");
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open URDF file");
   std::ostringstream text;

@@ -106,11 +106,7 @@ std::vector<Pose> LissajousPath(const Vector3& center, const Vector3& amplitudes
 }
 
 std::vector<std::string> CsvLines(std::istream& in, const std::string& file) {
-  // A directory opens as a stream on Linux, and its first read throws.
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw InputError(file + ": is a directory, not a CSV file");
-  }
+  RequireReadableFile(file, "a CSV file");
   std::string text;
   try {
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

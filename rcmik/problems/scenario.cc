@@ -702,7 +702,7 @@ Checked CheckScenario(const Scenario& scenario) {
 Scenario LoadScenario(const std::string& file) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw InputError(file + ": scenario file not found");
-  if (fs::is_directory(file, ec)) throw InputError(file + ": is a directory, not a scenario file");
+  RequireReadableFile(file, "a scenario file");
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open scenario file");
   std::ostringstream text;

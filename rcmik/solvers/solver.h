@@ -191,10 +191,18 @@ class IkSolver {
   StepStatus Step(const Pose& X_BEd, const Eigen::Ref<const VectorX>& q, Eigen::Ref<VectorX> qdot);
 
   // The problem definition (immutable after Setup) and this solver's own
-  // evaluation of it at the last q it evaluated.
-  const IkProblem& problem() const { return *problem_; }
-  const IkEvaluation& evaluation() const { return *evaluation_; }
-  const SolverSettings& settings() const { return problem_->settings(); }
+  // evaluation of it at the last q it evaluated. Throw InputError before Setup.
+  const IkProblem& problem() const {
+    if (problem_ == nullptr) [[unlikely]]
+      RequireSetup("problem()");
+    return *problem_;
+  }
+  const IkEvaluation& evaluation() const {
+    if (evaluation_ == nullptr) [[unlikely]]
+      RequireSetup("evaluation()");
+    return *evaluation_;
+  }
+  const SolverSettings& settings() const { return problem().settings(); }
 
   // For solvers that run other solvers (restarts, racing: rcmik/solvers/global/):
   // this solver's time budget (TimeBudgetExceeded, and so every backend's

@@ -69,10 +69,13 @@ VectorX HoldConstraints(const ScenarioInstance& instance, const VectorX& q, cons
   const bool rcm_held = !instance.rcm || result.rcm_error <= settings.rcm_error_max;
   if (evaluation.inequality_error_ratio() > 1.0 || !rcm_held) {
     std::ostringstream message;
-    message << scenario.file << ": start: " << mode
-            << ": the start configuration crosses a constraint (clearance " << result.min_clearance
-            << " m once moved back by hqp: " << ToString(result.status) << ", RCM error "
-            << result.rcm_error << " m)";
+    // Say which failed: a clearance within tolerance had been called a crossing.
+    message << scenario.file << ": start: " << mode << ": the start configuration crosses a "
+            << "constraint; moved back by hqp (" << ToString(result.status) << "), "
+            << (evaluation.inequality_error_ratio() > 1.0 ? "it still crosses one"
+                                                          : "it no longer holds the RCM")
+            << " (clearance " << result.min_clearance << " m, RCM error " << result.rcm_error
+            << " m)";
     throw InputError(message.str());
   }
   return result.q;

@@ -173,8 +173,8 @@ TEST_P(HostileInputs, TargetWhoseRotationIsNotARotation) {
 // The library's calls against their arguments (a helper's sweep of the C++
 // API): a stack given to Setup must hold something to solve and the rcm
 // task exactly when an RCM is given, on its shaft; Solve, Step and
-// SetTrocar before Setup, Step with sizes other than the chain's and a
-// non-finite trocar are InputErrors, not a crash or a "converged".
+// SetTrocar (and the problem, settings and evaluation) before Setup, Step with sizes other than the
+// chain's and a non-finite trocar are InputErrors, not a crash or a "converged".
 TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   const ScenarioInstance instance = Instance();
   const SolverSettings& settings = instance.scenario.solver;
@@ -191,6 +191,11 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
         HasSubstr("Step before Setup"));
     EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3::Zero()); }),
                 HasSubstr("SetTrocar before Setup"));
+    // The accessors had dereferenced the empty problem (a segfault).
+    EXPECT_THAT(InputErrorMessage([&] { solver->problem(); }), HasSubstr("problem() before Setup"));
+    EXPECT_THAT(InputErrorMessage([&] { solver->settings(); }), HasSubstr("before Setup"));
+    EXPECT_THAT(InputErrorMessage([&] { solver->evaluation(); }),
+                HasSubstr("evaluation() before Setup"));
   }
   // A stack of these task types per level, on the shaft links from -> to ("" without an RCM).
   const auto stack = [&](const std::vector<std::vector<std::string>>& types,

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "tests/support/input_error_message.h"
 
@@ -59,10 +60,41 @@ std::string RevoluteJoint(const std::string& name, const std::string& axis,
 
 // ---- Errors ----
 
+// Forward kinematics and frame Jacobians refuse sizes that are not the
+// model's: a q of 3 values on KC-2 was read, and a Data of KC-1 written,
+// past their ends (a helper's sweep of the C++ API: heap corruption).
+TEST(KinematicsErrorTest, SizesOfAnotherModelAreRefused) {
+  const Model kc2 = Model::FromUrdfFile(UrdfPath("kc2.urdf"), "base_link", "link_ee");
+  const Model kc1 = Model::FromUrdfFile(UrdfPath("kc1.urdf"), "base_link", "link_ee");
+  Data data(kc2);
+  EXPECT_THAT(InputErrorMessage([&] { ForwardKinematics(kc2, data, VectorX::Zero(3)); }),
+              HasSubstr("q has 3 values, the chain 11 joints"));
+  Data other(kc1);
+  EXPECT_THAT(
+      InputErrorMessage([&] { ForwardKinematics(kc2, other, VectorX::Zero(kc2.num_joints())); }),
+      HasSubstr("a Data of another model"));
+  ForwardKinematics(kc2, data, VectorX::Zero(kc2.num_joints()));
+  Matrix6X J(6, kc2.num_joints());
+  EXPECT_THAT(InputErrorMessage([&] { FrameJacobian(kc2, data, kc2.num_frames(), J); }),
+              HasSubstr("FrameJacobian: frame"));
+  Matrix6X narrow(6, 3);
+  EXPECT_THAT(InputErrorMessage([&] { FrameJacobian(kc2, data, kc2.tip_frame(), narrow); }),
+              HasSubstr("J with 3 columns for 11 joints"));
+  EXPECT_THAT(InputErrorMessage([&] { FrameJacobian(kc2, other, kc2.tip_frame(), J); }),
+              HasSubstr("a Data of another model"));
+}
+
 TEST(ModelErrorTest, MissingFileNamesThePath) {
   const std::string path = "/nonexistent_dir_rcmik/missing_robot.urdf";
   EXPECT_THAT(InputErrorMessage([&] { Model::FromUrdfFile(path, "base", "tip"); }),
               HasSubstr(path));
+}
+
+TEST(ModelErrorTest, ADeviceOrADirectoryIsNamedAsOne) {
+  EXPECT_THAT(InputErrorMessage([&] { Model::FromUrdfFile("/dev/zero", "base", "tip"); }),
+              HasSubstr("/dev/zero: is a device, not a URDF file"));
+  EXPECT_THAT(InputErrorMessage([&] { Model::FromUrdfFile(RCMIK_DATA_DIR, "base", "tip"); }),
+              HasSubstr(": is a directory, not a URDF file"));
 }
 
 TEST(ModelErrorTest, TextThatIsNotXmlNamesTheSource) {

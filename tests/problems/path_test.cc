@@ -240,6 +240,9 @@ TEST_F(CsvPathTest, ADirectoryIsAnInputErrorNamingIt) {
   const std::string directory = dir_.string();
   EXPECT_THAT(InputErrorMessage([&] { CsvPath(directory); }),
               HasSubstr(directory + ": is a directory, not a CSV file"));
+  // A device reads forever (/dev/zero: bad_alloc, or `ik --targets` hung).
+  EXPECT_THAT(InputErrorMessage([&] { CsvPath("/dev/zero"); }),
+              HasSubstr("/dev/zero: is a device, not a CSV file"));
 }
 
 TEST_F(CsvPathTest, TheHeaderIsOptional) {

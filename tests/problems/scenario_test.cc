@@ -366,6 +366,8 @@ TEST_F(ScenarioFileTest, MissingFileEmptyFileAndSyntaxErrors) {
               HasSubstr(missing + ": scenario file not found"));
   EXPECT_THAT(InputErrorMessage([&] { LoadScenario(dir_.string()); }),
               HasSubstr(dir_.string() + ": is a directory"));
+  EXPECT_THAT(InputErrorMessage([&] { LoadScenario("/dev/zero"); }),
+              HasSubstr("/dev/zero: is a device, not a scenario file"));
   EXPECT_THAT(LoadError(""), HasSubstr("case.yaml: the file is empty"));
   EXPECT_THAT(LoadError("# only a comment\n"), HasSubstr("case.yaml: the file is empty"));
   EXPECT_THAT(LoadError("chain:\n  urdf: a.urdf\n  base: [base_link, \n"),

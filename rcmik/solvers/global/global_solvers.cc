@@ -178,7 +178,8 @@ RaceSolver::RaceSolver(std::string name, const std::vector<std::string>& bases, 
                        std::uint32_t seed)
     : name_(std::move(name)), mode_(mode) {
   if (bases.size() < 2) {
-    throw InputError("solver '" + name_ + "': a race needs at least two members");
+    throw InputError("solver '" + name_ +
+                     "': a race needs at least two members, joined by '+' (race:<a>+<b>[+...])");
   }
   int ipopt = 0;
   for (std::size_t i = 0; i < bases.size(); ++i) {
