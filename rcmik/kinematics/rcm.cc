@@ -17,6 +17,8 @@ RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_li
   }
   if (!p_trocar_B.allFinite()) throw InputError("trocar position is not finite");
   rcm.p_trocar_B = p_trocar_B;
+  rcm.pre_link = pre_link;
+  rcm.post_link = post_link;
   return rcm;
 }
 

@@ -11,6 +11,8 @@
 // paper's eq. 16 writes J_pre - J_post with p_s pointing the other way.)
 #pragma once
 
+#include <string>
+
 #include "rcmik/kinematics/data.h"
 
 namespace rcmik {
@@ -20,6 +22,10 @@ struct RcmGeometry {
   int pre_frame = -1;   // frame index of p_pre (e.g. interface_link)
   int post_frame = -1;  // frame index of p_post (e.g. pitch_link)
   Vector3 p_trocar_B = Vector3::Zero();
+  // The frames' links as FromLinks resolved them ("" when set by hand): a
+  // solver's Setup refuses a geometry whose indices name other links on its
+  // chain (one built for another chain).
+  std::string pre_link, post_link;
 
   // Resolves link names on the model; throws InputError if a link is not on
   // the chain, if post is not below pre, or if the trocar is not finite.

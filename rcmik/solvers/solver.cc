@@ -164,6 +164,16 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
     if (!rcm->p_trocar_B.allFinite()) {
       throw InputError(std::string(name()) + ": the RCM's trocar is not finite");
     }
+    // A geometry of another chain: its indices name other links here (a
+    // helper's sweep: the shaft became pitch_link_1 - pitch_link_2, converged).
+    const auto link = [&](int frame) { return model.frames()[frame].link; };
+    if ((!rcm->pre_link.empty() && link(rcm->pre_frame) != rcm->pre_link) ||
+        (!rcm->post_link.empty() && link(rcm->post_frame) != rcm->post_link)) {
+      throw InputError(std::string(name()) + ": the RCM was built for another chain: its shaft '" +
+                       rcm->pre_link + "' - '" + rcm->post_link + "' is '" + link(rcm->pre_frame) +
+                       "' - '" + link(rcm->post_frame) +
+                       "' on this one (RcmGeometry::FromLinks on this chain)");
+    }
   }
   Stack tasks;
   if (stack) {
@@ -500,13 +510,21 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     // Progress: the largest error ratio falls, or that of a level between
     // the top and the lowest blocking one while it is above its tolerance
     // (its correction goes on under a conflict below it, which holds the
-    // largest ratio).
+    // largest ratio), or the top's while it is beyond its band
+    // (kPriorityBand: more than a step's drift, which under a conflict it
+    // keeps correcting). The levels below may drift while the top corrects,
+    // so the largest ratio's progress is then measured from where that
+    // correction left it: an RCM catching up with a moving trocar under a
+    // step cap (50 steps, the pose drifting from 6600 to 8900 tolerances)
+    // had stalled 13 of 20 points of a breathing path (a helper's sweep).
     bool progress = merit < (1.0 - kStallProgress) * best_merit;
     if (progress) best_merit = merit;
-    for (int k = 1; k + 1 < first_soft_level_; ++k) {
+    for (int k = 0; k + 1 < first_soft_level_; ++k) {
       const double ratio = evaluation_->level_error_ratio(k);
-      if (ratio > 1.0 && ratio < (1.0 - kStallProgress) * best_level_ratios_[k]) {
+      if (ratio > (k == 0 ? kPriorityBand : 1.0) &&
+          ratio < (1.0 - kStallProgress) * best_level_ratios_[k]) {
         best_level_ratios_[k] = ratio;
+        if (k == 0) best_merit = merit;
         progress = true;
       }
     }
@@ -624,7 +642,17 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     result.limit_clamps += clamped ? 1 : 0;
     trial_evaluated = has_top;
   }
-  if (guard_top) HoldTopLevel(X_BEd, result);
+  if (guard_top) {
+    HoldTopLevel(X_BEd, result);
+    // The hold's steps may end within every tolerance: then the correction
+    // converged (nsp under a loose pose tolerance had said `stalled` at
+    // points of pose error 0.18 < 0.3, its RCM held to 1e-9; a helper's sweep).
+    evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/false);
+    if (evaluation_->Converged()) {
+      result.status = SolveStatus::kConverged;
+      result.message = "";
+    }
+  }
   return false;
 }
 

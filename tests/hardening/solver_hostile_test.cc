@@ -257,6 +257,16 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
                 HasSubstr("are not two frames of the chain in order"))
         << pre << " " << post;
   }
+  // A geometry resolved on another chain (KC-2 from its base) given with a
+  // chain cut at another base: its indices name other links there (the
+  // shaft had become pitch_link_1 - pitch_link_2 and the points converged).
+  {
+    const Model shorter = Model::FromUrdfFile(std::string(RCMIK_DATA_DIR) + "/urdf/kc2.urdf",
+                                              "shoulder_link", "link_ee");
+    EXPECT_THAT(InputErrorMessage(
+                    [&] { CreateSolver(GetParam())->Setup(shorter, instance.rcm, settings); }),
+                HasSubstr("the RCM was built for another chain"));
+  }
 
   auto solver = CreateSolver(GetParam());
   solver->Setup(model, instance.rcm, settings);

@@ -63,6 +63,42 @@ TEST_P(StrictSolver, HoldsTheRcmAndReportsTheConflict) {
   }
 }
 
+// The conflict's points under a pose tolerance the RCM allows (max_error
+// 0.3 against the 0.11-0.19 reachable): every point converges, the RCM held.
+// nsp had ended every one `stalled` at pose errors 0.12-0.18, its RCM 1e-9 m:
+// the hold steps after its stall had met the tolerances, and no check
+// followed them (a helper's sweep).
+TEST_P(StrictSolver, APoseToleranceTheRcmAllowsConverges) {
+  for (bool manipulability : {false, true}) {
+    ScenarioInstance instance = ConflictScenario(manipulability);
+    instance.scenario.solver.max_error = 0.3;
+    const TrackResult result = Track(GetParam(), instance);
+    for (const PointRecord& p : result.points) {
+      EXPECT_EQ(p.status, SolveStatus::kConverged)
+          << GetParam() << " manipulability " << (manipulability ? "on" : "off") << " point "
+          << p.index << ": " << ToString(p.status) << ", pose error " << p.pose_error;
+      EXPECT_LT(p.rcm_error_m, instance.scenario.solver.rcm_error_max);
+    }
+  }
+}
+
+// A trocar that moves faster than the step cap lets the joints follow: the
+// RCM's correction takes some 50 steps, during which the pose drifts, and
+// the pose's as many after it. hqp and hqp3 converge every point (7 of 20
+// before: the stall window had measured the pose's progress from its error
+// before the drift), nsp all but at most one, with the RCM held at each.
+TEST_P(StrictSolver, ARcmCatchingUpWithItsTrocarIsProgress) {
+  const ScenarioInstance instance = InstantiateScenario(
+      LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/kc2_breathing_step_cap.yaml"), 20);
+  const TrackResult result = Track(GetParam(), instance);
+  int converged = 0;
+  for (const PointRecord& p : result.points) {
+    converged += p.status == SolveStatus::kConverged ? 1 : 0;
+    EXPECT_LT(p.rcm_error_m, instance.scenario.solver.rcm_error_max) << "point " << p.index;
+  }
+  EXPECT_GE(converged, GetParam() == "nsp" ? 19 : 20);
+}
+
 // The same guard under a tight RCM tolerance, where the pose can be met: a
 // step's second-order RCM excursion does not shrink with the tolerance, and
 // a band of 10 tolerances (1e-8 m) cut every pose step to nothing (5 of 20
