@@ -193,13 +193,11 @@ class IkSolver {
   // The problem definition (immutable after Setup) and this solver's own
   // evaluation of it at the last q it evaluated. Throw InputError before Setup.
   const IkProblem& problem() const {
-    if (problem_ == nullptr) [[unlikely]]
-      RequireSetup("problem()");
+    if (problem_ == nullptr) RequireSetup("problem()");
     return *problem_;
   }
   const IkEvaluation& evaluation() const {
-    if (evaluation_ == nullptr) [[unlikely]]
-      RequireSetup("evaluation()");
+    if (evaluation_ == nullptr) RequireSetup("evaluation()");
     return *evaluation_;
   }
   const SolverSettings& settings() const { return problem().settings(); }

@@ -21,8 +21,10 @@ bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q) {
 
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
-                              const StartSearchOptions& options) {
-  const IkProblem definition(model, rcm, settings);
+                              const StartSearchOptions& options,
+                              const std::optional<Stack>& stack) {
+  const IkProblem definition =
+      stack ? IkProblem(model, rcm, settings, *stack) : IkProblem(model, rcm, settings);
   IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);
@@ -59,8 +61,7 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
       };
       if (result.chosen < 0 || better(result.attempts[result.chosen])) result.chosen = a;
     } else if (result.chosen < 0) {
-      double distance = std::max(attempt.pose_error / settings.max_error,
-                                 rcm ? attempt.rcm_error / settings.rcm_error_max : 0.0);
+      double distance = problem.error_ratio();
       if (!(distance >= 0.0)) distance = std::numeric_limits<double>::infinity();  // NaN
       if (result.best < 0 || distance < best_distance) {
         result.best = a;

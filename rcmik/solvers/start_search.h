@@ -14,6 +14,7 @@
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/joint_sampler.h"
 #include "rcmik/problems/settings.h"
+#include "rcmik/problems/stack.h"
 
 namespace rcmik {
 
@@ -36,8 +37,8 @@ struct StartSearchResult {
   // Index into attempts of the chosen one, -1 if none converged. Attempt 0
   // starts from NominalConfiguration, attempt i >= 1 from the i-th sample.
   int chosen = -1;
-  // Without a converged attempt: the one closest to the tolerances (smallest
-  // max(pose_error / max_error, rcm_error / rcm_error_max)); else == chosen.
+  // Without a converged attempt: the one closest to the tolerances (the
+  // smallest largest error ratio of the stack's tasks); else == chosen.
   int best = -1;
   std::vector<StartAttempt> attempts;
 
@@ -62,8 +63,11 @@ bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q);
 // converged attempts, one clear of the limits (ClearOfLimits) before one that
 // is not, then the highest manipulability m(q) (the earliest on a tie); with
 // K = 1 simply the first that converges.
+// The solve is of `stack`'s equalities (without one, the paper's pose and
+// RCM), so a position or axis stack is not asked for the full pose.
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
-                              const StartSearchOptions& options = {});
+                              const StartSearchOptions& options = {},
+                              const std::optional<Stack>& stack = std::nullopt);
 
 }  // namespace rcmik

@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <vector>
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
@@ -41,6 +42,31 @@ TimingSummary SummariseTimes(std::vector<double> t) {
 }
 
 namespace {
+
+// What a start's solve holds: the blocking equality tasks of the scenario's stack
+// (nullopt: the paper's pose and RCM), so that a position or axis stack is
+// not asked for the full pose (a helper's sweep: such scenarios failed
+// `start: auto` and `first_point` on a pose error of 0.056); its
+// inequalities are for HoldConstraints, below.
+std::optional<Stack> StartStack(const ScenarioInstance& instance) {
+  std::optional<Stack> stack = ScenarioStack(instance, StackLayout::kTwoLevel);
+  if (!stack) return stack;
+  stack->constraints.clear();
+  for (std::vector<StackTask>& level : stack->levels) {
+    level.erase(std::remove_if(level.begin(), level.end(),
+                               [](const StackTask& t) {
+                                 return t.task->kind() != TaskKind::kEquality ||
+                                        !t.blocks_convergence();
+                               }),
+                level.end());
+  }
+  stack->levels.erase(
+      std::remove_if(stack->levels.begin(), stack->levels.end(),
+                     [](const std::vector<StackTask>& level) { return level.empty(); }),
+      stack->levels.end());
+  if (stack->levels.empty()) return std::nullopt;
+  return stack;
+}
 
 // A start found without the scenario's inequalities (the restoration and the
 // start search hold the equalities only) may lie on the wrong side of one:
@@ -89,7 +115,8 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
     if (instance.path.empty()) return NominalConfiguration(instance.model);
     const StartSearchOptions options;
     const StartSearchResult search =
-        SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
+        SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options,
+                    StartStack(instance));
     if (search.found()) return HoldConstraints(instance, search.attempts[search.chosen].q, "auto");
     const StartAttempt& best = search.attempts[search.best];
     std::ostringstream message;
@@ -113,7 +140,10 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   }
   VectorX q = scenario.q0;
   if (scenario.start == StartMode::kQ0 || instance.path.empty()) return q;
-  const IkProblem definition(instance.model, instance.rcm, scenario.solver);
+  const std::optional<Stack> stack = StartStack(instance);
+  const IkProblem definition =
+      stack ? IkProblem(instance.model, instance.rcm, scenario.solver, *stack)
+            : IkProblem(instance.model, instance.rcm, scenario.solver);
   IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);

@@ -324,6 +324,32 @@ TEST_F(AutoStartKeys, StartQ0OrFirstPointWithoutQ0NamesTheKey) {
               HasSubstr(Path("auto_q0") + ": q0: not used by start: auto"));
 }
 
+// The start solves the scenario's stack, not the paper's pose: a position
+// stack on a 3-joint arm that cannot reach the target's orientation had
+// failed `start: auto` and `first_point` on a pose error of 0.056.
+TEST(AutoStart, APositionStackIsNotAskedForThePose) {
+  Scenario scenario =
+      LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/three_joint_position_helix.yaml");
+  for (const StartMode mode : {StartMode::kAuto, StartMode::kFirstPoint}) {
+    if (mode == StartMode::kFirstPoint) {
+      scenario.start = mode;
+      scenario.q0 = VectorX::Zero(3);
+    }
+    const ScenarioInstance instance = InstantiateScenario(scenario);
+    VectorX start;
+    EXPECT_EQ(InputErrorMessage([&] { start = StartConfiguration(instance); }), "<did not throw>");
+    if (start.size() != 3) continue;
+    Data data(instance.model);
+    ForwardKinematics(instance.model, data, start);
+    const Vector3 tip =
+        data.X_BF[static_cast<std::size_t>(instance.model.tip_frame())].translation();
+    EXPECT_LT((tip - instance.path.front().translation()).norm(), scenario.solver.max_error);
+    auto solver = CreateSolver("hqp");
+    SetupForScenario(*solver, instance, instance.scenario.solver);
+    EXPECT_EQ(TrackPath(*solver, instance, start).summary.converged, 10);
+  }
+}
+
 TEST(AutoStart, CodeBuiltScenariosAreCheckedToo) {
   Scenario scenario = LoadScenario(AutoFile());
   scenario.start = StartMode::kQ0;
