@@ -46,11 +46,16 @@ int main(int argc, char** argv) {
   CompareArguments compare_args;
   CLI::App* compare = app.add_subcommand(
       "compare",
-      "every solver, manipulability optimisation off and on, on the paper's four scenarios (or "
-      "--scenarios): points.csv per run, summary.json, results.md and figures in --out");
+      "the seven solver families, manipulability optimisation off and on, on the paper's four "
+      "scenarios, the conflict and the task-stack scenarios (or --scenarios): points.csv per "
+      "run, summary.json, results.md and figures in --out");
   compare->add_option("--scenarios", compare_args.scenarios,
-                      "scenario files (default: the paper's four in $RCMIK_DATA_DIR/scenarios)");
-  compare->add_option("--solvers", compare_args.solvers, "solver names (default: all registered)");
+                      "scenario files (default: the paper's four, kc1_conflict_rcm, "
+                      "kc2_helix_tissue_plane, kc1_helix_sphere and kc2_helix_breathing in "
+                      "$RCMIK_DATA_DIR/scenarios)");
+  compare->add_option(
+      "--solvers", compare_args.solvers,
+      "solver names (default: the seven families, `rcmik solvers` lists them first)");
   int compare_points = 0;
   CLI::Option* compare_points_option =
       compare->add_option("--points", compare_points,
