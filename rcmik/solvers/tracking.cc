@@ -198,6 +198,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   OptimisationState carried;
   Data data(model);  // for the shaft fraction at each returned q, outside the timing
   RcmState rcm_state(model);
+  std::optional<RcmGeometry> at_point = instance.rcm;  // its trocar set per point
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -227,11 +228,10 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
     p.shaft_fraction = std::numeric_limits<double>::quiet_NaN();
-    if (instance.rcm && p.q.allFinite()) {
-      RcmGeometry at_point = *instance.rcm;
-      at_point.p_trocar_B = p.trocar;
+    if (at_point && p.q.allFinite()) {
+      at_point->p_trocar_B = p.trocar;
       ForwardKinematics(model, data, p.q);
-      if (ComputeRcm(model, data, at_point, rcm_state, /*with_jacobian=*/false)) {
+      if (ComputeRcm(model, data, *at_point, rcm_state, /*with_jacobian=*/false)) {
         p.shaft_fraction = rcm_state.shaft_fraction;
       }
     }
