@@ -41,8 +41,14 @@ bool ShaftDefinedAt(const Model& model, const RcmGeometry& rcm, const Eigen::Ref
 
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
                 bool with_jacobian) {
-  const Vector3 p_pre = data.X_BF[rcm.pre_frame].translation();
-  const Vector3 p_s = data.X_BF[rcm.post_frame].translation() - p_pre;
+  return ComputeRcm(model, data, rcm.pre_frame, rcm.post_frame, rcm.p_trocar_B, state,
+                    with_jacobian);
+}
+
+bool ComputeRcm(const Model& model, const Data& data, int pre_frame, int post_frame,
+                const Vector3& p_trocar_B, RcmState& state, bool with_jacobian) {
+  const Vector3 p_pre = data.X_BF[pre_frame].translation();
+  const Vector3 p_s = data.X_BF[post_frame].translation() - p_pre;
   state.shaft_length = p_s.norm();
   if (!(state.shaft_length >= kMinShaftLength)) {
     state.error = std::numeric_limits<double>::infinity();
@@ -51,17 +57,17 @@ bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, Rc
   }
   const Vector3 s = p_s / state.shaft_length;
   state.shaft_direction_B = s;
-  const Vector3 r = rcm.p_trocar_B - p_pre;
+  const Vector3 r = p_trocar_B - p_pre;
   const double along = s.dot(r);
   state.p_rcm_B = p_pre + along * s;
-  state.residual_B = rcm.p_trocar_B - state.p_rcm_B;
+  state.residual_B = p_trocar_B - state.p_rcm_B;
   state.error = state.residual_B.norm();
   state.shaft_fraction = along / state.shaft_length;
   if (!with_jacobian) return true;
 
   // Eqs. 15-16: J_rcm = P J_pre + (s r^T + (s.r) I) P (J_post - J_pre) / |p_s|, P = I - s s^T.
-  FrameJacobian(model, data, rcm.pre_frame, state.J_pre);
-  FrameJacobian(model, data, rcm.post_frame, state.J_post);
+  FrameJacobian(model, data, pre_frame, state.J_pre);
+  FrameJacobian(model, data, post_frame, state.J_post);
   const Matrix3 P = Matrix3::Identity() - s * s.transpose();
   const Matrix3 M = (s * r.transpose() + along * Matrix3::Identity()) * P / state.shaft_length;
   state.J_rcm.noalias() = (P - M) * state.J_pre.topRows<3>();

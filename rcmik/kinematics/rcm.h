@@ -56,6 +56,10 @@ struct RcmState {
 inline constexpr double kMinShaftLength = 1e-9;  // m
 bool ComputeRcm(const Model& model, const Data& data, const RcmGeometry& rcm, RcmState& state,
                 bool with_jacobian = true);
+// The same from the shaft's two frame indices and the trocar (a task's
+// per-evaluation call, without building an RcmGeometry).
+bool ComputeRcm(const Model& model, const Data& data, int pre_frame, int post_frame,
+                const Vector3& p_trocar_B, RcmState& state, bool with_jacobian = true);
 
 // Whether the shaft line is defined at q (forward kinematics run here): false
 // when the shaft frames' origins coincide there (ComputeRcm). `shaft_length`

@@ -24,8 +24,8 @@ Stack DefaultStack(const Model& model, const std::optional<RcmGeometry>& rcm,
 }  // namespace
 
 IkProblem::IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
-                     const SolverSettings& settings)
-    : IkProblem(model, rcm, settings, DefaultStack(model, rcm, settings)) {}
+                     const SolverSettings& settings, const std::optional<Stack>& stack)
+    : IkProblem(model, rcm, settings, stack ? *stack : DefaultStack(model, rcm, settings)) {}
 
 IkProblem::IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
                      const SolverSettings& settings, Stack stack)

@@ -44,7 +44,7 @@ class IkProblem {
   // Keeps a reference to `model`, which must outlive this object. Without a
   // stack, the paper's (PaperStack, two levels).
   IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
-            const SolverSettings& settings);
+            const SolverSettings& settings, const std::optional<Stack>& stack = std::nullopt);
   IkProblem(const Model& model, const std::optional<RcmGeometry>& rcm,
             const SolverSettings& settings, Stack stack);
 

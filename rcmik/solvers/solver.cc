@@ -94,18 +94,20 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
 
 // A step corrects the fraction gain x dt of an equality's error (J qdot =
 // -K_r c, q <- q + qdot dt) and lets an inequality's clearance shrink by the
-// fraction damper x dt (J qdot >= -damper c): at 2 or more a step overshoots
-// a task by as much as it corrects it, and beyond 1 it may cross the
-// constraint (a helper's sweep: dt = 2 stalled every point of kc1_helix_rcm
-// with the RCM 1 cm off). Objectives ask a rate, not a fraction.
+// fraction damper x dt (J qdot >= -damper c). At 1 a step is Newton's; beyond
+// it each step overshoots: the error changes sign and falls only by the
+// factor |1 - gain x dt| (kc2_helix_rcm, hqp, unclocked: 12 iterations per
+// point at 1, 16 at 1.5, 54 at 1.9, 3400 at 1.999; wqp lost the RCM by 1 cm
+// at 1.99; dt = 2 stalled every point of kc1_helix_rcm), and an inequality
+// may be crossed. Objectives ask a rate, not a fraction.
 std::string CheckStepFractions(const Stack& stack, double dt) {
   const auto check = [&](const StackTask& t, const std::string& where) -> std::string {
     const double fraction = t.gain * dt;
     const std::string named = where + " ('" + std::string(t.task->type()) + "'): its ";
-    if (t.task->kind() == TaskKind::kEquality && !(fraction < 2.0)) {
+    if (t.task->kind() == TaskKind::kEquality && !(fraction <= 1.0)) {
       return named + "gain x dt is " + FormatNumber(t.gain) + " x " + FormatNumber(dt) +
-             ": each step would overshoot its error by as much as it corrects it; keep gain "
-             "(solver.gains.K_r1 for rcm, K_r2 for the pose tasks, 1 for posture) x dt < 2";
+             ": each step would overshoot its error (1 is a Newton step); keep gain "
+             "(solver.gains.K_r1 for rcm, K_r2 for the pose tasks, 1 for posture) x dt <= 1";
     }
     if (t.task->kind() == TaskKind::kInequality && !(fraction <= 1.0)) {
       return named + "damper x dt is " + FormatNumber(t.gain) + " x " + FormatNumber(dt) +

@@ -23,8 +23,7 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
                               const SolverSettings& settings, const Pose& X_BEd,
                               const StartSearchOptions& options,
                               const std::optional<Stack>& stack) {
-  const IkProblem definition =
-      stack ? IkProblem(model, rcm, settings, *stack) : IkProblem(model, rcm, settings);
+  const IkProblem definition(model, rcm, settings, stack);
   IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);

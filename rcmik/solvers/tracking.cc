@@ -140,10 +140,7 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   }
   VectorX q = scenario.q0;
   if (scenario.start == StartMode::kQ0 || instance.path.empty()) return q;
-  const std::optional<Stack> stack = StartStack(instance);
-  const IkProblem definition =
-      stack ? IkProblem(instance.model, instance.rcm, scenario.solver, *stack)
-            : IkProblem(instance.model, instance.rcm, scenario.solver);
+  const IkProblem definition(instance.model, instance.rcm, scenario.solver, StartStack(instance));
   IkEvaluation problem(definition);
   Restoration restoration;
   restoration.Setup(problem);

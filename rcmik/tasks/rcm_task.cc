@@ -38,11 +38,10 @@ const RcmState& RcmTask::State(const TaskWorkspace& workspace) {
 bool RcmTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::Ref<VectorX> value,
                        Eigen::Ref<MatrixX> jacobian) const {
   auto& ws = static_cast<RcmWorkspace&>(workspace);
-  RcmGeometry geometry;
-  geometry.pre_frame = pre_frame_;
-  geometry.post_frame = post_frame_;
-  geometry.p_trocar_B = ctx.p_trocar_B;
-  if (!ComputeRcm(ctx.model, ctx.data, geometry, ws.state, ctx.with_jacobian)) return false;
+  if (!ComputeRcm(ctx.model, ctx.data, pre_frame_, post_frame_, ctx.p_trocar_B, ws.state,
+                  ctx.with_jacobian)) {
+    return false;
+  }
   const Eigen::Matrix<double, 3, 2> U =
       ws.frozen_basis ? *ws.frozen_basis : ShaftNormalBasis(ws.state.shaft_direction_B);
   value.noalias() = U.transpose() * ws.state.residual_B;

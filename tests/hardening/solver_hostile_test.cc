@@ -16,6 +16,7 @@
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/number.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/stack.h"
 #include "rcmik/solvers/registry.h"
@@ -276,15 +277,22 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
       HasSubstr("Step: q and qdot need 11 values"));
   EXPECT_THAT(InputErrorMessage([&] { solver->SetTrocar(Vector3(kNaN, 0.0, 0.0)); }),
               HasSubstr("the trocar is not finite"));
-  // A step would overshoot a task (gain x dt >= 2) or could cross a
+  // A step would overshoot a task (gain x dt > 1) or could cross a
   // constraint (damper x dt > 1): dt = 2 had stalled every point of
-  // kc1_helix_rcm with the RCM 1 cm off (a helper's sweep).
+  // kc1_helix_rcm with the RCM 1 cm off, dt = 1.99 wqp's on kc2_helix_rcm.
   SolverSettings long_dt = settings;
-  long_dt.dt = 2.0;
-  EXPECT_THAT(
-      InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt); }),
-      HasSubstr("level 0, task 0 ('rcm'): its gain x dt is 1 x 2: each step would overshoot"));
-  long_dt.dt = 1.5;  // the equalities' 1.5 is within 2; a damper of 1 is not within 1
+  for (const double dt : {2.0, 1.0 + 1e-9}) {
+    long_dt.dt = dt;
+    EXPECT_THAT(
+        InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt); }),
+        HasSubstr("level 0, task 0 ('rcm'): its gain x dt is 1 x " + FormatNumber(dt) +
+                  ": each step would overshoot"));
+  }
+  long_dt.dt = 1.0;
+  CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt);  // a Newton step
+  // Equality gains of 0.5: their 0.9 is within 1, the damper's 1.8 is not.
+  long_dt.gains.K_r1 = long_dt.gains.K_r2 = 0.5;
+  long_dt.dt = 1.8;
   const TaskBuildContext context{model, "interface_link", "pitch_link_1"};
   TaskSpec plane = TaskSpec{};
   plane.type = "distance";
@@ -298,7 +306,7 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   EXPECT_THAT(InputErrorMessage([&] {
                 CreateSolver(GetParam())->Setup(model, instance.rcm, long_dt, with_plane);
               }),
-              HasSubstr("constraint 0 ('distance'): its damper x dt is 1 x 1.5"));
+              HasSubstr("constraint 0 ('distance'): its damper x dt is 1 x 1.8"));
   // Step refuses a target Solve refuses: no motion (it had taken a step).
   Pose scaled = instance.path[0];
   scaled.linear() *= 3.0;
