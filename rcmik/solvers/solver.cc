@@ -461,7 +461,9 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
   // the accepted trial, result.q: the tests before the next step need no
   // more, so a point that converges or hands over there skips the Jacobians.
   bool trial_evaluated = false;
-  int shaft_backtracks = -1;  // -1: no step taken yet
+  int backtracks = -1;  // of the last step (-1: no step taken yet)
+  // The inequalities' error ratio the last step may not exceed.
+  double inequality_limit = std::numeric_limits<double>::infinity();
   bool drift_allowed = true;
   // Levels 1 .. levels_in_step - 1 had a share in the last step taken (-1: none yet).
   int levels_in_step = -1;
@@ -470,11 +472,13 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       evaluation_->Evaluate(result.q, X_BEd, /*with_tasks=*/true, /*with_objectives=*/false);
     }
     // A step that made the shaft frames coincide (a joint between them at
-    // the value where they meet, e.g. an insertion joint at its limit) is
-    // halved back toward where it started, where the RCM was defined.
-    if (evaluation_->has_rcm() && !evaluation_->rcm_valid() && shaft_backtracks >= 0 &&
-        shaft_backtracks < kMaxShaftBacktracks) {
-      ++shaft_backtracks;
+    // the value where they meet, e.g. an insertion joint at its limit), or
+    // that violates an inequality further (header), is halved back toward
+    // where it started.
+    const bool shaft_lost = evaluation_->has_rcm() && !evaluation_->rcm_valid();
+    if ((shaft_lost || evaluation_->inequality_error_ratio() > inequality_limit) &&
+        backtracks >= 0 && backtracks < kMaxBacktracks) {
+      ++backtracks;
       result.q = 0.5 * (result.q + q_step_start_);
       trial_evaluated = false;
       continue;
@@ -488,7 +492,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     // phase 2's first step is mostly that correction, along which m falls,
     // and the phase ends at once (a helper's sweep: avg m 34 % below the
     // run without the optimisation on a 0.1 m arm).
-    const bool stepped = shaft_backtracks >= 0;
+    const bool stepped = backtracks >= 0;
     if (handover_ratio > 0.0 && stepped && evaluation_->error_ratio() <= handover_ratio &&
         evaluation_->inequality_error_ratio() <= 1.0 &&
         (!evaluation_->has_rcm() || evaluation_->rcm_valid()) &&
@@ -509,6 +513,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       break;
     }
     const double merit = evaluation_->error_ratio();
+    const double start_inequality_ratio = evaluation_->inequality_error_ratio();
     // Progress: the largest error ratio falls, or that of a level between
     // the top and the lowest blocking one while it is above its tolerance
     // (its correction goes on under a conflict below it, which holds the
@@ -639,7 +644,8 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       if (cut_[c] >= 1.0) levels_in_step = std::min(levels_in_step, cut_levels_[c]);
     }
     q_step_start_ = result.q;
-    shaft_backtracks = 0;
+    backtracks = 0;
+    inequality_limit = std::max(start_inequality_ratio, 1.0);
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
     trial_evaluated = has_top;

@@ -32,7 +32,12 @@
 // In phases 1 and 3 a step after which the RCM is undefined (the shaft
 // frames coincide: a joint between them, e.g. an insertion joint, at the
 // value where they meet) is halved back toward where it started, at most
-// kMaxShaftBacktracks times, before the point ends numerical_error.
+// kMaxBacktracks times, before the point ends numerical_error; so is one
+// after which an inequality (a distance constraint) is violated by more
+// than its tolerance and than before the step (the step's linearised
+// constraint holds only to first order: wqp's whole steps, pulled by a pose
+// they could not reach, had crossed a plane by 24 mm), which is then taken
+// as the last halving left it.
 // For a solver with strict priorities (strict_priorities()), phases 1 and 3
 // keep the top (RCM) level's step whole and scale the rest of the step back
 // (halving, down to none of it) until the RCM error stays under
@@ -254,8 +259,9 @@ class IkSolver {
   // (max of pose and RCM errors over their tolerances) fell by less than
   // the fraction kStallProgress.
   static constexpr int kStallWindow = 50;
-  // Phases 1 and 3: halvings of a step after which the RCM is undefined.
-  static constexpr int kMaxShaftBacktracks = 10;
+  // Phases 1 and 3: halvings of a step after which the RCM is undefined or
+  // an inequality is violated further.
+  static constexpr int kMaxBacktracks = 10;
   static constexpr double kStallProgress = 1e-2;
   // Phase 2 ends once a step raises log m by less than this (m then climbs
   // on at the next path point, which starts from this one's q).

@@ -24,4 +24,6 @@ if(RCMIK_WITH_IPOPT AND RCMIK_WITH_NLOPT AND RCMIK_WITH_CERES)
   rcmik_add_test(distance_constraint_test SOURCES distance_constraint_test.cc
                  LIBS rcmik_kdl_chain urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
   target_include_directories(distance_constraint_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_compile_definitions(distance_constraint_test
+                             PRIVATE RCMIK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 endif()

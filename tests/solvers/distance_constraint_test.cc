@@ -43,7 +43,11 @@ constexpr double kClearanceTolerance = 1e-6;  // m
 // clearance and RCM error must match the KDL ones to this.
 constexpr double kAgreement = 1e-9;
 
+// A data file, or one of tests/data ("test/<name>").
 std::string ScenarioFile(const std::string& name) {
+  if (name.rfind("test/", 0) == 0) {
+    return std::string(RCMIK_TEST_DATA_DIR) + name.substr(4) + ".yaml";
+  }
   return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
 }
 
@@ -188,7 +192,9 @@ void PrintTo(const Case& c, std::ostream* os) {
 }
 
 std::string CaseName(const ::testing::TestParamInfo<Case>& param) {
-  return param.param.scenario + (param.param.plane ? "_plane_" : "_") + param.param.solver;
+  std::string scenario = param.param.scenario;
+  std::replace(scenario.begin(), scenario.end(), '/', '_');
+  return scenario + (param.param.plane ? "_plane_" : "_") + param.param.solver;
 }
 
 class DistanceConstraintTest : public ::testing::TestWithParam<Case> {};
@@ -244,7 +250,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"kc2_helix_tissue_plane", "hqp3"}, Case{"kc1_helix_sphere", "hqp3"},
                       Case{"kc2_helix_tissue_plane", "wqp"}, Case{"kc1_helix_sphere", "wqp"},
                       Case{"kc2_helix_breathing", "hqp", true},
-                      Case{"ur5e_wrist_helix_rcm", "hqp", true}),
+                      Case{"ur5e_wrist_helix_rcm", "hqp", true},
+                      // Points near the plane where the pose and the RCM
+                      // conflict: wqp's whole steps had crossed it by 24 mm.
+                      Case{"test/negaxis_plane", "hqp"}, Case{"test/negaxis_plane", "hqp3"},
+                      Case{"test/negaxis_plane", "wqp"}),
     CaseName);
 
 INSTANTIATE_TEST_SUITE_P(NlpObstacles, DistanceConstraintTest,
