@@ -402,6 +402,27 @@ SolverSettings SettingsFromDict(const py::dict& d) {
 py::array_t<double> Array(const VectorX& v) { return py::array_t<double>(v.size(), v.data()); }
 
 // A solver set up once for a chain, for control loops.
+// Cls.__new__(Cls) without __init__ makes an object whose C++ value pybind11
+// has allocated but not constructed; reading it had crashed (a helper's
+// sweep). A class built only in C++ refuses __new__ (RefuseNew); for one
+// with __init__, each method takes its value through Constructed.
+void RefuseNew(py::object cls, const std::string& name, const std::string& how) {
+  cls.attr("__new__") =
+      py::staticmethod(py::cpp_function([name, how](const py::args&) -> py::object {
+        throw py::type_error("rcmik." + name + " cannot be created directly: " + how);
+      }));
+}
+template <typename T>
+T& Constructed(py::handle self, const char* name) {
+  auto* instance = reinterpret_cast<py::detail::instance*>(self.ptr());
+  const py::detail::value_and_holder held = instance->get_value_and_holder();
+  if (!held.holder_constructed()) {
+    throw py::type_error(std::string("rcmik.") + name +
+                         ": __init__ was never called on this object");
+  }
+  return *held.value_ptr<T>();
+}
+
 class PySolver {
  public:
   // tasks, constraints: YAML text of a scenario file's keys of those names
@@ -556,6 +577,8 @@ PYBIND11_MODULE(_rcmik, m) {
                std::to_string(c.model->num_joints()) + " joints, " + c.urdf + ">";
       });
 
+  RefuseNew(m.attr("Chain"), "Chain", "use rcmik.load_chain");
+
   m.def("load_chain", &LoadChain, py::arg("urdf"), py::arg("base"), py::arg("tip"),
         "The chain from link `base` to link `tip` of a URDF file.");
   m.def("kinematics", &Kinematics, py::arg("chain"), py::arg("q"), py::arg("trocar") = py::none(),
@@ -573,6 +596,7 @@ PYBIND11_MODULE(_rcmik, m) {
       .def_property_readonly("tip", [](const Scenario& s) { return s.chain.tip; })
       .def("__repr__",
            [](const Scenario& s) { return "<rcmik.Scenario " + s.name + " (" + s.file + ")>"; });
+  RefuseNew(m.attr("Scenario"), "Scenario", "use rcmik.load_scenario or rcmik.scenario_from_dict");
   m.def("load_scenario", &LoadScenario, py::arg("path"), "A scenario file (docs/scenarios.md).");
   m.def("_scenario_from_yaml", &ScenarioFromYaml, py::arg("text"), py::arg("name"),
         py::arg("base_dir"));
@@ -580,6 +604,7 @@ PYBIND11_MODULE(_rcmik, m) {
   py::class_<TrackOutput>(m, "TrackResult", "What track() returns: .summary and .points")
       .def_readonly("summary", &TrackOutput::summary)
       .def_readonly("points", &TrackOutput::points);
+  RefuseNew(m.attr("TrackResult"), "TrackResult", "use rcmik.track");
   m.def("_track", &Track, py::arg("scenario"), py::arg("solver"),
         py::arg("manipulability") = py::none(), py::arg("points") = py::none());
 
@@ -588,16 +613,27 @@ PYBIND11_MODULE(_rcmik, m) {
                     const std::string&, const std::string&>(),
            py::arg("name"), py::arg("chain"), py::arg("rcm") = py::none(),
            py::arg("settings") = py::none(), py::arg("tasks") = "", py::arg("constraints") = "")
-      .def_property_readonly("name", &PySolver::name)
-      .def("set_trocar", &PySolver::SetTrocar, py::arg("trocar"),
-           "Moves the trocar of the following solves to `trocar` ([x, y, z], m, base frame); "
-           "a solver without an rcm refuses it.")
-      .def("solve", &PySolver::Solve, py::arg("target_position"), py::arg("target_rotation"),
-           py::arg("seed"),
-           "Solves one target pose from `seed` (n joint values, chain order): target_position "
-           "[3] (m, base frame), target_rotation 3 x 3 (rows). Returns a dict: q, status, "
-           "iterations, pose_error, rcm_error (m), manipulability, shaft_fraction (NaN without "
-           "an rcm), solve_time_us, limit_clamps, limit_violation, clock_cut (the clock decided "
-           "a stage: SolveResult::clock_cut), message. A failure is a status, never an "
-           "exception.");
+      .def_property_readonly(
+          "name", [](py::handle self) { return Constructed<PySolver>(self, "Solver").name(); })
+      .def(
+          "set_trocar",
+          [](py::handle self, const py::handle& trocar) {
+            Constructed<PySolver>(self, "Solver").SetTrocar(trocar);
+          },
+          py::arg("trocar"),
+          "Moves the trocar of the following solves to `trocar` ([x, y, z], m, base frame); "
+          "a solver without an rcm refuses it.")
+      .def(
+          "solve",
+          [](py::handle self, const py::handle& position, const py::handle& rotation,
+             const py::handle& seed) {
+            return Constructed<PySolver>(self, "Solver").Solve(position, rotation, seed);
+          },
+          py::arg("target_position"), py::arg("target_rotation"), py::arg("seed"),
+          "Solves one target pose from `seed` (n joint values, chain order): target_position "
+          "[3] (m, base frame), target_rotation 3 x 3 (rows). Returns a dict: q, status, "
+          "iterations, pose_error, rcm_error (m), manipulability, shaft_fraction (NaN without "
+          "an rcm), solve_time_us, limit_clamps, limit_violation, clock_cut (the clock decided "
+          "a stage: SolveResult::clock_cut), message. A failure is a status, never an "
+          "exception.");
 }

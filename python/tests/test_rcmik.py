@@ -265,6 +265,20 @@ def test_bad_input_raises_value_error():
         solver.set_trocar(TROCAR)
 
 
+def test_objects_without_init_are_refused():
+    """Cls.__new__(Cls) makes an object pybind11 never constructed: reading
+    it had crashed the interpreter (a helper's sweep); each is a TypeError."""
+    for cls, how in ((rcmik.Chain, "load_chain"), (rcmik.Scenario, "load_scenario"),
+                     (rcmik.TrackResult, "track")):
+        with pytest.raises(TypeError, match=how):
+            cls.__new__(cls)
+    solver = rcmik.Solver.__new__(rcmik.Solver)
+    for use in (lambda: solver.name, lambda: solver.set_trocar([0.0, 0.0, 0.0]),
+                lambda: solver.solve([0.0, 0.0, 0.0], np.eye(3), [0.0] * 9)):
+        with pytest.raises(TypeError, match="__init__ was never called"):
+            use()
+
+
 def test_argument_types(kc2_helix):
     """numpy integers and paths are taken as Python's are; arguments of the
     wrong kind are ValueErrors naming the argument (from a helper's sweep:

@@ -103,6 +103,9 @@ class Restoration {
     restored_q_ = result.q;
     solve(result, earlier_iterations);
     if (result.status != SolveStatus::kConverged) {
+      // The clock that ended that solve decided this point (a fallback is
+      // not a time_budget status, which IkSolver::Solve would mark).
+      if (result.status == SolveStatus::kTimeBudget) result.clock_cut = true;
       result.message = FallbackMessage(result.status);
       result.q = restored_q_;
       result.status = SolveStatus::kFallback;

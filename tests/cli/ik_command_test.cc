@@ -99,6 +99,38 @@ class IkCommand : public ::testing::Test {
   std::string targets_;
 };
 
+// Ceres logs through glog (its minimizer's LOG(ERROR) when an evaluation
+// fails); the outcome is the status, and stderr stays empty. A prismatic
+// joint_1 of range 1e200 had printed some 200 lines (a helper's sweep).
+TEST_F(IkCommand, CeresDoesNotWriteToStderr) {
+  std::stringstream urdf;
+  urdf << std::ifstream(kUrdf).rdbuf();
+  std::string text = urdf.str();
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace(R"(<joint name="joint_1" type="revolute">)",
+          R"(<joint name="joint_1" type="prismatic">)");
+  replace(R"(lower="-12.566370614359172" upper="12.566370614359172")",
+          R"(lower="-1e200" upper="1e200")");
+  const std::string huge_range = Write("huge_range.urdf", text);
+  // Targets the first solve misses, so that the restarts sample joint_1.
+  const std::string targets = Write("far_targets.csv",
+                                    "x,y,z,qw,qx,qy,qz\n0.468,-0.024,0.279,0.5,0.5,0.5,0.5\n"
+                                    "0.47,-0.02,0.28,0.5,0.5,0.5,0.5\n");
+  for (const char* solver : {"ceres", "ceres_restart"}) {
+    const CliRun run =
+        Rcmik("ik --urdf " + huge_range + " --base base_link --tip link_ee --targets " + targets +
+              " --trocar 0.406,-0.024,0.415 --shaft-from interface_link "
+              "--shaft-to pitch_link --solver " +
+              solver + " --out " + (dir_ / solver).string());
+    EXPECT_EQ(run.exit_code, kOk) << solver << ": " << run.err;
+    EXPECT_EQ(run.err, "") << solver;
+  }
+}
+
 TEST_F(IkCommand, SolvesEveryTargetAndWritesResults) {
   const std::string seeds =
       Write("seeds.csv", std::string("j1,j2,j3,j4,j5,j6,j7,p,y\n") + kQ0 + "\n" + kQ0 + "\n");

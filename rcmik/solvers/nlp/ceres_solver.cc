@@ -1,9 +1,11 @@
 #include "rcmik/solvers/nlp/ceres_solver.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <vector>
 
 #include "rcmik/tasks/manipulability_task.h"
@@ -247,7 +249,21 @@ std::string CeresSolver::CheckStack(const Stack& stack) const {
 CeresSolver::CeresSolver() = default;
 CeresSolver::~CeresSolver() = default;
 
+// Ceres reports through glog whatever logging_type says (its minimizer's
+// LOG(ERROR) when an evaluation fails: 200 lines on stderr for one `rcmik ik`
+// run with a prismatic range of 1e200, a helper's sweep); here a solve's
+// outcome is its status. A host that has set glog up keeps its settings.
+namespace {
+void QuietCeresLogging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_FATAL;
+  });
+}
+}  // namespace
+
 void CeresSolver::SetupBackend() {
+  QuietCeresLogging();
   const int n = problem().num_joints();
   q_.setZero(n);
   residual_ = std::make_unique<Residual>(mutable_evaluation());

@@ -155,6 +155,7 @@ void NlpSolverBase::KeepConstraints(const Pose& X_BEd, SolveResult& result) {
           Backend(X_BEd, result, result.iterations);
         }
         if (result.status != SolveStatus::kConverged) {
+          if (result.status == SolveStatus::kTimeBudget) result.clock_cut = true;
           result.q = relaxed_.q;
           result.status = SolveStatus::kFallback;
           result.message =

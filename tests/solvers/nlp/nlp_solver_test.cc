@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "rcmik/kinematics/data.h"
@@ -16,6 +17,7 @@
 #include "rcmik/solvers/nlp/nlopt_solver.h"
 #include "rcmik/solvers/nlp/point_nlp.h"
 #include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/finite_difference.h"
 
@@ -206,6 +208,31 @@ TEST_P(NlpTimeBudgetTest, TinyBudgetEndsInTimeBudget) {
         << name << ": " << ToString(result.status) << " " << result.message;
     EXPECT_LT(result.solve_time_us, 1e3 * (50.0 * scenario.solver.max_time_ms + 100.0)) << name;
     EXPECT_TRUE(result.q.allFinite());
+  }
+}
+
+// A point the clock decided says so, whatever its status: a fallback after
+// the backend's solve from the restored point ran out of time is one (at
+// 0.3 ms ipopt had ended 20 of 20 points so with clock_cut false; a
+// helper's sweep).
+TEST_P(NlpTimeBudgetTest, AFallbackTheClockDecidedIsMarked) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  scenario.solver.max_time_ms = 0.3;
+  scenario.solver.manipulability = false;
+  const ScenarioInstance instance = InstantiateScenario(scenario, 20);
+  auto solver = MakeBackend(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  SolveResult result;
+  VectorX seed = instance.scenario.q0;
+  for (std::size_t i = 0; i < instance.path.size(); ++i) {
+    solver->Solve(instance.path[i], seed, result);
+    const bool out_of_time =
+        std::string_view(result.message) == Restoration::FallbackMessage(SolveStatus::kTimeBudget);
+    if (out_of_time || result.status == SolveStatus::kTimeBudget) {
+      EXPECT_TRUE(result.clock_cut)
+          << "point " << i << ": " << ToString(result.status) << ", " << result.message;
+    }
+    seed = result.q;
   }
 }
 
