@@ -11,8 +11,25 @@
 namespace rcmik {
 namespace {
 
-bool Found(SolveStatus status) {
-  return status == SolveStatus::kConverged || status == SolveStatus::kFallback;
+// How an attempt's answer ranks, smaller first: 0 converged; 1 within every
+// tolerance without converging (a fallback, or an attempt whose budget ended
+// its optimisation of the objective there: ceres_restart had thrown away
+// such an attempt from the seed for a restart's fallback 4 rad away, at m
+// 0.30 instead of 0.55; a helper's sweep); 2 no answer. `solver` ran the
+// attempt; its evaluation is at the attempt's q (Solve's re-verification).
+constexpr int kNoAnswer = 2;
+int AnswerRank(const SolveResult& r, const IkSolver& solver) {
+  if (r.status == SolveStatus::kConverged) return 0;
+  if (r.status == SolveStatus::kFallback || solver.evaluation().Converged()) return 1;
+  return kNoAnswer;
+}
+
+// The message of an answer of rank 1.
+const char* WithinTolerancesMessage(SolveStatus status) {
+  return status == SolveStatus::kFallback
+             ? "the best answer is an NLP backend's restoration point"
+             : "the best answer met the tolerances when its attempt's budget ended; the "
+               "objective was not optimised to the end";
 }
 
 // How far an unconverged answer is from the tolerances, from the solver's
@@ -94,6 +111,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   result.iterations = 0;
   bool found = false;
   SolveStatus found_status = SolveStatus::kConverged;
+  int found_rank = kNoAnswer;
   int solutions = 0;
   double best_score = std::numeric_limits<double>::infinity();
   std::pair<double, double> best_merit = kNoMerit;
@@ -104,17 +122,15 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     result.iterations += std::max(attempt_.iterations, 1);
     result.limit_clamps += attempt_.limit_clamps;
     result.clock_cut |= attempt_.clock_cut;
-    if (Found(attempt_.status)) {
+    if (const int rank = AnswerRank(attempt_, *base_); rank < kNoAnswer) {
       const double score = Score(mode_, attempt_, seed_q_);
-      // A converged answer beats a fallback one, then the score decides.
-      const bool better =
-          !found ||
-          (attempt_.status == SolveStatus::kConverged && found_status == SolveStatus::kFallback) ||
-          (attempt_.status == found_status && score < best_score);
+      // A converged answer beats one within the tolerances, then the score decides.
+      const bool better = !found || rank < found_rank || (rank == found_rank && score < best_score);
       if (better) {
         best_q_ = attempt_.q;
         best_score = score;
         found_status = attempt_.status;
+        found_rank = rank;
         found = true;
       }
       if (mode_ == RaceMode::kSpeed || ++solutions >= kMaxSolutions) break;
@@ -143,9 +159,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   result.q = best_q_;
   if (found) {
     result.status = found_status;
-    result.message = found_status == SolveStatus::kFallback
-                         ? "the best answer is an NLP backend's restoration point"
-                         : "";
+    result.message = found_rank == 0 ? "" : WithinTolerancesMessage(found_status);
   } else {
     result.status = budget_status;
     result.message = budget_status == SolveStatus::kTimeBudget
@@ -269,9 +283,13 @@ StepStatus RaceSolver::DoStep(Eigen::Ref<VectorX> qdot) {
 
 void RaceSolver::RunMember(std::size_t i) {
   Member& m = members_[i];
-  if (!m.racing) return;
+  if (!m.racing) {
+    m.rank = kNoAnswer;
+    return;
+  }
   m.solver->Solve(*target_, start_, m.result);
-  if (Found(m.result.status)) {
+  m.rank = AnswerRank(m.result, *m.solver);
+  if (m.rank < kNoAnswer) {
     m.order = order_.fetch_add(1);
     if (mode_ == RaceMode::kSpeed) stop_.store(true, std::memory_order_relaxed);
   } else {
@@ -314,7 +332,8 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   target_ = nullptr;
 
   // The winner: among the members that found an answer, a converged one
-  // before a fallback one, then the first to finish (speed) or the best score.
+  // before one within the tolerances (AnswerRank), then the first to finish
+  // (speed) or the best score.
   int best = -1;
   double best_key = std::numeric_limits<double>::infinity();
   result.iterations = 0;
@@ -323,16 +342,16 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     const SolveResult& r = members_[i].result;
     result.iterations += r.iterations;
     result.limit_clamps += r.limit_clamps;
-    if (!Found(r.status)) continue;
+    const int rank = members_[i].rank;
+    if (rank == kNoAnswer) continue;
     const double key = mode_ == RaceMode::kSpeed ? members_[i].order : Score(mode_, r, start_);
     if (best < 0) {
       best = static_cast<int>(i);
       best_key = key;
       continue;
     }
-    const SolveStatus bs = members_[static_cast<std::size_t>(best)].result.status;
-    if ((r.status == SolveStatus::kConverged && bs == SolveStatus::kFallback) ||
-        (r.status == bs && key < best_key)) {
+    const int best_rank = members_[static_cast<std::size_t>(best)].rank;
+    if (rank < best_rank || (rank == best_rank && key < best_key)) {
       best = static_cast<int>(i);
       best_key = key;
     }

@@ -33,8 +33,12 @@
 // wrapper's budget through IkSolver::ShareBudget; a race's members also see
 // its stop flag.
 //
-// Statuses: `converged` (or `fallback`, an NLP backend's restoration point)
-// if an attempt reached it; otherwise the closest attempt's q (smallest
+// Answers: a converged attempt first; then one within every tolerance that
+// did not converge (`fallback`, an NLP backend's restoration point, or an
+// attempt whose own budget ended its optimisation of the objective there,
+// which keeps its status: the seed's attempt then ends the restarts in
+// speed mode instead of a restart's answer on another branch); then the
+// mode's score. Without an answer, the closest attempt's q (smallest
 // max(pose error / max_error, RCM error / rcm_error_max)) with `time_budget`
 // or `max_iterations`, whichever budget ended the restarts.
 //
@@ -167,6 +171,7 @@ class RaceSolver final : public IkSolver {
     std::unique_ptr<RestartSolver> solver;
     SolveResult result;
     int order = 0;       // finishing order among the members that found an answer
+    int rank = 0;        // of its answer in the last Solve (global_solvers.cc, AnswerRank)
     bool racing = true;  // false: it cannot take the stack (Setup), so it sits out
   };
   void StopThreads();

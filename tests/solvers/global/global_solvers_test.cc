@@ -82,6 +82,37 @@ TEST(Restart, ConvergedFromTheSeedNeedsNoRestart) {
   EXPECT_EQ(restart->name(), "restart:nsp");
 }
 
+// A seed that meets every tolerance, a clock that ends ceres' optimisation
+// of m from it: that attempt is an answer (it keeps its status), and no
+// restart replaces it with one on another branch (ceres_restart had jumped
+// 4 rad at every such solve, to m 0.30 from 0.55; a helper's sweep).
+TEST(Restart, AnAttemptWithinTheTolerancesEndsTheRestarts) {
+  RCMIK_REQUIRE_SOLVER("ceres");
+  const ScenarioInstance instance = Load("kc2_helix_rcm");
+  const Model& model = instance.model;
+  const VectorX& q0 = instance.scenario.q0;
+  Data data(model);
+  ForwardKinematics(model, data, q0);
+  const Pose target = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+  RcmGeometry rcm = *instance.rcm;  // the trocar halfway along the shaft at q0
+  rcm.p_trocar_B = 0.5 * (data.X_BF[static_cast<std::size_t>(rcm.pre_frame)].translation() +
+                          data.X_BF[static_cast<std::size_t>(rcm.post_frame)].translation());
+  for (const double budget_ms : {0.02, 0.1, 0.5}) {
+    SolverSettings settings;  // manipulability on
+    settings.max_time_ms = budget_ms;
+    auto restart = CreateSolver("ceres_restart");
+    restart->Setup(model, rcm, settings);
+    SolveResult result;
+    restart->Solve(target, q0, result);
+    const std::string where = std::to_string(budget_ms) +
+                              " ms: " + std::string(ToString(result.status)) + ", " +
+                              result.message;
+    EXPECT_EQ(LastRestarts(*restart), 0) << where;
+    EXPECT_LT(result.pose_error, settings.max_error) << where;
+    EXPECT_LT(result.rcm_error, settings.rcm_error_max) << where;
+  }
+}
+
 // An unreachable target (10 m away): the budget that ends the restarts is
 // the status, never `converged`.
 TEST(Restart, UnreachableTargetEndsWithTheBudget) {
