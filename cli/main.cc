@@ -118,7 +118,9 @@ int main(int argc, char** argv) {
                                          : std::string();
       },
       "", "not an option");
-  // An empty --out wrote nothing, silently.
+  // An empty value was read as the option left out (--manipulability "" as
+  // the scenario's setting, --tasks "" as the paper's stack), an empty --out
+  // wrote nothing: all silently.
   const CLI::Validator not_empty(
       [](std::string& value) { return value.empty() ? "must not be empty" : std::string(); }, "",
       "not empty");
@@ -127,11 +129,18 @@ int main(int argc, char** argv) {
       if (option->get_type_size() != 0 && !option->get_lnames().empty() &&
           option->get_lnames().front() != "help") {
         option->check(not_an_option);
-        if (option->get_lnames().front() == "out") option->check(not_empty);
+        option->check(not_empty);
       }
     }
   }
 
+  // CLI11 calls a word that is no subcommand a missing one.
+  if (argc > 1 && argv[1][0] != '-' &&
+      app.get_subcommands([&](const CLI::App* sub) { return sub->get_name() == argv[1]; })
+          .empty()) {
+    std::cerr << "rcmik: unknown subcommand '" << argv[1] << "' (see rcmik --help)\n";
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -37,10 +37,14 @@ __all__ = [
 
 
 def _path(value, key):
-    """A file path argument as a str; ValueError naming `key` otherwise."""
-    if not isinstance(value, (str, os.PathLike)):
+    """A file path argument as a str; ValueError naming `key` otherwise (a
+    NUL in it had cut the path short: open() refuses one too)."""
+    path = os.fspath(value) if isinstance(value, (str, os.PathLike)) else None
+    if not isinstance(path, str):
         raise ValueError(f"{key}: expected a file path, got {value!r}")
-    return os.fspath(value)
+    if "\0" in path:
+        raise ValueError(f"{key}: the path {path!r} holds a NUL character")
+    return path
 
 
 def _name(value, key, what):
@@ -76,7 +80,7 @@ def scenario_from_dict(d, base_dir=None, name="<dict>"):
         raise ValueError(f"{name}: expected a dict of scenario keys, got {type(d).__name__}")
     text = yaml.dump(_plain(d), Dumper=_quoting_dumper(), default_flow_style=None,
                      sort_keys=False)
-    return _scenario_from_yaml(text, name, os.fspath(base_dir) if base_dir is not None else "")
+    return _scenario_from_yaml(text, name, _path(base_dir, "base_dir") if base_dir is not None else "")
 
 
 def track(scenario, solver, manipulability=None, points=None):
@@ -121,6 +125,8 @@ def _yaml_text(value, key):
     if value is None:
         return ""
     if isinstance(value, str):
+        if not value.strip():  # had been read as None: the paper's stack
+            raise ValueError(f"Solver {key}: empty text (None gives the default)")
         return value
     if not isinstance(value, (list, tuple)):
         raise ValueError(f"Solver {key}: expected a list (or YAML text), got {type(value).__name__}")

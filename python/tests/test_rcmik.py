@@ -318,6 +318,14 @@ def test_argument_types(kc2_helix):
     # An unknown solver is named as track's argument, not as the CLI's --solver.
     with pytest.raises(ValueError, match=r"^solver: unknown solver 'bogus'"):
         rcmik.track(KC2_HELIX, "bogus", points=2)
+    # A NUL had cut the path short (the file before it was loaded), an empty
+    # stack text had been the paper's stack, base_dir=5 a TypeError.
+    with pytest.raises(ValueError, match="urdf: the path .* holds a NUL character"):
+        rcmik.load_chain(KC2 + "\0/does/not/exist", "base_link", "link_ee")
+    with pytest.raises(ValueError, match="Solver tasks: empty text"):
+        rcmik.Solver("hqp", chain, tasks="  ")
+    with pytest.raises(ValueError, match="base_dir: expected a file path"):
+        rcmik.scenario_from_dict({"description": "x"}, base_dir=5)
     with pytest.raises(ValueError, match=r"rcm: expected None or a dict"):
         rcmik.Solver("hqp", chain, [1, 2, 3])
     with pytest.raises(ValueError, match="rcm.shaft_from: expected a link name"):

@@ -265,6 +265,20 @@ TEST(CliScenarioTest, AnOptionWithoutItsValueIsNamed) {
               "--scenario: expected a value, got the option --solver");
   ExpectError(Rcmik(dir, "suite --solvers --cases 1"), kUsage,
               "--solvers: expected a value, got the option --cases");
+  // An empty value had been read as the option left out (the scenario's
+  // manipulability, the paper's stack; a helper's sweep).
+  const std::string scenario = std::string(RCMIK_DATA_DIR) + "/scenarios/kc1_helix_rcm.yaml";
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --manipulability ''"),
+              kUsage, "--manipulability: must not be empty");
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points ''"), kUsage,
+              "--points: must not be empty");
+  ExpectError(Rcmik(dir, "ik --urdf x --base a --tip b --targets t --tasks ''"), kUsage,
+              "--tasks: must not be empty");
+}
+
+TEST(CliScenarioTest, AnUnknownSubcommandIsNamed) {
+  const TempDir dir;
+  ExpectError(Rcmik(dir, "frob"), kUsage, "unknown subcommand 'frob'");
 }
 
 // Output that cannot be written is not a success: stdout on a full device
