@@ -256,6 +256,15 @@ Json RunCompare(const CompareArguments& args, std::ostream& progress) {
   std::vector<VectorX> starts;  // each scenario's start, found once for all its runs
   std::set<std::string> names;
   for (const std::string& file : args.scenarios.empty() ? DefaultScenarios() : args.scenarios) {
+    // The name (the file's stem) is a column of results.md's tables and a
+    // code span there: a '|' split the table's columns, a '`' broke the
+    // span (a helper's sweep).
+    if (const std::string name = std::filesystem::path(file).stem().string();
+        name.find_first_of("|`") != std::string::npos) {
+      throw UsageError(
+          "--scenarios: the scenario name '" + name + "' (" + file +
+          ") holds '|' or '`', which results.md's tables cannot show: rename the file");
+    }
     instances.push_back(LoadTrackScenario(file, args.points));
     if (args.max_time_ms) instances.back().scenario.solver.max_time_ms = *args.max_time_ms;
     const ScenarioInstance& instance = instances.back();

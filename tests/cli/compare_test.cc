@@ -408,6 +408,17 @@ TEST_F(CompareTest, BadArgumentsAreRejectedBeforeAnyRun) {
       EXPECT_THAT(e.what(), HasSubstr("--max-time-ms: must be finite and > 0"));
     }
   }
+  // A name results.md's tables cannot show ('|' split the columns).
+  const fs::path piped = dir_ / "a|b.yaml";
+  fs::copy_file(Scenario("kc1_helix_rcm"), piped);
+  args = Reduced("out");
+  args.scenarios = {piped.string()};
+  try {
+    RunCompare(args, progress);
+    ADD_FAILURE() << "no error for a scenario named a|b";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the scenario name 'a|b'"));
+  }
   args = Reduced("out");
   args.scenarios.push_back((dir_ / "missing.yaml").string());
   try {
