@@ -1,6 +1,7 @@
 #include "rcmik/solvers/start_search.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -37,11 +38,20 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
   // Past K converged attempts the search goes on (within max_restarts)
   // until one is clear of the limits.
   bool any_clear = false;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(options.max_time_s));
+  const auto out_of_time = [&] { return std::chrono::steady_clock::now() >= deadline; };
   for (int a = 0; a < attempts && (converged < compare || !any_clear); ++a) {
+    if (a > 0 && out_of_time()) {
+      result.clock_cut = true;
+      break;
+    }
     StartAttempt attempt;
     attempt.from = a == 0 ? NominalConfiguration(model) : sampler.Next();
     attempt.q = attempt.from;
-    const bool ok = restoration.Run(X_BEd, attempt.q, attempt.iterations, [] { return false; });
+    const bool ok = restoration.Run(X_BEd, attempt.q, attempt.iterations, out_of_time);
+    if (!ok && out_of_time()) result.clock_cut = true;
     problem.Evaluate(attempt.q, X_BEd, /*with_tasks=*/false);
     const bool within = attempt.q.allFinite() &&
                         (attempt.q.array() >= model.lower_limits().array()).all() &&

@@ -18,10 +18,18 @@
 
 namespace rcmik {
 
+// The default wall clock of a start search (StartSearchOptions::max_time_s),
+// and of start: first_point's solve (s).
+inline constexpr double kStartSearchSeconds = 30.0;
+
 struct StartSearchOptions {
   std::uint32_t seed = JointSampler::kDefaultSeed;  // of the restarts
   int max_restarts = 15;                            // sampled attempts after the nominal one (>= 0)
   int compare = 4;  // K: choose among the first K converged attempts (>= 1)
+  // Wall clock of the whole search (s): no attempt starts after it and a
+  // running one stops (kStartSearchSeconds; a search on a 1000-joint chain
+  // had run for minutes).
+  double max_time_s = kStartSearchSeconds;
 };
 
 struct StartAttempt {
@@ -41,6 +49,9 @@ struct StartSearchResult {
   // smallest largest error ratio of the stack's tasks); else == chosen.
   int best = -1;
   std::vector<StartAttempt> attempts;
+  // max_time_s stopped the search: fewer attempts than the options allow,
+  // or the last one cut short (then the choice depends on the machine).
+  bool clock_cut = false;
 
   bool found() const { return chosen >= 0; }
 };

@@ -132,6 +132,10 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
       message << ", RCM error " << best.rcm_error << " m (rcm_error_max "
               << scenario.solver.rcm_error_max << " m)";
     }
+    if (search.clock_cut) {
+      message << "; the search stopped at its " << options.max_time_s << " s clock after "
+              << search.attempts.size() << " attempt(s)";
+    }
     throw InputError(message.str());
   }
   if (scenario.q0.size() != instance.model.num_joints()) {  // InstantiateScenario checks this
@@ -145,12 +149,19 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   Restoration restoration;
   restoration.Setup(problem);
   int iterations = 0;
-  if (!restoration.Run(instance.path.front(), q, iterations, [] { return false; })) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(kStartSearchSeconds));
+  const auto out_of_time = [&] { return std::chrono::steady_clock::now() >= deadline; };
+  if (!restoration.Run(instance.path.front(), q, iterations, out_of_time)) {
     problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);
     throw InputError(scenario.file + ": start: first_point: the solve of the first path point " +
-                     "from q0 did not converge in " + std::to_string(iterations) +
-                     " iterations (pose error " + FormatNumber(problem.pose_error()) +
-                     ", max_error " + FormatNumber(scenario.solver.max_error) + "; RCM error " +
+                     "from q0 did not converge in " + std::to_string(iterations) + " iterations" +
+                     (out_of_time()
+                          ? " (stopped at its " + FormatNumber(kStartSearchSeconds) + " s clock)"
+                          : std::string()) +
+                     " (pose error " + FormatNumber(problem.pose_error()) + ", max_error " +
+                     FormatNumber(scenario.solver.max_error) + "; RCM error " +
                      FormatNumber(problem.rcm_error()) + " m, rcm_error_max " +
                      FormatNumber(scenario.solver.rcm_error_max) + " m)");
   }

@@ -280,7 +280,24 @@ TEST(AutoStart, AnUnreachableTrocarIsAnInputErrorWithTheClosestAttempt) {
       SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front());
   EXPECT_FALSE(search.found());
   EXPECT_EQ(search.attempts.size(), 16u);
+  EXPECT_FALSE(search.clock_cut);
   ASSERT_GE(search.best, 0);
+}
+
+// The search has a clock: past it no attempt starts and a running one stops
+// (a 1000-joint chain's search had run for minutes, a helper's sweep).
+TEST(AutoStart, TheSearchStopsAtItsClock) {
+  Scenario scenario = LoadScenario(AutoFile());
+  scenario.rcm->trocar = Vector3(3.0, 3.0, 3.0);  // unreachable: every attempt fails
+  const ScenarioInstance instance = InstantiateScenario(scenario, 5);
+  StartSearchOptions options;
+  options.max_time_s = 0.0;
+  const StartSearchResult search =
+      SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
+  EXPECT_FALSE(search.found());
+  EXPECT_TRUE(search.clock_cut);
+  EXPECT_EQ(search.attempts.size(), 1u);  // the midpoints' attempt, stopped at once
+  EXPECT_LE(search.attempts[0].iterations, 1);
 }
 
 // q0 and `start` must agree, in files (tests/problems/scenario_test.cc has the
