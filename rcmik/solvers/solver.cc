@@ -96,8 +96,8 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
 // -K_r c, q <- q + qdot dt) and lets an inequality's clearance shrink by the
 // fraction damper x dt (J qdot >= -damper c). At 1 a step is Newton's; beyond
 // it each step overshoots: the error changes sign and falls only by the
-// factor |1 - gain x dt| (kc2_helix_rcm, hqp, unclocked: 12 iterations per
-// point at 1, 16 at 1.5, 54 at 1.9, 3400 at 1.999; wqp lost the RCM by 1 cm
+// factor |1 - gain x dt| (kc2_helix_rcm at 20 points, hqp, unclocked: 12
+// iterations per point at 1, 16 at 1.5, 54 at 1.9, 3400 at 1.999; wqp lost the RCM by 1 cm
 // at 1.99; dt = 2 stalled every point of kc1_helix_rcm), and an inequality
 // may be crossed. Objectives ask a rate, not a fraction.
 std::string CheckStepFractions(const Stack& stack, double dt) {
