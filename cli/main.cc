@@ -97,7 +97,9 @@ int main(int argc, char** argv) {
       "suite",
       "generated RCM scenario families on many robots, every solver off and on, on a "
       "thread pool and over MPI ranks: suite.json, suite.md and every case in --out");
-  suite->add_option("--suite", suite_args.suite, "suite file (default: data/suites/default.yaml)");
+  suite->add_option("--suite", suite_args.suite,
+                    "suite file (default: $RCMIK_DATA_DIR/suites/default.yaml; without the "
+                    "variable, the data directory rcmik was built with)");
   suite->add_option("--solvers", suite_args.solvers, "solver names (default: the suite file's)");
   suite->add_option("--cases", suite_args.cases, "cases per robot and family (>= 1)");
   suite->add_option("--seed", suite_args.seed, "suite seed (0 .. 2^32-1)");

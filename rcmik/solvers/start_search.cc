@@ -20,6 +20,12 @@ bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q) {
   return true;
 }
 
+std::chrono::steady_clock::time_point DeadlineAfter(double seconds) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(seconds));
+}
+
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,
                               const SolverSettings& settings, const Pose& X_BEd,
                               const StartSearchOptions& options,
@@ -38,9 +44,7 @@ StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometr
   // Past K converged attempts the search goes on (within max_restarts)
   // until one is clear of the limits.
   bool any_clear = false;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(options.max_time_s));
+  const auto deadline = DeadlineAfter(options.max_time_s);
   const auto out_of_time = [&] { return std::chrono::steady_clock::now() >= deadline; };
   for (int a = 0; a < attempts && (converged < compare || !any_clear); ++a) {
     if (a > 0 && out_of_time()) {

@@ -7,6 +7,7 @@
 // options, same attempts and the same choice.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -21,6 +22,9 @@ namespace rcmik {
 // The default wall clock of a start search (StartSearchOptions::max_time_s),
 // and of start: first_point's solve (s).
 inline constexpr double kStartSearchSeconds = 30.0;
+
+// steady_clock's now + `seconds`: the searches' clocks.
+std::chrono::steady_clock::time_point DeadlineAfter(double seconds);
 
 struct StartSearchOptions {
   std::uint32_t seed = JointSampler::kDefaultSeed;  // of the restarts

@@ -149,9 +149,7 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   Restoration restoration;
   restoration.Setup(problem);
   int iterations = 0;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(kStartSearchSeconds));
+  const auto deadline = DeadlineAfter(kStartSearchSeconds);
   const auto out_of_time = [&] { return std::chrono::steady_clock::now() >= deadline; };
   if (!restoration.Run(instance.path.front(), q, iterations, out_of_time)) {
     problem.Evaluate(q, instance.path.front(), /*with_tasks=*/false);

@@ -28,8 +28,8 @@ int AnswerRank(const SolveResult& r, const IkSolver& solver) {
 const char* WithinTolerancesMessage(SolveStatus status) {
   return status == SolveStatus::kFallback
              ? "the best answer is an NLP backend's restoration point"
-             : "the best answer met the tolerances when its attempt's budget ended; the "
-               "objective was not optimised to the end";
+             : "the best answer meets every tolerance but its attempt ended before it "
+               "converged (the objective was not optimised to the end)";
 }
 
 // How far an unconverged answer is from the tolerances, from the solver's
