@@ -677,6 +677,7 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) return;
     const double before = worst_ratio();
     if (before < 0.5) return;
+    const double inequality_limit = std::max(evaluation_->inequality_error_ratio(), 1.0);
     // The level with the largest ratio is the one these steps correct; the
     // levels above it stay within their bands (max(ratio, kPriorityBand)):
     // a step that only lowered the largest ratio had traded a met position
@@ -698,7 +699,14 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
     // Only while these levels agree: a step that does not lower their
     // largest error ratio, or drags a level above the one it corrects, is not taken.
-    if (!evaluation_->rcm_valid() || !(worst_ratio() < before)) return;
+    // Nor one that violates an inequality further than its tolerance and its
+    // value (the step's linearisation holds to first order only: hqp had
+    // ended a stalled point 0.19 mm across a plane on a wrist segment, a
+    // helper's sweep).
+    if (!evaluation_->rcm_valid() || !(worst_ratio() < before) ||
+        evaluation_->inequality_error_ratio() > inequality_limit) {
+      return;
+    }
     for (int j = 0; j < worst_level; ++j) {
       if (evaluation_->level_error_ratio(j) > std::max(level_ratios_[j], kPriorityBand)) return;
     }
@@ -722,8 +730,11 @@ void IkSolver::HoldTopLevel(const Pose& X_BEd, SolveResult& result) {
     }
     const bool clamped = TrialPoint(result.q, 0.0, /*with_top=*/true);
     evaluation_->Evaluate(q_trial_, X_BEd, /*with_tasks=*/false);
-    if (evaluation_->has_rcm() && !evaluation_->rcm_valid())
-      return;  // a step that closes the shaft
+    // Not a step that closes the shaft. The top level's step is taken where
+    // it presses an inequality (unlike HoldUpperLevels'): refusing it had
+    // left the RCM 5.6 mm off on a 12-joint snake, where taking it crosses a
+    // plane by 0.36 tolerances (a helper's sweep).
+    if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) return;
     result.limit_clamps += clamped ? 1 : 0;
     result.q = q_trial_;
   }

@@ -22,6 +22,7 @@
 #include "cli/track_command.h"
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
+#include "tests/support/require_solver.h"
 
 namespace rcmik {
 namespace {
@@ -103,6 +104,7 @@ class IkCommand : public ::testing::Test {
 // fails); the outcome is the status, and stderr stays empty. A prismatic
 // joint_1 of range 1e200 had printed some 200 lines (a helper's sweep).
 TEST_F(IkCommand, CeresDoesNotWriteToStderr) {
+  RCMIK_REQUIRE_SOLVER("ceres");
   std::stringstream urdf;
   urdf << std::ifstream(kUrdf).rdbuf();
   std::string text = urdf.str();

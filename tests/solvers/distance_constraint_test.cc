@@ -268,6 +268,33 @@ INSTANTIATE_TEST_SUITE_P(NlpObstacles, DistanceConstraintTest,
                                            Case{"ur5e_wrist_helix_rcm", "nlopt", true}),
                          CaseName);
 
+// A point that stalls (its position and axis cannot both be met, joints on
+// their limits) ends within about a tolerance of the wrist-segment plane:
+// the hold steps of the levels above the lowest take no step that violates
+// an inequality further (they had ended it 0.19 mm across; a helper's
+// sweep). The top level's hold may press it by a fraction of a tolerance
+// (IkSolver::HoldTopLevel), hence 2 tolerances here.
+TEST(DistanceConstraintHoldTest, AStalledPointsHoldStepsDoNotCrossAConstraint) {
+  for (const char* solver : {"hqp", "hqp3"}) {
+    const Tracked t = Track("test/desk20_segment_plane", solver);
+    ASSERT_EQ(t.refusal, "") << solver;
+    const Scenario& s = t.instance.scenario;
+    const KdlLinks kdl(s.chain.urdf, s.chain.base, s.chain.tip);
+    for (const PointRecord& p : t.result.points) {
+      const std::string where = std::string(solver) + " point " + std::to_string(p.index) + " (" +
+                                std::string(ToString(p.status)) + ")";
+      EXPECT_NE(p.status, SolveStatus::kConverged) << "the case no longer stalls: " << where;
+      double clearance = std::numeric_limits<double>::infinity();
+      for (const TaskSpec& spec : s.constraints) {
+        clearance = std::min(clearance, Clearance(kdl, p.q, spec));
+      }
+      EXPECT_GE(clearance, -2.0 * s.solver.max_error) << where;
+      EXPECT_LE(RcmError(kdl, p.q, *s.rcm, s.rcm->TrocarAt(p.index)), s.solver.rcm_error_max)
+          << where;
+    }
+  }
+}
+
 // The solvers without inequalities say so at setup, naming themselves.
 TEST(DistanceConstraintRefusalTest, SolversWithoutInequalitiesRefuseAtSetup) {
   for (const std::string solver : {"nsp", "ceres"}) {
