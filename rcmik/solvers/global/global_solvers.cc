@@ -24,6 +24,19 @@ int AnswerRank(const SolveResult& r, const IkSolver& solver) {
   return kNoAnswer;
 }
 
+// Whether an answer (rank, key) beats the best so far: in speed mode the
+// rank first, then the key (the finishing order); in the distance and
+// manipulability modes the mode's score first, since every answer meets
+// the tolerances (under race_distance a restoration point 0.4 rad from the
+// seed had lost to a converged answer 4.7 rad away, a helper's sweep), the
+// rank on a tie.
+bool Better(RaceMode mode, int rank, double key, int best_rank, double best_key) {
+  if (mode == RaceMode::kSpeed || key == best_key) {
+    return rank < best_rank || (rank == best_rank && key < best_key);
+  }
+  return key < best_key;
+}
+
 // The message of an answer of rank 1.
 const char* WithinTolerancesMessage(SolveStatus status) {
   return status == SolveStatus::kFallback
@@ -124,8 +137,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
     result.clock_cut |= attempt_.clock_cut;
     if (const int rank = AnswerRank(attempt_, *base_); rank < kNoAnswer) {
       const double score = Score(mode_, attempt_, seed_q_);
-      // A converged answer beats one within the tolerances, then the score decides.
-      const bool better = !found || rank < found_rank || (rank == found_rank && score < best_score);
+      const bool better = !found || Better(mode_, rank, score, found_rank, best_score);
       if (better) {
         best_q_ = attempt_.q;
         best_score = score;
@@ -331,9 +343,9 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   }
   target_ = nullptr;
 
-  // The winner: among the members that found an answer, a converged one
-  // before one within the tolerances (AnswerRank), then the first to finish
-  // (speed) or the best score.
+  // The winner: among the members that found an answer, the best by Better
+  // (speed: a converged one before one within the tolerances, then the
+  // first to finish; else the best score).
   int best = -1;
   double best_key = std::numeric_limits<double>::infinity();
   result.iterations = 0;
@@ -350,8 +362,7 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       best_key = key;
       continue;
     }
-    const int best_rank = members_[static_cast<std::size_t>(best)].rank;
-    if (rank < best_rank || (rank == best_rank && key < best_key)) {
+    if (Better(mode_, rank, key, members_[static_cast<std::size_t>(best)].rank, best_key)) {
       best = static_cast<int>(i);
       best_key = key;
     }

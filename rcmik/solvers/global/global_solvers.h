@@ -33,14 +33,16 @@
 // wrapper's budget through IkSolver::ShareBudget; a race's members also see
 // its stop flag.
 //
-// Answers: a converged attempt first; then one within every tolerance that
-// did not converge (`fallback`, an NLP backend's restoration point, or an
-// attempt whose own budget ended its optimisation of the objective there,
-// which keeps its status: the seed's attempt then ends the restarts in
-// speed mode instead of a restart's answer on another branch); then the
-// mode's score. Without an answer, the closest attempt's q (smallest
-// max(pose error / max_error, RCM error / rcm_error_max)) with `time_budget`
-// or `max_iterations`, whichever budget ended the restarts.
+// Answers: a converged attempt, or one within every tolerance that did not
+// converge (`fallback`, an NLP backend's restoration point, or an attempt
+// whose own budget ended its optimisation of the objective there, which
+// keeps its status: the seed's attempt then ends the restarts in speed mode
+// instead of a restart's answer on another branch). In speed mode a
+// converged answer comes first; in the distance and manipulability modes
+// the mode's score decides among all answers (the status on a tie).
+// Without an answer, the closest attempt's q (smallest max(pose error /
+// max_error, RCM error / rcm_error_max)) with `time_budget` or
+// `max_iterations`, whichever budget ended the restarts.
 //
 // Determinism: restart:<base> samples JointSampler(model, seed) from the
 // start for every Solve, so one target, seed and settings give the same
