@@ -486,7 +486,11 @@ class PySolver {
     solver_->SetTrocar(p);
   }
 
-  py::dict Solve(const py::handle& position, const py::handle& rotation, const py::handle& seed) {
+  // `carry`: start phase 2 from the state the last solve that met the
+  // tolerances left (IkSolver::Solve's `start`), as TrackPath passes it along
+  // a path; else afresh.
+  py::dict Solve(const py::handle& position, const py::handle& rotation, const py::handle& seed,
+                 bool carry) {
     Pose X_BEd = Pose::Identity();
     X_BEd.translation() = Point(position, "target_position");
     Matrix3 R;
@@ -516,7 +520,11 @@ class PySolver {
       // first, so a thread waiting here does not hold it.
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
-      solver_->Solve(X_BEd, q0, r);
+      solver_->Solve(X_BEd, q0, r, carry && has_carried_ ? &carried_ : nullptr);
+      if (r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback) {
+        carried_ = r.optimisation;
+        has_carried_ = true;
+      }
     }
     py::dict d;
     d["q"] = Array(r.q);
@@ -539,6 +547,8 @@ class PySolver {
   std::unique_ptr<IkSolver> solver_;
   std::optional<RcmGeometry> geometry_;  // its shaft frames: the seed check
   std::mutex mutex_;                     // Solve and SetTrocar, from any thread
+  OptimisationState carried_;            // of the last solve that met the tolerances
+  bool has_carried_ = false;
 };
 
 }  // namespace
@@ -626,14 +636,21 @@ PYBIND11_MODULE(_rcmik, m) {
       .def(
           "solve",
           [](py::handle self, const py::handle& position, const py::handle& rotation,
-             const py::handle& seed) {
-            return Constructed<PySolver>(self, "Solver").Solve(position, rotation, seed);
+             const py::handle& seed, const py::handle& carry) {
+            if (!IsBool(carry)) {
+              Fail("carry: expected True or False, got " + std::string(py::repr(carry)));
+            }
+            return Constructed<PySolver>(self, "Solver")
+                .Solve(position, rotation, seed, PyObject_IsTrue(carry.ptr()) == 1);
           },
           py::arg("target_position"), py::arg("target_rotation"), py::arg("seed"),
+          py::arg("carry") = false,
           "Solves one target pose from `seed` (n joint values, chain order): target_position "
           "[3] (m, base frame), target_rotation 3 x 3 (rows). Returns a dict: q, status, "
           "iterations, pose_error, rcm_error (m), manipulability, shaft_fraction (NaN without "
           "an rcm), solve_time_us, limit_clamps, limit_violation, clock_cut (the clock decided "
           "a stage: SolveResult::clock_cut), message. A failure is a status, never an "
-          "exception.");
+          "exception. carry=True starts the optimisation phase from the state (trust region, "
+          "curvature model) the last solve that met the tolerances left, as `track` carries it "
+          "from point to point of a path; by default each solve starts it afresh.");
 }

@@ -395,6 +395,48 @@ def test_solver_object(name, kc2_helix):
         solver.solve(target["position"], target["rotation"], outside)
 
 
+def test_solve_with_carry_is_track(tmp_path):
+    """solve(..., carry=True) over a path's targets, each seeded with the last
+    answer, is `track`, which carries the optimisation phase's state from
+    point to point: the same q at every point. Without it each solve starts
+    that phase afresh, and the q differ for some solver (a helper's sweep: a
+    Python loop could not reproduce track with the optimisation on)."""
+    chain = rcmik.load_chain(KC2, "base_link", "link_ee")
+    q0 = np.array(Q_KC2)
+    start = rcmik.kinematics(chain, q0)
+    rotation = np.array(start["rotation"])
+    positions = [np.array(start["position"]) + [0.0, 0.004 * i, 0.002 * i] for i in range(1, 7)]
+    # The rotation as a quaternion (qw, qx, qy, qz) for the path file.
+    w = 0.5 * np.sqrt(max(0.0, 1.0 + np.trace(rotation)))
+    quaternion = [w, (rotation[2, 1] - rotation[1, 2]) / (4 * w),
+                  (rotation[0, 2] - rotation[2, 0]) / (4 * w), (rotation[1, 0] - rotation[0, 1]) / (4 * w)]
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z,qw,qx,qy,qz\n" + "".join(
+        ",".join("%.17g" % v for v in list(p) + quaternion) + "\n" for p in positions))
+    scenario = rcmik.scenario_from_dict({
+        "chain": {"urdf": KC2, "base": "base_link", "tip": "link_ee"}, "q0": list(q0),
+        "path": {"type": "csv", "file": str(path)}, "solver": {"max_time_ms": 1.0e6}})
+    differs_without = []
+    for name in ("hqp", "hqp3", "nsp"):
+        tracked = rcmik.track(scenario, name, manipulability=True).points["q"]
+        for carry in (True, False):
+            solver = rcmik.Solver(name, chain, settings={"max_time_ms": 1.0e6})
+            seed, qs = q0, []
+            for position in positions:
+                result = solver.solve(position, rotation, seed, carry=carry)
+                qs.append(result["q"])
+                if result["status"] in ("converged", "fallback"):
+                    seed = result["q"]
+            gap = np.abs(np.array(qs) - tracked).max()
+            if carry:
+                assert gap < 1e-9, (name, gap)
+            else:
+                differs_without.append(gap > 1e-6)
+    assert any(differs_without), "the path no longer shows what carry changes"
+    with pytest.raises(ValueError, match="carry: expected True or False"):
+        solver.solve(positions[0], rotation, q0, carry="yes")
+
+
 def test_solver_with_a_stack_matches_command_line(tmp_path):
     """Solver(tasks=...) takes a scenario file's stack, as `rcmik ik --tasks`.
 
