@@ -100,6 +100,13 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
 // iterations per point at 1, 16 at 1.5, 54 at 1.9, 3400 at 1.999; wqp lost the RCM by 1 cm
 // at 1.99; dt = 2 stalled every point of kc1_helix_rcm), and an inequality
 // may be crossed. Objectives ask a rate, not a fraction.
+// The inequalities' error ratio a step from the evaluated q may reach: their
+// value there or their tolerance, whichever is larger (a step may not
+// violate a constraint further, phases 1-3).
+double InequalityLimit(const IkEvaluation& evaluation) {
+  return std::max(evaluation.inequality_error_ratio(), 1.0);
+}
+
 std::string CheckStepFractions(const Stack& stack, double dt) {
   const auto check = [&](const StackTask& t, const std::string& where) -> std::string {
     const double fraction = t.gain * dt;
@@ -513,7 +520,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       break;
     }
     const double merit = evaluation_->error_ratio();
-    const double start_inequality_ratio = evaluation_->inequality_error_ratio();
+    const double step_inequality_limit = InequalityLimit(*evaluation_);
     // Progress: the largest error ratio falls, or that of a level between
     // the top and the lowest blocking one while it is above its tolerance
     // (its correction goes on under a conflict below it, which holds the
@@ -645,7 +652,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
     }
     q_step_start_ = result.q;
     backtracks = 0;
-    inequality_limit = std::max(start_inequality_ratio, 1.0);
+    inequality_limit = step_inequality_limit;
     result.q = q_trial_;
     result.limit_clamps += clamped ? 1 : 0;
     trial_evaluated = has_top;
@@ -677,7 +684,7 @@ void IkSolver::HoldUpperLevels(const Pose& X_BEd, SolveResult& result) {
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) return;
     const double before = worst_ratio();
     if (before < 0.5) return;
-    const double inequality_limit = std::max(evaluation_->inequality_error_ratio(), 1.0);
+    const double inequality_limit = InequalityLimit(*evaluation_);
     // The level with the largest ratio is the one these steps correct; the
     // levels above it stay within their bands (max(ratio, kPriorityBand)):
     // a step that only lowered the largest ratio had traded a met position
@@ -792,7 +799,7 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
     const double limit = std::max(evaluation_->error_ratio(), kOptimisationBand);
     // The band is for the tasks: a hard inequality (a distance constraint)
     // may not be violated further than it is, or than its tolerance.
-    const double inequality_limit = std::max(evaluation_->inequality_error_ratio(), 1.0);
+    const double inequality_limit = InequalityLimit(*evaluation_);
     bool has_top = false;
     double max_alpha = 1.0;
     if (ComputeStep(result, /*split=*/false, has_top, max_alpha) != StepStatus::kOk) break;
