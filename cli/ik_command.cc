@@ -189,6 +189,8 @@ IkRun RunIk(const IkArguments& args) {
 
   IkRun run;
   run.solver = args.solver;
+  run.has_clearance = solver->problem().stack().Has("distance");
+  run.tolerance = args.tolerance;
   SolveResult result;
   for (int i = 0; i < count; ++i) {
     const VectorX& seed = seeds.empty() ? nominal : seeds[static_cast<std::size_t>(i)];
@@ -202,6 +204,7 @@ IkRun RunIk(const IkArguments& args) {
     record.rcm_error_m = result.rcm_error;
     record.manipulability = result.manipulability;
     record.shaft_fraction = ShaftFractionAt(model, rcm, result.q);
+    record.min_clearance_m = result.min_clearance;
     record.q = result.q;
     run.records.push_back(std::move(record));
   }
@@ -242,11 +245,23 @@ nlohmann::ordered_json IkSummaryJson(const IkRun& run) {
   j["statuses"] = statuses;
   j["solve_us"] = {{"mean", t.mean}, {"median", t.median}, {"p95", t.p95}, {"max", t.max}};
   j["restarts"] = {{"mean", targets > 0 ? restarts_sum / targets : 0.0}, {"max", restarts_max}};
+  if (run.has_clearance) {
+    double min_clearance = std::numeric_limits<double>::infinity();
+    int violations = 0;
+    for (const IkRecord& r : run.records) {
+      min_clearance = std::min(min_clearance, r.min_clearance_m);
+      violations += r.min_clearance_m < -run.tolerance ? 1 : 0;
+    }
+    j["min_clearance_m"] = std::isfinite(min_clearance) ? nlohmann::ordered_json(min_clearance)
+                                                        : nlohmann::ordered_json(nullptr);
+    j["clearance_violations"] = violations;
+  }
   return j;
 }
 
 void WriteIkResultsCsv(const IkRun& run, std::ostream& out) {
-  out << "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction";
+  out << "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction,"
+         "min_clearance_m";
   const Eigen::Index n = run.records.empty() ? 0 : run.records.front().q.size();
   for (Eigen::Index i = 0; i < n; ++i) out << ",q_" << i + 1;
   out << "\n" << std::setprecision(17);
@@ -254,6 +269,8 @@ void WriteIkResultsCsv(const IkRun& run, std::ostream& out) {
     out << r.index << ',' << ToString(r.status) << ',' << r.solve_us << ',' << r.restarts << ','
         << r.pose_error << ',' << r.rcm_error_m << ',' << r.manipulability << ',';
     if (std::isfinite(r.shaft_fraction)) out << r.shaft_fraction;  // empty without a trocar
+    out << ',';
+    if (run.has_clearance) out << r.min_clearance_m;  // empty without a distance task
     for (Eigen::Index i = 0; i < r.q.size(); ++i) out << ',' << r.q[i];
     out << "\n";
   }

@@ -51,11 +51,17 @@ struct IkRecord {
   // beyond the shaft's ends, which no task constrains), by forward
   // kinematics of q; NaN without a trocar or where the shaft is undefined.
   double shaft_fraction = std::numeric_limits<double>::quiet_NaN();
+  // The smallest clearance over the stack's distance tasks and constraints
+  // at q (distance minus min, m; negative: violated; SolveResult::min_clearance),
+  // +inf without any.
+  double min_clearance_m = std::numeric_limits<double>::infinity();
   VectorX q;
 };
 
 struct IkRun {
   std::string solver;
+  bool has_clearance = false;  // the stack has a distance task or constraint
+  double tolerance = 0.0;      // --tolerance, which a solved target meets
   std::vector<IkRecord> records;
 };
 
@@ -90,11 +96,14 @@ IkRun RunIk(const IkArguments& args);
 // The summary `rcmik ik` prints: solver, targets, solved (converged or
 // fallback: both meet the tolerances by forward kinematics), success_rate,
 // statuses (every status listed), solve_us {mean, median, p95, max},
-// restarts {mean, max}.
+// restarts {mean, max}; with a distance task or constraint also
+// min_clearance_m (the smallest over the targets, m) and clearance_violations
+// (targets more than the tolerance inside one), as track's summary.
 nlohmann::ordered_json IkSummaryJson(const IkRun& run);
 
 // results.csv: index,status,solve_us,restarts,pose_error,rcm_error_m,
-// manipulability,shaft_fraction (empty without a trocar),q_1..q_n.
+// manipulability,shaft_fraction (empty without a trocar),min_clearance_m
+// (empty without a distance task or constraint),q_1..q_n.
 void WriteIkResultsCsv(const IkRun& run, std::ostream& out);
 
 }  // namespace rcmik::cli

@@ -9,6 +9,7 @@
 #include "cli/kinematics_command.h"
 #include "cli/track_command.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/problems/number.h"
 #include "suite/suite_command.h"
 
 int main(int argc, char** argv) {
@@ -134,6 +135,38 @@ int main(int argc, char** argv) {
         option->check(not_empty);
       }
     }
+  }
+  // CLI11 reads 0x10 as 16 and 010 as 8 (hexadecimal and octal): a count
+  // is decimal digits, with an optional sign; leading zeros are dropped.
+  const CLI::Validator decimal_integer(
+      [](std::string& value) {
+        if (value.empty()) return std::string("must not be empty");
+        const std::size_t digits = value[0] == '+' || value[0] == '-' ? 1 : 0;
+        if (digits == value.size() ||
+            value.find_first_not_of("0123456789", digits) != std::string::npos) {
+          return "expected a decimal integer, got '" + value + "'";
+        }
+        const std::size_t first = std::min(value.find_first_not_of('0', digits), value.size() - 1);
+        value = (value[0] == '-' ? "-" : "") + value.substr(first);
+        return std::string();
+      },
+      "", "decimal integer");
+  // A number as scenario files and --q read it (ParseNumber: no hexadecimal).
+  const CLI::Validator decimal_number(
+      [](std::string& value) {
+        double parsed = 0.0;
+        return rcmik::ParseNumber(value, parsed) ? std::string()
+                                                 : "expected a decimal number, got '" + value + "'";
+      },
+      "", "decimal number");
+  for (CLI::Option* option :
+       {track_points_option, compare_points_option, suite->get_option("--cases"),
+        suite->get_option("--seed"), suite->get_option("--jobs")}) {
+    option->transform(decimal_integer);
+  }
+  for (CLI::Option* option :
+       {compare_max_time_option, ik->get_option("--max-time-ms"), ik->get_option("--tolerance")}) {
+    option->check(decimal_number);
   }
 
   // CLI11 calls a word that is no subcommand a missing one.

@@ -534,6 +534,7 @@ class PySolver {
     d["rcm_error"] = r.rcm_error;
     d["manipulability"] = r.manipulability;
     d["shaft_fraction"] = cli::ShaftFractionAt(*model_, geometry_, r.q);  // as ik's column
+    d["min_clearance"] = r.min_clearance;  // +inf without a distance task or constraint
     d["solve_time_us"] = r.solve_time_us;
     d["limit_clamps"] = r.limit_clamps;
     d["limit_violation"] = r.limit_violation;
@@ -648,7 +649,9 @@ PYBIND11_MODULE(_rcmik, m) {
           "Solves one target pose from `seed` (n joint values, chain order): target_position "
           "[3] (m, base frame), target_rotation 3 x 3 (rows). Returns a dict: q, status, "
           "iterations, pose_error, rcm_error (m), manipulability, shaft_fraction (NaN without "
-          "an rcm), solve_time_us, limit_clamps, limit_violation, clock_cut (the clock decided "
+          "an rcm), min_clearance (m, the smallest over the distance tasks and constraints, "
+          "negative inside one; inf without any), solve_time_us, limit_clamps, "
+          "limit_violation, clock_cut (the clock decided "
           "a stage: SolveResult::clock_cut), message. A failure is a status, never an "
           "exception. carry=True starts the optimisation phase from the state (trust region, "
           "curvature model) the last solve that met the tolerances left, as `track` carries it "

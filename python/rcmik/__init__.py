@@ -109,7 +109,8 @@ class Solver(_Solver):
     None: the solver's arrangement of the paper's tasks (`rcmik ik --tasks`
     reads the same). solve(target_position, target_rotation, seed) returns
     a dict: q, status, iterations, pose_error, rcm_error, manipulability,
-    shaft_fraction (NaN without an rcm), solve_time_us, limit_clamps,
+    shaft_fraction (NaN without an rcm), min_clearance (m; inf without a
+    distance task or constraint), solve_time_us, limit_clamps,
     limit_violation, clock_cut, message (Solver.solve's docstring).
     """
 

@@ -495,6 +495,15 @@ def test_solver_with_a_stack_matches_command_line(tmp_path):
                                          r"link 'nowhere'"):
         rcmik.Solver("hqp", chain, rcm, constraints=[dict(plane, frame="nowhere")])
 
+    # min_clearance: the tip's height over the plane z = 0.1 by forward
+    # kinematics of q; inf without a distance task or constraint.
+    raised = dict(plane, plane={"point": [0, 0, 0.1], "normal": [0, 0, 1]})
+    held = rcmik.Solver("hqp", chain, rcm, settings, constraints=[raised]).solve(
+        position, rotation, q0)
+    height = rcmik.kinematics(chain, held["q"])["position"][2] - 0.1
+    assert held["min_clearance"] == pytest.approx(height, abs=1e-12)
+    assert as_list["min_clearance"] == float("inf")
+
 
 INSERTION_URDF = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data",
                               "insertion_shaft_vanishes.urdf")

@@ -186,6 +186,15 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& base_link
           throw InputError(where + ": <limit> lower (" + digits(joint.lower) +
                            ") is above upper (" + digits(joint.upper) + ")");
         }
+        // urdfdom reads a missing lower or upper as 0, so a <limit> that
+        // gives only effort and velocity had locked the joint without a word
+        // (equal limits elsewhere lock it on purpose: a joint held at a value).
+        if (joint.lower == 0.0 && joint.upper == 0.0) {
+          throw InputError(where +
+                           ": <limit> lower and upper are both 0, as urdfdom reads them when "
+                           "they are missing: the joint could not move; give its range (rad or "
+                           "m), or make it a fixed joint");
+        }
       }
       if (uj->limits) {
         if (std::isnan(uj->limits->velocity) || uj->limits->velocity < 0.0) {

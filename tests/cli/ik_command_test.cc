@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -34,6 +35,20 @@ constexpr int kOk = 0, kUsage = 2, kInputFile = 3;
 
 const std::string kUrdf = std::string(RCMIK_DATA_DIR) + "/urdf/kc1.urdf";
 const char* const kQ0 = "0,-0.17,0,1.31,0,1.57,0,0,0";
+
+// A results.csv row's fields, and its q (KC-1's 9 joints, after the 9 columns before them).
+std::vector<std::string> ResultFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream row(line);
+  for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+  return fields;
+}
+
+VectorX ResultQ(const std::vector<std::string>& fields) {
+  VectorX q(9);
+  for (int k = 0; k < 9; ++k) q[k] = std::stod(fields.at(static_cast<std::size_t>(9 + k)));
+  return q;
+}
 
 struct CliRun {
   int exit_code = -1;
@@ -156,15 +171,15 @@ TEST_F(IkCommand, SolvesEveryTargetAndWritesResults) {
   std::ifstream csv(dir_ / "out" / "results.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(
-      header,
-      "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction,q_1,"
-      "q_2,q_3,q_4,q_5,q_6,q_7,q_8,q_9");
+  EXPECT_EQ(header,
+            "index,status,solve_us,restarts,pose_error,rcm_error_m,manipulability,shaft_fraction,"
+            "min_clearance_m,q_1,q_2,q_3,q_4,q_5,q_6,q_7,q_8,q_9");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
-    EXPECT_NE(line.find(",,"), std::string::npos) << "no shaft_fraction without --trocar: " << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 17) << line;
+    EXPECT_NE(line.find(",,,"), std::string::npos)
+        << "no shaft_fraction without --trocar, no clearance without a distance task: " << line;
   }
   EXPECT_EQ(rows, 2);
 }
@@ -189,13 +204,9 @@ TEST_F(IkCommand, NominalSeedAndRcmWithAnotherSolver) {
   std::string line;
   std::getline(results, line);
   while (std::getline(results, line)) {
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    ASSERT_EQ(fields.size(), 8u + 9u) << line;
-    VectorX q(9);
-    for (int k = 0; k < 9; ++k) q[k] = std::stod(fields[static_cast<std::size_t>(8 + k)]);
-    ForwardKinematics(model, data, q);
+    const std::vector<std::string> fields = ResultFields(line);
+    ASSERT_EQ(fields.size(), 9u + 9u) << line;
+    ForwardKinematics(model, data, ResultQ(fields));
     const Vector3 pre =
         data.X_BF[static_cast<std::size_t>(model.FrameIndex("interface_link"))].translation();
     const Vector3 post =
@@ -251,15 +262,11 @@ TEST_F(IkCommand, ATaskStackFromTheCommandLine) {
   std::getline(results, line);  // header: index,status,solve_us,restarts,pose_error,...
   for (const Vector3& target : positions) {
     ASSERT_TRUE(std::getline(results, line));
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    ASSERT_EQ(fields.size(), 8u + 9u) << line;
+    const std::vector<std::string> fields = ResultFields(line);
+    ASSERT_EQ(fields.size(), 9u + 9u) << line;
     EXPECT_EQ(fields[1], "converged") << line;
     EXPECT_GT(std::stod(fields[4]), 0.1) << "the rotation is not a task: " << line;
-    VectorX q(9);
-    for (int j = 0; j < 9; ++j) q[j] = std::stod(fields[static_cast<std::size_t>(8 + j)]);
-    ForwardKinematics(model, data, q);
+    ForwardKinematics(model, data, ResultQ(fields));
     const Pose& X = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
     EXPECT_LT((X.translation() - target).norm(), 1e-5) << line;
   }
@@ -278,6 +285,39 @@ TEST_F(IkCommand, ATaskStackFromTheCommandLine) {
                        "0], normal: [0, 0, 1]}}]'")),
               kUsage, "--constraints: constraints[0]: distance.frame: link 'nowhere'");
   ExpectError(Rcmik(Ik("--manipulability maybe")), kUsage, "--manipulability");
+}
+
+// With a distance constraint, results.csv's min_clearance_m is the tip's
+// height over the plane z = 0.1 by forward kinematics of its q, and the
+// summary gives the smallest and the targets inside it (track's keys).
+TEST_F(IkCommand, AConstraintsClearanceIsReported) {
+  const CliRun run =
+      Rcmik(Ik("--solver hqp --max-time-ms 2000 --constraints '[{type: distance, "
+               "frame: link_ee, plane: {point: [0, 0, 0.1], normal: [0, 0, 1]}}]' "
+               "--out " +
+               (dir_ / "out").string()));
+  ASSERT_EQ(run.exit_code, kOk) << run.err;
+  const Model model = Model::FromUrdfFile(kUrdf, "base_link", "link_ee");
+  Data data(model);
+  std::ifstream results(dir_ / "out" / "results.csv");
+  std::string line;
+  std::getline(results, line);
+  double smallest = std::numeric_limits<double>::infinity();
+  int rows = 0;
+  while (std::getline(results, line)) {
+    ++rows;
+    const std::vector<std::string> fields = ResultFields(line);
+    ASSERT_EQ(fields.size(), 9u + 9u) << line;
+    ForwardKinematics(model, data, ResultQ(fields));
+    const double height =
+        data.X_BF[static_cast<std::size_t>(model.tip_frame())].translation().z() - 0.1;
+    EXPECT_NEAR(std::stod(fields[8]), height, 1e-12) << line;
+    smallest = std::min(smallest, height);
+  }
+  EXPECT_EQ(rows, 2);
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_NEAR(j["min_clearance_m"].get<double>(), smallest, 1e-12);
+  EXPECT_EQ(j["clearance_violations"].get<int>(), smallest < -1e-5 ? 1 : 0);
 }
 
 // Shaft links whose origins coincide (a joint without offset between them)

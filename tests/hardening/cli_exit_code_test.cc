@@ -307,6 +307,17 @@ TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
   ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points 2000000000"),
               kUsage, "--points: must be between 1 and 1000000");
   ExpectError(Rcmik(dir, Track(scenario) + " --manipulability maybe"), kUsage, "--manipulability");
+  // CLI11 alone had read 0x10 as 16 and 010 as 8 points (hexadecimal, octal).
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points 0x10"), kUsage,
+              "--points: expected a decimal integer, got '0x10'");
+  const CliRun leading_zero = Rcmik(
+      dir, "track --scenario " + scenario + " --solver hqp --manipulability off --points 010");
+  EXPECT_EQ(leading_zero.exit_code, kOk) << leading_zero.err;
+  EXPECT_THAT(leading_zero.out, HasSubstr("\"points\": 10,"));
+  ExpectError(Rcmik(dir, "suite --jobs 0x2 --cases 1"), kUsage,
+              "--jobs: expected a decimal integer");
+  ExpectError(Rcmik(dir, "compare --max-time-ms 0x1p3"), kUsage,
+              "--max-time-ms: expected a decimal number, got '0x1p3'");
 }
 
 // Numerical failure is a status, not an error: exit 0 and the summary counts

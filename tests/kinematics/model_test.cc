@@ -243,6 +243,25 @@ TEST(ModelErrorTest, InvertedLimitsNameTheJoint) {
               AllOf(HasSubstr("j_inverted_prismatic"), HasSubstr(kSource)));
 }
 
+// urdfdom reads a <limit> without lower and upper as [0, 0]: refused, not a
+// joint locked without a word. Equal nonzero limits still hold a joint on purpose.
+TEST(ModelErrorTest, ALimitWithoutItsRangeNamesTheJoint) {
+  EXPECT_THAT(FromStringError(UrdfWithJoint(
+                  R"(<joint name="j_no_range" type="revolute"><parent link="mid"/>
+                  <child link="tip"/><axis xyz="0 0 1"/>
+                  <limit effort="10" velocity="1"/></joint>)")),
+              AllOf(HasSubstr("j_no_range"), HasSubstr("both 0"), HasSubstr(kSource)));
+  EXPECT_THAT(FromStringError(UrdfWithJoint(
+                  R"(<joint name="j_no_range_prismatic" type="prismatic"><parent link="mid"/>
+                  <child link="tip"/><axis xyz="1 0 0"/>
+                  <limit effort="10" velocity="1"/></joint>)")),
+              AllOf(HasSubstr("j_no_range_prismatic"), HasSubstr(kSource)));
+  const Model held = Model::FromUrdfString(
+      UrdfWithJoint(RevoluteJoint("j_held", "0 0 1", "0 0 0.1", "0.3", "0.3")), "base", "tip");
+  EXPECT_EQ(held.lower_limits()[0], 0.3);
+  EXPECT_EQ(held.upper_limits()[0], 0.3);
+}
+
 TEST(ModelErrorTest, PlanarAndFloatingJointsNameTheJoint) {
   EXPECT_THAT(FromStringError(UrdfWithJoint(
                   R"(<joint name="j_planar" type="planar"><parent link="mid"/>

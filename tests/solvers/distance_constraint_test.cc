@@ -33,6 +33,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 #include "tests/support/kdl_chain.h"
 
 namespace rcmik {
@@ -44,12 +45,7 @@ constexpr double kClearanceTolerance = 1e-6;  // m
 constexpr double kAgreement = 1e-9;
 
 // A data file, or one of tests/data ("test/<name>").
-std::string ScenarioFile(const std::string& name) {
-  if (name.rfind("test/", 0) == 0) {
-    return std::string(RCMIK_TEST_DATA_DIR) + name.substr(4) + ".yaml";
-  }
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 // ---- Link origins from the KDL chain (tests/support/kdl_chain.h) ----
 

@@ -24,14 +24,13 @@
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/qp/goldfarb_idnani.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {
 namespace {
 
-std::string ScenarioFile(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 // The cascade of the header in [u; s] at the solver's last evaluation;
 // returns each level's qdot and the largest |s_i| over the levels.

@@ -26,6 +26,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 
 namespace rcmik {
 namespace {
@@ -37,9 +38,7 @@ constexpr double kManipulabilityRatio = 0.9;  // of ipopt's average m
 const char* const kChains[] = {"ur5e_wrist", "panda_wrist", "iiwa_insertion", "xarm7_wrist3"};
 const char* const kKinds[] = {"helix_rcm", "lissajous"};
 
-std::string ScenarioFile(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 TrackResult RunScenario(const std::string& scenario_name, const std::string& solver_name,
                         bool manipulability) {

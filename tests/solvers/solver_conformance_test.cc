@@ -16,6 +16,7 @@
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 #include "tests/support/stack_of_types.h"
 
 namespace rcmik {
@@ -28,9 +29,7 @@ constexpr int kPathPoints = 15;
 // checks that no solve hangs, not how fast it is (speed is measured in bench/).
 constexpr double kTimeBudgetSlackMs = 1000.0;
 
-std::string ScenarioFile(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 bool WithinLimits(const Model& model, const VectorX& q) {
   return q.allFinite() && (q.array() >= model.lower_limits().array()).all() &&

@@ -1,6 +1,9 @@
-add_library(rcmik_test_support STATIC finite_difference.cc stack_of_types.cc synthetic_chain.cc)
+add_library(rcmik_test_support STATIC data_files.cc finite_difference.cc stack_of_types.cc
+                                      synthetic_chain.cc)
 target_link_libraries(rcmik_test_support PUBLIC rcmik::rcmik GTest::gtest)
 target_include_directories(rcmik_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rcmik_test_support PRIVATE RCMIK_DATA_DIR="${RCMIK_DATA_DIR}"
+                           RCMIK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rcmik_set_warnings(rcmik_test_support)
 
 # The Ipopt QP reference the in-house QP backend is checked against (tests and

@@ -19,6 +19,7 @@
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {
@@ -31,9 +32,7 @@ std::unique_ptr<IkSolver> MakeBackend(const std::string& name) {
   return nullptr;
 }
 
-std::string ScenarioFile(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 // Budgets of every test here: an iteration budget and a time budget so large
 // that it is never reached, so that the outcome does not depend on the speed
