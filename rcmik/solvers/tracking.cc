@@ -15,6 +15,7 @@
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/kinematics/rcm.h"
 #include "rcmik/problems/number.h"
+#include "rcmik/problems/stack.h"
 #include "rcmik/solvers/hqp/hierarchical_qp_solver.h"
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/seed_predictor.h"
@@ -170,6 +171,41 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance) {
   return TrackPath(solver, instance, StartConfiguration(instance));
 }
 
+namespace {
+// TrackPath's solver against the scenario: its chain, and an RCM on the
+// same shaft exactly when the scenario has one (a solver set up without the
+// RCM had tracked an RCM scenario "converged" with the shaft 54-78 mm off
+// the trocar, its RCM errors reported as 0).
+void CheckSolverForScenario(const IkSolver& solver, const ScenarioInstance& instance) {
+  const IkProblem& problem = solver.problem();
+  const std::string where = "TrackPath (" + instance.scenario.name + ", " +
+                            std::string(solver.name()) + "): the solver was set up ";
+  if (ChainLinks(problem.model()) != ChainLinks(instance.model)) {
+    throw InputError(
+        where + "for another chain (" + problem.model().base_link() + " -> " +
+        problem.model().tip_link() + ", " + std::to_string(problem.model().num_frames()) +
+        " frames) than the scenario's (" + instance.model.base_link() + " -> " +
+        instance.model.tip_link() + ", " + std::to_string(instance.model.num_frames()) +
+        " frames); SetupForScenario sets it up for the scenario");
+  }
+  if (problem.has_rcm() != instance.rcm.has_value()) {
+    throw InputError(where +
+                     (instance.rcm ? "without an RCM, and the scenario has one"
+                                   : "with an RCM, and the scenario has none") +
+                     "; SetupForScenario sets it up for the scenario");
+  }
+  if (instance.rcm && (problem.rcm()->pre_frame != instance.rcm->pre_frame ||
+                       problem.rcm()->post_frame != instance.rcm->post_frame)) {
+    const auto link = [&](int frame) {
+      return instance.model.frames()[static_cast<std::size_t>(frame)].link;
+    };
+    throw InputError(where + "with the shaft " + link(problem.rcm()->pre_frame) + " -> " +
+                     link(problem.rcm()->post_frame) + ", the scenario's is " +
+                     link(instance.rcm->pre_frame) + " -> " + link(instance.rcm->post_frame));
+  }
+}
+}  // namespace
+
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const VectorX& start) {
   const Model& model = instance.model;
   TrackResult result;
@@ -182,6 +218,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   s.has_clearance = solver.problem().stack().Has("distance");
   s.min_clearance_m = std::numeric_limits<double>::infinity();
 
+  CheckSolverForScenario(solver, instance);
   instance.model.CheckConfiguration(start, "start");
   VectorX seed = start;
   const bool common_seed = instance.scenario.seeding == SeedingMode::kCommon;
@@ -205,6 +242,10 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   Data data(model);  // for the shaft fraction at each returned q, outside the timing
   RcmState rcm_state(model);
   std::optional<RcmGeometry> at_point = instance.rcm;  // its trocar set per point
+  // The scenario's trocar, whatever the solver was set up with (a solver
+  // set up with another one had reported its own RCM errors, 7e-8 m where
+  // the scenario's trocar was 48 mm off the shaft; a helper's sweep).
+  if (rcm && !moving_trocar) solver.SetTrocar(rcm->TrocarAt(0));
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;

@@ -105,7 +105,10 @@ inline constexpr double kStartBudgetMs = 1e5;
 // the last two points met the tolerances, with the last solution moved by the
 // task-space part of the last motion (SeedPredictor,
 // rcmik/solvers/seed_predictor.h; its time counts in the point's solve_us).
-// `solver` must be set up for instance.model.
+// `solver` must be set up for the scenario's chain, with an RCM on its shaft
+// exactly when the scenario has one (SetupForScenario does it; throws
+// InputError otherwise); its trocar is set to the scenario's (at every point
+// for a moving one), and stays so after the call.
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
 // Same from `start`, StartConfiguration(instance) computed once by a caller
 // that tracks the scenario with several solvers (compare, suite): for

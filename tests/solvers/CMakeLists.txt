@@ -1,4 +1,4 @@
-rcmik_add_test(solver_conformance_test SOURCES solver_conformance_test.cc)
+rcmik_add_test(solver_conformance_test SOURCES solver_conformance_test.cc LIBS GTest::gmock)
 rcmik_add_test(robot_set_test SOURCES robot_set_test.cc)
 rcmik_add_test(conflict_test SOURCES conflict_test.cc)
 target_compile_definitions(conflict_test PRIVATE RCMIK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

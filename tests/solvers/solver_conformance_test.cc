@@ -1,5 +1,6 @@
 // One conformance suite for every registered solver: the same scenarios and
 // hostile inputs, checked on the returned q by forward kinematics.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +9,9 @@
 #include <sstream>
 #include <string>
 
+#include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/rcm.h"
 #include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/problems/stack.h"
@@ -17,6 +20,7 @@
 #include "rcmik/solvers/restoration.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/data_files.h"
+#include "tests/support/input_error_message.h"
 #include "tests/support/stack_of_types.h"
 
 namespace rcmik {
@@ -29,6 +33,8 @@ constexpr int kPathPoints = 15;
 // checks that no solve hangs, not how fast it is (speed is measured in bench/).
 constexpr double kTimeBudgetSlackMs = 1000.0;
 
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 using testing::ScenarioFile;
 
 bool WithinLimits(const Model& model, const VectorX& q) {
@@ -694,6 +700,50 @@ TEST(NullSpace, TakesTheJointLimitsItsSaturationKeeps) {
     EXPECT_EQ(constraint.points[i].q, without.points[i].q) << "point " << i;
   }
   EXPECT_EQ(without.summary.converged, without.summary.points);
+}
+
+// TrackPath measures the scenario, not the solver's setup: a solver set up
+// without the scenario's RCM, or for another chain, is refused (one without
+// the RCM had tracked kc1_helix_rcm "converged", the shaft 54-78 mm off the
+// trocar, its RCM errors 0), and one set up with another trocar tracks the
+// scenario's (it had reported 7e-8 m with the trocar 48 mm off).
+TEST(TrackPathTest, TheSolverMeetsTheScenariosRcm) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  scenario.solver.manipulability = false;
+  scenario.solver.max_time_ms = 1e5;  // the iterations decide
+  const ScenarioInstance instance = InstantiateScenario(scenario, 3);
+  auto without = CreateSolver("hqp");
+  without->Setup(instance.model, std::nullopt, instance.scenario.solver);
+  EXPECT_THAT(InputErrorMessage([&] { TrackPath(*without, instance); }),
+              AllOf(HasSubstr("TrackPath (kc1_helix_rcm, hqp)"),
+                    HasSubstr("without an RCM, and the scenario has one")));
+  const ScenarioInstance other =
+      InstantiateScenario(LoadScenario(ScenarioFile("kc2_helix_rcm")), 3);
+  auto kc2 = CreateSolver("hqp");
+  SetupForScenario(*kc2, other, other.scenario.solver);
+  EXPECT_THAT(InputErrorMessage([&] { TrackPath(*kc2, instance); }),
+              HasSubstr("for another chain"));
+
+  auto reference = CreateSolver("hqp");
+  SetupForScenario(*reference, instance, instance.scenario.solver);
+  const TrackResult expected = TrackPath(*reference, instance);
+  RcmGeometry moved = *instance.rcm;
+  moved.p_trocar_B += Vector3(0.0, 0.048, 0.0);
+  auto elsewhere = CreateSolver("hqp");
+  elsewhere->Setup(instance.model, moved, instance.scenario.solver,
+                   ScenarioStack(instance, elsewhere->default_layout()));
+  const TrackResult tracked = TrackPath(*elsewhere, instance);
+  ASSERT_EQ(tracked.points.size(), expected.points.size());
+  Data data(instance.model);
+  RcmState state(instance.model);
+  for (std::size_t i = 0; i < tracked.points.size(); ++i) {
+    EXPECT_EQ(tracked.points[i].q, expected.points[i].q) << "point " << i;
+    EXPECT_EQ(tracked.points[i].status, SolveStatus::kConverged) << "point " << i;
+    ForwardKinematics(instance.model, data, tracked.points[i].q);
+    ASSERT_TRUE(ComputeRcm(instance.model, data, *instance.rcm, state, /*with_jacobian=*/false));
+    EXPECT_LT(state.error, scenario.solver.rcm_error_max) << "point " << i;
+    EXPECT_EQ(tracked.points[i].rcm_error_m, state.error) << "point " << i;
+  }
 }
 
 }  // namespace
