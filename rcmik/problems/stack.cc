@@ -167,8 +167,6 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const SolverSettings& settings) {
   Stack stack;
   stack.chain_links = ChainLinks(context.model);
-  bool objective_above = false;  // an objective in a higher level
-  bool soft_above = false;       // a soft task (a posture, every joint's row) in a higher level
   // The entries given so far: one with the same type and fields as an
   // earlier one (weights and dampers aside) is the same task twice, its rows
   // repeated (dependent equality rows).
@@ -190,19 +188,6 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
       const TaskSpec& spec = levels[k][i];
       std::shared_ptr<const Task> task = MakeTask(spec, context, where);
       once(spec, where);
-      if (task->kind() != TaskKind::kObjective && objective_above) {
-        // An objective never stops asking: a task below it would get nothing.
-        throw InputError(where + ": '" + spec.type +
-                         "' is below an objective (manipulability); objectives go in the last "
-                         "levels");
-      }
-      if (soft_above) {
-        // Its rows fix every joint and it never blocks convergence: a strict
-        // solver gives a task below it nothing, and that task never converges.
-        throw InputError(where + ": '" + spec.type +
-                         "' is below a posture, which sets every joint: it would get nothing; a "
-                         "posture goes in the last levels");
-      }
       const TypeParameters paper = ParametersOf(*task, spec.damper, settings);
       if (!(paper.weight > 0.0)) {
         throw InputError(where + ": the weight of '" + spec.type + "' multiplies " +
@@ -210,10 +195,6 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                          " (a task of weight 0: leave it out)");
       }
       level.push_back(Configure(std::move(task), spec.weight, spec.damper, settings));
-    }
-    for (const StackTask& t : level) {
-      objective_above |= t.task->kind() == TaskKind::kObjective;
-      soft_above |= t.task->kind() == TaskKind::kEquality && !t.blocks_convergence();
     }
     stack.levels.push_back(std::move(level));
   }
@@ -230,16 +211,56 @@ Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     const std::string where = "constraints[" + std::to_string(i) + "]";
     std::shared_ptr<const Task> task = MakeTask(constraints[i], context, where);
-    if (task->kind() != TaskKind::kInequality) {
-      throw InputError(where + ": '" + constraints[i].type +
-                       "' is not an inequality; constraints are inequalities (put tasks in "
-                       "tasks:)");
-    }
-    once(constraints[i], where);
     stack.constraints.push_back(
         Configure(std::move(task), constraints[i].weight, constraints[i].damper, settings));
   }
+  const std::string problem = StackOrderProblem(
+      stack,
+      [](int k, int i) { return "tasks[" + std::to_string(k) + "][" + std::to_string(i) + "]"; },
+      [](int j) { return "constraints[" + std::to_string(j) + "]"; });
+  if (!problem.empty()) throw InputError(problem);
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    once(constraints[i], "constraints[" + std::to_string(i) + "]");
+  }
   return stack;
+}
+
+std::string StackOrderProblem(const Stack& stack,
+                              const std::function<std::string(int, int)>& task_where,
+                              const std::function<std::string(int)>& constraint_where) {
+  bool objective_above = false;  // an objective in a higher level
+  bool soft_above = false;       // a soft task (a posture, every joint's row) in a higher level
+  for (int k = 0; k < stack.num_levels(); ++k) {
+    const std::vector<StackTask>& level = stack.levels[static_cast<std::size_t>(k)];
+    for (int i = 0; i < static_cast<int>(level.size()); ++i) {
+      const Task& task = *level[static_cast<std::size_t>(i)].task;
+      const std::string named = task_where(k, i) + ": '" + std::string(task.type()) + "'";
+      if (task.kind() != TaskKind::kObjective && objective_above) {
+        // An objective never stops asking: a task below it would get nothing.
+        return named + " is below an objective (manipulability); objectives go in the last levels";
+      }
+      if (soft_above) {
+        // Its rows fix every joint and it never blocks convergence: a strict
+        // solver gives a task below it nothing, and that task never converges.
+        return named +
+               " is below a posture, which sets every joint: it would get nothing; a posture "
+               "goes in the last levels";
+      }
+    }
+    for (const StackTask& t : level) {
+      objective_above |= t.task->kind() == TaskKind::kObjective;
+      soft_above |= t.task->kind() == TaskKind::kEquality && !t.blocks_convergence();
+    }
+  }
+  for (int j = 0; j < static_cast<int>(stack.constraints.size()); ++j) {
+    const Task& task = *stack.constraints[static_cast<std::size_t>(j)].task;
+    if (task.kind() != TaskKind::kInequality) {
+      return constraint_where(j) + ": '" + std::string(task.type()) +
+             "' is not an inequality; constraints are inequalities (put tasks in the levels: a "
+             "scenario's tasks:)";
+    }
+  }
+  return {};
 }
 
 }  // namespace rcmik

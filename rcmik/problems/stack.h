@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,12 +76,22 @@ enum class StackLayout {
 Stack PaperStack(const Model& model, const std::string& shaft_from, const std::string& shaft_to,
                  const SolverSettings& settings, StackLayout layout = StackLayout::kTwoLevel);
 
+// The order rules of a stack, which BuildStack and IkSolver::Setup (for a
+// stack put together by hand) both apply: no task below a level with an
+// objective but objectives (an objective never stops asking: a task below it
+// gets nothing), none below a level with a posture (its rows set every
+// joint), every constraint an inequality. The first entry that breaks one,
+// named by `task_where(level, index)` or `constraint_where(index)`
+// ("tasks[1][0]", "level 1, task 0"), and why; empty if none.
+std::string StackOrderProblem(const Stack& stack,
+                              const std::function<std::string(int, int)>& task_where,
+                              const std::function<std::string(int)>& constraint_where);
+
 // A stack from a scenario's `tasks:` (levels of specs) and `constraints:`
 // (inequality specs); the gains of the paper's tasks come from `settings`
 // as in PaperStack, weights from the specs. Throws InputError naming the
 // entry ("tasks[1][0]", "constraints[0]") for an unknown type, a bad field,
-// an empty level, a constraint that is not an inequality, or an objective
-// above a non-objective task of a lower level.
+// an empty level, the same task twice, or a break of StackOrderProblem's rules.
 Stack BuildStack(const std::vector<std::vector<TaskSpec>>& levels,
                  const std::vector<TaskSpec>& constraints, const TaskBuildContext& context,
                  const SolverSettings& settings);

@@ -71,6 +71,16 @@ std::string CheckStackArguments(const Stack& stack, const Model& model,
   if (std::string message = FirstEntryProblem(stack, check_entry); !message.empty()) {
     return message;
   }
+  // BuildStack's order rules, for a stack put together by hand (a helper's
+  // sweep: an equality among the constraints had been held as c >= 0 per
+  // row, a pose below a posture stalled at 0.19).
+  if (std::string message = StackOrderProblem(
+          stack,
+          [](int k, int i) { return "level " + std::to_string(k) + ", task " + std::to_string(i); },
+          [](int j) { return "constraint " + std::to_string(j); });
+      !message.empty()) {
+    return message;
+  }
   const auto link = [&](int frame) { return model.frames()[static_cast<std::size_t>(frame)].link; };
   if (rcm && rcm_task == nullptr) {
     return "an RCM is given but no level holds the 'rcm' task: points would converge without "

@@ -248,6 +248,27 @@ TEST_P(HostileInputs, CallsThatDoNotFitTheSetupAreRefused) {
   nan_tolerance.levels[1][0].tolerance = kNaN;
   EXPECT_THAT(setup(instance.rcm, nan_tolerance),
               HasSubstr("level 1, task 0 ('pose'): the tolerance must be > 0"));
+  // BuildStack's order rules hold for a stack put together by hand (a
+  // helper's sweep: an equality among the constraints had been held as c >= 0
+  // per row, a pose below a posture had stalled at a pose error of 0.19).
+  Stack equality_constraint = paper;
+  equality_constraint.constraints.push_back(paper.levels[1][0]);
+  EXPECT_THAT(setup(instance.rcm, equality_constraint),
+              HasSubstr("constraint 0: 'pose' is not an inequality"));
+  TaskSpec rcm_entry, posture;
+  rcm_entry.type = "rcm";
+  posture.type = "posture";
+  posture.reference = VectorX::Zero(model.num_joints());
+  Stack below_posture =
+      BuildStack({{rcm_entry}, {posture}}, {},
+                 TaskBuildContext{model, "interface_link", "pitch_link_1"}, settings);
+  below_posture.levels.push_back(paper.levels[1]);
+  EXPECT_THAT(setup(instance.rcm, below_posture),
+              HasSubstr("level 2, task 0: 'pose' is below a posture"));
+  Stack below_objective = stack({{"rcm"}, {"manipulability"}}, "interface_link", "pitch_link_1");
+  below_objective.levels.push_back(paper.levels[1]);
+  EXPECT_THAT(setup(instance.rcm, below_objective),
+              HasSubstr("level 2, task 0: 'pose' is below an objective"));
   // An RcmGeometry set by hand with frames off the chain (it had crashed,
   // thrown bad_alloc or converged 0.58 m off).
   for (const auto& [pre, post] : {std::pair{3, 99}, {3, 15}, {-1, 5}, {-5, -2}, {5, 5}, {6, 4}}) {

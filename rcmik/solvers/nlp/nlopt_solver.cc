@@ -9,6 +9,15 @@ namespace rcmik {
 namespace {
 constexpr double kXtolRel = 1e-10;
 constexpr double kFtolRel = 1e-12;
+// The objective is scaled so that its gradient at the start is at most this
+// (infinity norm), as Ipopt's gradient-based scaling does (its
+// nlp_scaling_max_gradient, 100): SLSQP's first quasi-Newton model is the
+// identity, so its first step is the gradient itself, and an objective of
+// weight 1e6 had stopped at the seed after one evaluation, `converged` with
+// m unchanged (a helper's sweep). Scaling f leaves the NLP's optimum as it is.
+// (Measured on the 17 data files, manipulability on and off: their gradients
+// stay under 10, so every run there is as before.)
+constexpr double kMaxObjectiveGradient = 100.0;
 }  // namespace
 
 NloptSolver::NloptSolver() = default;
@@ -60,8 +69,8 @@ double NloptSolver::Objective(unsigned n, const double* x, double* grad, void* d
     return std::numeric_limits<double>::max();
   }
   if (self.TimeBudgetExceeded()) instance.opt->force_stop();
-  if (grad) Eigen::Map<VectorX>(grad, n) = instance.nlp.gradient();
-  return instance.nlp.objective();
+  if (grad) Eigen::Map<VectorX>(grad, n) = instance.objective_scale * instance.nlp.gradient();
+  return instance.objective_scale * instance.nlp.objective();
 }
 
 bool NloptSolver::EvaluateFor(Instance& instance, unsigned m, double* result, unsigned n,
@@ -108,6 +117,9 @@ void NloptSolver::Run(Instance& instance, const Pose& X_BEd, SolveResult& result
   evaluation_failed_ = false;
   result.message = "";
   if (!StartNlp(nlp, X_BEd, result)) return;
+  const double gradient = nlp.gradient().lpNorm<Eigen::Infinity>();
+  instance.objective_scale =
+      gradient > kMaxObjectiveGradient ? kMaxObjectiveGradient / gradient : 1.0;
   Eigen::Map<VectorX>(x_.data(), nlp.num_variables()) = result.q;
   // The point's budget (plus the objective callback's TimeBudgetExceeded check).
   opt.set_maxtime(std::max(1e-4, 1e-3 * settings().max_time_ms));

@@ -54,6 +54,7 @@ class NloptSolver final : public NlpSolverBase {
     NloptSolver* solver = nullptr;
     PointNlp nlp;
     std::unique_ptr<nlopt::opt> opt;
+    double objective_scale = 1.0;  // Run's, of f and its gradient (kMaxObjectiveGradient)
   };
   void SetupInstance(Instance& instance);
   void Run(Instance& instance, const Pose& X_BEd, SolveResult& result);

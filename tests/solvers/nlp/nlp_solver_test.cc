@@ -12,6 +12,7 @@
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
+#include "rcmik/kinematics/manipulability.h"
 #include "rcmik/solvers/nlp/ceres_solver.h"
 #include "rcmik/solvers/nlp/ipopt_solver.h"
 #include "rcmik/solvers/nlp/nlopt_solver.h"
@@ -837,6 +838,48 @@ TEST_P(NlpObjectiveOffTest, AStackObjectiveIsLeftAloneWithTheOptimisationOff) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, NlpObjectiveOffTest,
                          ::testing::Values("nlopt", "ceres", "ipopt"));
+
+// An objective's weight scales f, not its optimum: [[manipulability]] alone
+// at weight 1e6 ends at least as high in m as at weight 1 (where the pull
+// toward the seed weighs more). Before, nlopt stopped at the seed after one
+// evaluation, `converged` with m unchanged (SLSQP's first step is the
+// gradient, 1e6 there; a helper's sweep); the objective is now scaled as
+// Ipopt scales it (its gradient at the start at most 100).
+class NlpObjectiveWeightTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpObjectiveWeightTest, AHeavyObjectiveIsStillOptimised) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_lissajous"));
+  UseTestBudgets(scenario);
+  scenario.solver.manipulability = true;
+  TaskSpec manipulability;
+  manipulability.type = "manipulability";
+  const ScenarioInstance start = InstantiateScenario(scenario, 2);
+  const Model& model = start.model;
+  Data data(model);
+  ForwardKinematics(model, data, scenario.q0);
+  Matrix6X J(6, model.num_joints());
+  FrameJacobian(model, data, model.tip_frame(), J);
+  const double seed_m = Manipulability(J);
+  std::vector<double> m;
+  for (const double weight : {1.0, 1e6}) {
+    manipulability.weight = weight;
+    scenario.tasks = {{manipulability}};
+    const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+    std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
+    SetupForScenario(*solver, instance, instance.scenario.solver);
+    SolveResult result;
+    solver->Solve(data.X_BF[model.tip_frame()], scenario.q0, result);
+    EXPECT_EQ(result.status, SolveStatus::kConverged) << GetParam() << ", weight " << weight;
+    m.push_back(result.manipulability);
+  }
+  EXPECT_GT(m[0], seed_m + 1e-3) << GetParam();
+  EXPECT_GE(m[1], m[0] - 1e-6) << GetParam() << ": weight 1e6 against 1 (seed m " << seed_m << ")";
+}
+
+// Not ceres, whose objective is a soft residual beside the tasks' (docs/
+// nlp_solvers.md): there the weight trades m against them (measured: m 0.4800
+// at weight 1, 0.4747 at 1e6, both converged).
+INSTANTIATE_TEST_SUITE_P(Backends, NlpObjectiveWeightTest, ::testing::Values("nlopt", "ipopt"));
 
 }  // namespace
 }  // namespace rcmik
