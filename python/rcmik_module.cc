@@ -396,6 +396,9 @@ SolverSettings SettingsFromDict(const py::dict& d) {
            "objective_curvature)");
     }
   }
+  // Before the stack is built from them (a K_t1 of -1 had been refused as
+  // "0 would leave the RCM task out", by the stack; a helper's sweep).
+  if (const std::string message = s.Validate(); !message.empty()) Fail("settings." + message);
   return s;
 }
 

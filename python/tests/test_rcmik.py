@@ -233,6 +233,12 @@ def test_bad_input_raises_value_error():
     rcmik.Solver("hqp", chain, settings={"gains": {"K_t1": 2.0}, "max_iterations": 50})
     with pytest.raises(ValueError, match="K_d1"):
         rcmik.Solver("hqp", chain, settings={"gains": {"K_d1": 0.0}})
+    # Checked before the stack is built from them (it had said "0 would leave
+    # the RCM task out" for -1 and NaN).
+    with pytest.raises(ValueError, match=r"settings\.gains\.K_t2 must be a finite number >= 0"):
+        rcmik.Solver("hqp", chain, settings={"gains": {"K_t2": -1.0}})
+    with pytest.raises(ValueError, match=r"settings\.gains\.K_t2 must be a finite number >= 0"):
+        rcmik.Solver("hqp", chain, settings={"gains": {"K_t2": float("nan")}})
     with pytest.raises(ValueError, match="max_time_ms"):
         rcmik.Solver("hqp", chain, settings={"max_time_ms": -1.0})
     with pytest.raises(ValueError, match="solver: "):

@@ -15,6 +15,21 @@ RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_li
     throw InputError(model.source() + ": shaft link '" + post_link +
                      "' must come after shaft link '" + pre_link + "' on the chain");
   }
+  // Only fixed joints between the shaft links: their origins are a fixed
+  // offset apart, and without one the shaft line is undefined at every q
+  // (every solve had ended numerical_error; a helper's sweep).
+  Pose X_pre_post = Pose::Identity();
+  bool movable = false;
+  for (int k = rcm.post_frame; k > rcm.pre_frame; k = model.frames()[k].parent) {
+    movable |= model.frames()[k].joint_index >= 0;
+    X_pre_post = model.frames()[k].X_PJ * X_pre_post;
+  }
+  if (!movable && !(X_pre_post.translation().norm() >= kMinShaftLength)) {
+    throw InputError(model.source() + ": shaft links '" + pre_link + "' and '" + post_link +
+                     "' have the same origin at every configuration (only fixed joints without "
+                     "an offset between them): the shaft line is undefined; choose links whose "
+                     "origins lie apart on the shaft");
+  }
   if (!p_trocar_B.allFinite()) throw InputError("trocar position is not finite");
   rcm.p_trocar_B = p_trocar_B;
   rcm.pre_link = pre_link;

@@ -181,7 +181,8 @@ TEST(CliRcmTest, CoincidentShaftFrames) {
   ExpectError(Rcmik(dir, "kinematics --urdf " + urdf +
                              " --base base --tip tip --q 0,0,0,0,0,0,0,0 --trocar 0,0,0.35 "
                              "--shaft-from shaft_a --shaft-to shaft_b"),
-              kUsage, "the shaft links 'shaft_a' and 'shaft_b' have coincident origins");
+              kInputFile,
+              "shaft links 'shaft_a' and 'shaft_b' have the same origin at every configuration");
 }
 
 // ---- Scenario files through `rcmik track` ----

@@ -155,7 +155,7 @@ TEST(RcmInputTest, WithoutQ0OnlyShaftLinksThatAlwaysCoincideAreRefused) {
                 "path: {type: helix, center: [0.0, 0.0, 0.8], radius: 0.01, points: 10,\n"
                 "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
   EXPECT_THAT(InputErrorMessage([&] { LoadScenario(fixed); }),
-              HasSubstr("coincide at the joint-range midpoints"));
+              HasSubstr("have the same origin at every configuration"));
   dir.Write("symmetric.urdf", R"(<robot name="insertion">
   <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>

@@ -366,24 +366,23 @@ TEST_P(HostileInputs, SingularAndOutOfLimitSeeds) {
         /*must_fail=*/false);
 }
 
-// A model whose shaft frames always coincide, given to the solver directly
-// (LoadScenario rejects it): the RCM is undefined, so no solve converges.
-TEST_P(HostileInputs, CoincidentShaftFramesAreNotConverged) {
+// A model whose shaft frames always coincide (only a fixed joint without an
+// offset between them): the RCM is undefined at every q. FromLinks refuses
+// the links, and Setup a geometry set by hand on them (every solve had ended
+// numerical_error; a helper's sweep).
+TEST_P(HostileInputs, CoincidentShaftFramesAreRefused) {
   const Model model =
       Model::FromUrdfString(testing::CoincidentShaftUrdf(), "base", "tip", "coincident.urdf");
-  const RcmGeometry rcm =
-      RcmGeometry::FromLinks(model, "shaft_a", "shaft_b", Vector3(0.0, 0.05, 0.75));
-  SolverSettings settings;
-  settings.max_time_ms = kBudgetMs;
-  auto solver = CreateSolver(GetParam());
-  solver->Setup(model, rcm, settings);
-  Pose target = Pose::Identity();
-  target.translation() = Vector3(0.0, 0.0, 0.8);
-  SolveResult result;
-  solver->Solve(target, VectorX::Zero(8), result);
-  EXPECT_NE(result.status, SolveStatus::kConverged);
-  EXPECT_TRUE(WithinLimits(model, result.q));
-  EXPECT_LT(result.solve_time_us, 1e3 * (kBudgetMs + kSlackMs));
+  EXPECT_THAT(InputErrorMessage([&] {
+                RcmGeometry::FromLinks(model, "shaft_a", "shaft_b", Vector3(0.0, 0.05, 0.75));
+              }),
+              HasSubstr("have the same origin at every configuration"));
+  RcmGeometry rcm;
+  rcm.pre_frame = model.FrameIndex("shaft_a");
+  rcm.post_frame = model.FrameIndex("shaft_b");
+  rcm.p_trocar_B = Vector3(0.0, 0.05, 0.75);
+  EXPECT_THAT(InputErrorMessage([&] { CreateSolver(GetParam())->Setup(model, rcm, {}); }),
+              HasSubstr("have the same origin at every configuration"));
 }
 
 // tests/data/insertion_arm.urdf: its shaft frames coincide where the
