@@ -251,6 +251,7 @@ void IpoptSolver::SetupInstance(Instance& instance, PointNlp& nlp) {
   o.SetNumericValue("tol", options_.tol);
   o.SetNumericValue("constr_viol_tol", 1e-9);
   o.SetIntegerValue("acceptable_iter", 0);
+  o.SetNumericValue("theta_max_fact", options_.theta_max_fact);
   // Keep the start: push it at most 1e-8 into the interior (default 1e-2).
   o.SetNumericValue("bound_push", 1e-8);
   o.SetNumericValue("bound_frac", 1e-8);

@@ -70,6 +70,14 @@ struct IpoptOptions {
   // Start from the previous converged solve's multipliers.
   bool warm_start = true;
   int limited_memory_max_history = 6;  // Ipopt's default
+  // The filter's bound on the constraint violation, theta_max = theta_max_fact
+  // max(1, theta(start)) (Wachter and Biegler 2006, sec. 2.3; Ipopt's default
+  // 1e4): a path point starts near the constraints (the last point's q), and
+  // under the default Ipopt took a 2.4 rad Newton step that left them by 1.6
+  // and never came back (a helper's sweep: a prismatic extension whose optimum
+  // is at its bound 0, 0 of 30 points converged; with 0.1 all 30, and on the
+  // 17 data files the same converged counts and avg m).
+  double theta_max_fact = 0.1;
 };
 
 // Thread safety: every call into Ipopt in the process (set-up, solve, the

@@ -839,6 +839,30 @@ TEST_P(NlpObjectiveOffTest, AStackObjectiveIsLeftAloneWithTheOptimisationOff) {
 INSTANTIATE_TEST_SUITE_P(Backends, NlpObjectiveOffTest,
                          ::testing::Values("nlopt", "ceres", "ipopt"));
 
+// An optimum on a prismatic bound after the wrist (tests/data/
+// extension_line_rcm.yaml: m rises as the extension goes to 0, its lower
+// bound): every point converges. Before, Ipopt's filter (theta_max_fact 1e4)
+// took a 2.4 rad Newton step that left the constraints by 1.6 and never came
+// back: the first point ended `fallback` after 220 iterations (0 of 30 points
+// converged on a helper's 30-point path under the default clock).
+class NlpExtensionBoundTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NlpExtensionBoundTest, OptimumOnTheExtensionsBoundConverges) {
+  Scenario scenario = LoadScenario(ScenarioFile("test/extension_line_rcm"));
+  UseTestBudgets(scenario);
+  const ScenarioInstance instance = InstantiateScenario(scenario);
+  std::unique_ptr<IkSolver> solver = MakeBackend(GetParam());
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  const TrackResult result = TrackPath(*solver, instance);
+  for (const PointRecord& p : result.points) {
+    EXPECT_EQ(p.status, SolveStatus::kConverged)
+        << GetParam() << ", point " << p.index << ": " << p.iterations << " iterations";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, NlpExtensionBoundTest,
+                         ::testing::Values("nlopt", "ceres", "ipopt"));
+
 // An objective's weight scales f, not its optimum: [[manipulability]] alone
 // at weight 1e6 ends at least as high in m as at weight 1 (where the pull
 // toward the seed weighs more). Before, nlopt stopped at the seed after one
