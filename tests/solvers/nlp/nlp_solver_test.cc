@@ -901,8 +901,8 @@ TEST_P(NlpObjectiveWeightTest, AHeavyObjectiveIsStillOptimised) {
 }
 
 // Not ceres, whose objective is a soft residual beside the tasks' (docs/
-// nlp_solvers.md): there the weight trades m against them (measured: m 0.4800
-// at weight 1, 0.4747 at 1e6, both converged).
+// nlp_solvers.md): there the weight trades m against them (measured: m 1.107
+// at weight 1, 0.897 at 1e6, both converged; ipopt and nlopt 1.139, 1.141).
 INSTANTIATE_TEST_SUITE_P(Backends, NlpObjectiveWeightTest, ::testing::Values("nlopt", "ipopt"));
 
 }  // namespace
