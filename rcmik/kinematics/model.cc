@@ -247,6 +247,29 @@ std::vector<std::string> Model::joint_names() const {
   return names;
 }
 
+bool Model::SameKinematics(const Model& other) const {
+  if (this == &other) return true;
+  if (frames_.size() != other.frames_.size() || joints_.size() != other.joints_.size()) {
+    return false;
+  }
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const Frame &a = frames_[k], &b = other.frames_[k];
+    if (a.link != b.link || a.joint != b.joint || a.parent != b.parent ||
+        a.joint_index != b.joint_index || a.axis_J != b.axis_J ||
+        a.X_PJ.matrix() != b.X_PJ.matrix()) {
+      return false;
+    }
+  }
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const Joint &a = joints_[j], &b = other.joints_[j];
+    if (a.name != b.name || a.type != b.type || a.lower != b.lower || a.upper != b.upper ||
+        a.max_velocity != b.max_velocity || a.frame != b.frame) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void Model::CheckConfiguration(const Eigen::Ref<const VectorX>& q, const std::string& what) const {
   if (q.size() != num_joints()) {
     throw InputError(what + ": expected " + std::to_string(num_joints()) + " joint values (" +

@@ -71,6 +71,12 @@ class Model {
   // Throws InputError naming `what` if q has the wrong size or a non-finite value.
   void CheckConfiguration(const Eigen::Ref<const VectorX>& q, const std::string& what) const;
 
+  // The same chain as `other`, bit for bit: its frames' links, joints,
+  // origins and axes, and its joints' types and limits (the source aside).
+  // Links of the same names alone do not say it: a URDF with one origin 4 cm
+  // longer had been taken for a scenario's chain (a helper's sweep).
+  bool SameKinematics(const Model& other) const;
+
  private:
   Model() = default;
   std::string source_;

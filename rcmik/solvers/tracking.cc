@@ -180,13 +180,14 @@ void CheckSolverForScenario(const IkSolver& solver, const ScenarioInstance& inst
   const IkProblem& problem = solver.problem();
   const std::string where = "TrackPath (" + instance.scenario.name + ", " +
                             std::string(solver.name()) + "): the solver was set up ";
-  if (ChainLinks(problem.model()) != ChainLinks(instance.model)) {
+  if (!problem.model().SameKinematics(instance.model)) {
     throw InputError(
         where + "for another chain (" + problem.model().base_link() + " -> " +
         problem.model().tip_link() + ", " + std::to_string(problem.model().num_frames()) +
         " frames) than the scenario's (" + instance.model.base_link() + " -> " +
         instance.model.tip_link() + ", " + std::to_string(instance.model.num_frames()) +
-        " frames); SetupForScenario sets it up for the scenario");
+        " frames; or the same links with other origins, axes or limits); SetupForScenario "
+        "sets it up for the scenario");
   }
   if (problem.has_rcm() != instance.rcm.has_value()) {
     throw InputError(where +
@@ -215,7 +216,17 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   s.manipulability = solver.settings().manipulability;
   s.points = static_cast<int>(instance.path.size());
   s.min_manipulability = std::numeric_limits<double>::infinity();
-  s.has_clearance = solver.problem().stack().Has("distance");
+  // The scenario's clearance at each returned q, by its own stack: a solver
+  // set up without the scenario's constraints had reported none (7 points
+  // 7.4 mm inside the sphere of kc1_helix_sphere, "converged"; a helper's sweep).
+  const std::optional<Stack> scenario_stack = ScenarioStack(instance, solver.default_layout());
+  s.has_clearance = scenario_stack && scenario_stack->Has("distance");
+  std::optional<IkProblem> clearance_problem;
+  std::optional<IkEvaluation> clearance;
+  if (s.has_clearance) {
+    clearance_problem.emplace(model, instance.rcm, solver.settings(), scenario_stack);
+    clearance.emplace(*clearance_problem);
+  }
   s.min_clearance_m = std::numeric_limits<double>::infinity();
 
   CheckSolverForScenario(solver, instance);
@@ -271,7 +282,11 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     p.limit_violation = solve.limit_violation;
     p.limit_clamps = solve.limit_clamps;
     p.clock_cut = solve.clock_cut;
-    p.min_clearance_m = solve.min_clearance;
+    p.min_clearance_m = std::numeric_limits<double>::infinity();
+    if (clearance && solve.q.allFinite()) {
+      clearance->Evaluate(solve.q, instance.path[i], /*with_tasks=*/false);
+      p.min_clearance_m = clearance->min_clearance();
+    }
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
     p.shaft_fraction = std::numeric_limits<double>::quiet_NaN();

@@ -723,6 +723,25 @@ TEST(TrackPathTest, TheSolverMeetsTheScenariosRcm) {
   SetupForScenario(*kc2, other, other.scenario.solver);
   EXPECT_THAT(InputErrorMessage([&] { TrackPath(*kc2, instance); }),
               HasSubstr("for another chain"));
+  // The same links, joint_4's origin 4 cm further: another chain too (by the
+  // link names alone it had been taken, its errors reported as the scenario's,
+  // with the RCM 32 mm off by the scenario's model).
+  std::ifstream file(std::string(RCMIK_DATA_DIR) + "/urdf/kc1.urdf");
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string urdf = text.str();
+  const std::string origin = R"(<origin xyz="0 0.006375 -0.21038")";
+  const std::size_t at = urdf.find(origin, urdf.find(R"(<joint name="joint_4")"));
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, origin.size(), R"(<origin xyz="0 0.006375 -0.25038")");
+  const Model longer = Model::FromUrdfString(urdf, "base_link", "link_ee", "kc1, joint_4 longer");
+  auto on_longer = CreateSolver("hqp");
+  on_longer->Setup(
+      longer,
+      RcmGeometry::FromLinks(longer, "interface_link", "pitch_link", instance.rcm->p_trocar_B),
+      instance.scenario.solver);
+  EXPECT_THAT(InputErrorMessage([&] { TrackPath(*on_longer, instance); }),
+              HasSubstr("for another chain"));
 
   auto reference = CreateSolver("hqp");
   SetupForScenario(*reference, instance, instance.scenario.solver);
@@ -743,6 +762,29 @@ TEST(TrackPathTest, TheSolverMeetsTheScenariosRcm) {
     ASSERT_TRUE(ComputeRcm(instance.model, data, *instance.rcm, state, /*with_jacobian=*/false));
     EXPECT_LT(state.error, scenario.solver.rcm_error_max) << "point " << i;
     EXPECT_EQ(tracked.points[i].rcm_error_m, state.error) << "point " << i;
+  }
+}
+
+// The clearance TrackPath reports is the scenario's constraints' at each
+// returned q, whatever the solver was set up with: one set up without
+// kc1_helix_sphere's sphere had reported no clearance at all, where 7 of its
+// "converged" points had the shaft 7.4 mm inside the 3 mm (a helper's sweep).
+TEST(TrackPathTest, TheClearanceIsTheScenariosConstraints) {
+  Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_sphere"));
+  scenario.solver.manipulability = false;
+  scenario.solver.max_time_ms = 1e5;  // the iterations decide
+  const ScenarioInstance instance = InstantiateScenario(scenario);
+  auto without = CreateSolver("hqp");
+  without->Setup(instance.model, instance.rcm, instance.scenario.solver);  // the paper's stack
+  const TrackResult tracked = TrackPath(*without, instance);
+  EXPECT_TRUE(tracked.summary.has_clearance);
+  EXPECT_GT(tracked.summary.clearance_violations, 0);
+  auto held = CreateSolver("hqp");
+  SetupForScenario(*held, instance, instance.scenario.solver);
+  const TrackResult kept = TrackPath(*held, instance);
+  EXPECT_EQ(kept.summary.clearance_violations, 0);
+  for (const PointRecord& p : kept.points) {
+    EXPECT_TRUE(std::isfinite(p.min_clearance_m)) << "point " << p.index;
   }
 }
 
