@@ -1,5 +1,6 @@
 #include "rcmik/kinematics/rcm.h"
 
+#include <cmath>
 #include <limits>
 
 #include "rcmik/kinematics/input_error.h"
@@ -15,20 +16,31 @@ RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_li
     throw InputError(model.source() + ": shaft link '" + post_link +
                      "' must come after shaft link '" + pre_link + "' on the chain");
   }
-  // Only fixed joints between the shaft links: their origins are a fixed
-  // offset apart, and without one the shaft line is undefined at every q
-  // (every solve had ended numerical_error; a helper's sweep).
-  Pose X_pre_post = Pose::Identity();
-  bool movable = false;
-  for (int k = rcm.post_frame; k > rcm.pre_frame; k = model.frames()[k].parent) {
-    movable |= model.frames()[k].joint_index >= 0;
-    X_pre_post = model.frames()[k].X_PJ * X_pre_post;
+  // Shaft links whose origins coincide at every q (only fixed joints
+  // without an offset between them, or revolute ones about the origin):
+  // the shaft line is undefined everywhere (every solve had ended
+  // numerical_error; a helper's sweep). Tried at three configurations
+  // spread over the joint ranges (rad for continuous joints).
+  const int n = model.num_joints();
+  Data data(model);
+  bool apart = false;
+  for (const double fraction : {0.31, 0.57, 0.83}) {
+    VectorX q(n);
+    for (int j = 0; j < n; ++j) {
+      const double lower = model.lower_limits()[j], upper = model.upper_limits()[j];
+      q[j] = std::isfinite(lower) && std::isfinite(upper) ? lower + fraction * (upper - lower)
+                                                          : 4.0 * fraction;
+    }
+    ForwardKinematics(model, data, q);
+    const Vector3 p_s =
+        data.X_BF[rcm.post_frame].translation() - data.X_BF[rcm.pre_frame].translation();
+    apart |= p_s.norm() >= kMinShaftLength;
   }
-  if (!movable && !(X_pre_post.translation().norm() >= kMinShaftLength)) {
+  if (!apart) {
     throw InputError(model.source() + ": shaft links '" + pre_link + "' and '" + post_link +
                      "' have the same origin at every configuration (only fixed joints without "
-                     "an offset between them): the shaft line is undefined; choose links whose "
-                     "origins lie apart on the shaft");
+                     "an offset, or revolute joints about that origin, between them): the shaft "
+                     "line is undefined; choose links whose origins lie apart on the shaft");
   }
   if (!p_trocar_B.allFinite()) throw InputError("trocar position is not finite");
   rcm.p_trocar_B = p_trocar_B;

@@ -320,9 +320,10 @@ TEST_F(IkCommand, AConstraintsClearanceIsReported) {
   EXPECT_EQ(j["clearance_violations"].get<int>(), smallest < -1e-5 ? 1 : 0);
 }
 
-// Shaft links whose origins coincide (a joint without offset between them)
-// leave the RCM undefined for every target: a usage error before any solve,
-// not a run of restarts that ends every target at the time budget.
+// Shaft links whose origins coincide (a revolute joint about the origin
+// between them) leave the RCM undefined for every target: refused before any
+// solve (RcmGeometry::FromLinks, an input error naming the URDF), not a run of
+// restarts that ends every target at the time budget.
 TEST_F(IkCommand, CoincidentShaftLinks) {
   const std::string urdf = Write("coincident.urdf", R"(<robot name="coincident">
   <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
@@ -338,7 +339,7 @@ TEST_F(IkCommand, CoincidentShaftLinks) {
 </robot>)");
   ExpectError(Rcmik("ik --urdf " + urdf + " --base base --tip tip --targets " + targets_ +
                     " --trocar 0,0,0.4 --shaft-from a --shaft-to b"),
-              kUsage, "--shaft-from 'a' and --shaft-to 'b' have coincident origins");
+              kInputFile, "shaft links 'a' and 'b' have the same origin at every configuration");
 }
 
 // tests/data/insertion_shaft_vanishes.urdf: a prismatic joint between the
