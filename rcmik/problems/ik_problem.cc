@@ -174,11 +174,15 @@ void IkEvaluation::UpdateErrorRatios() {
   }
 }
 
-std::pair<double, double> IkEvaluation::shortfall() const {
+Shortfall IkEvaluation::shortfall() const {
   const auto ratio = [](double r) {
     return r >= 0.0 ? r : std::numeric_limits<double>::infinity();
   };
-  return {std::max(0.0, ratio(inequality_error_ratio_) - 1.0), ratio(error_ratio_)};
+  Shortfall s;
+  s.violation = std::max(0.0, ratio(inequality_error_ratio_) - 1.0);
+  if (level_error_ratios_.size() > 1) s.top = std::max(1.0, ratio(level_error_ratios_[0]));
+  s.largest = ratio(error_ratio_);
+  return s;
 }
 
 bool IkEvaluation::Converged() const {

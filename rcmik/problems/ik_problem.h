@@ -29,6 +29,7 @@
 #pragma once
 
 #include <optional>
+#include <tuple>
 #include <utility>
 
 #include "rcmik/kinematics/data.h"
@@ -38,6 +39,16 @@
 #include "rcmik/problems/stack.h"
 
 namespace rcmik {
+
+// IkEvaluation::shortfall's ranking of a q that is not an answer.
+struct Shortfall {
+  double violation = 0.0;  // the inequalities' error ratio beyond 1
+  double top = 1.0;        // the top level's error ratio, 1 within its tolerance (or one level)
+  double largest = 0.0;    // the largest error ratio of the blocking tasks
+  friend bool operator<(const Shortfall& a, const Shortfall& b) {
+    return std::tie(a.violation, a.top, a.largest) < std::tie(b.violation, b.top, b.largest);
+  }
+};
 
 class IkProblem {
  public:
@@ -143,15 +154,19 @@ class IkEvaluation {
   double inequality_error_ratio() const { return inequality_error_ratio_; }
 
   // How far the last Evaluate's q is from an answer, to rank unconverged
-  // ones (smaller is better, compared in order): how far the inequalities
-  // (distance constraints) are violated beyond their tolerance, then the
+  // ones (Shortfall, smaller is better): how far the inequalities (distance
+  // constraints) are violated beyond their tolerance, then, with two or more
+  // levels, the top level's error ratio beyond its tolerance, then the
   // largest error ratio of the blocking tasks. NaN counts as +inf. So a q
   // through an obstacle loses to one that keeps clear: the largest ratio
   // alone had preferred a tip 0.39 m through a plane at pose error 1.06 to a
   // clear attempt at 4.03 (a helper's sweep of the restarts), as the pose
   // and RCM errors alone had returned a restart 28 cm through one and ranked
-  // a position or axis stack by the orientation it leaves free.
-  std::pair<double, double> shortfall() const;
+  // a position or axis stack by the orientation it leaves free; and one that
+  // keeps the top level (the RCM) beats one that gives it up for the pose:
+  // ipopt's clock-cut iterates at unreachable points, 0.5-1.1 m off the
+  // trocar, had ranked ahead of their seeds, which kept it (a helper's sweep).
+  Shortfall shortfall() const;
 
   // Joint-velocity bounds at the last q (rad/s or m/s), eq. 17 and v_max;
   // after an Evaluate with tasks.

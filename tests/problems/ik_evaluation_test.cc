@@ -12,14 +12,13 @@
 #include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/ik_problem.h"
 #include "rcmik/problems/scenario.h"
+#include "tests/support/data_files.h"
 #include "tests/support/finite_difference.h"
 
 namespace rcmik {
 namespace {
 
-std::string ScenarioFile(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+using testing::ScenarioFile;
 
 TaskSpec Spec(const char* type) {
   TaskSpec t;
@@ -179,6 +178,39 @@ TEST(IkEvaluation, AtTheSameConfigurationEqualsAFreshEvaluation) {
       EXPECT_EQ(reused.data().X_BF[f].matrix(), fresh.data().X_BF[f].matrix()) << where;
     }
   }
+}
+
+// Unconverged q's rank with the top level (the RCM) first: a q that keeps
+// the shaft through the trocar with the pose 1.1 delta off beats one at the
+// pose with the shaft 0.4 delta off, though its largest error ratio is the
+// larger (the largest ratio alone had ranked ipopt's clock-cut iterates at
+// unreachable points, 0.5-1.1 m off the trocar, ahead of their seeds; a
+// helper's sweep). KC-1, the trocar on q0's shaft, q_b = q0 with joint_1
+// turned by 0.05 rad, the target q_b's tip pose.
+TEST(IkEvaluation, AnUnconvergedQThatKeepsTheTopLevelRanksFirst) {
+  const Scenario scenario = LoadScenario(ScenarioFile("kc1_helix_rcm"));
+  const ScenarioInstance instance = InstantiateScenario(scenario, 2);
+  const Model& model = instance.model;
+  Data data(model);
+  RcmState state(model);
+  ForwardKinematics(model, data, scenario.q0);
+  RcmGeometry rcm = *instance.rcm;
+  ASSERT_TRUE(ComputeRcm(model, data, rcm, state, /*with_jacobian=*/false));
+  rcm.p_trocar_B = state.p_rcm_B;  // on q0's shaft
+  VectorX q_b = scenario.q0;
+  q_b[0] += 0.05;
+  ForwardKinematics(model, data, q_b);
+  const Pose target = data.X_BF[model.tip_frame()];
+  const IkProblem problem(model, rcm, scenario.solver);
+  IkEvaluation evaluation(problem);
+  evaluation.Evaluate(scenario.q0, target, /*with_tasks=*/false);
+  const Shortfall a = evaluation.shortfall();
+  evaluation.Evaluate(q_b, target, /*with_tasks=*/false);
+  const Shortfall b = evaluation.shortfall();
+  EXPECT_EQ(a.top, 1.0);
+  EXPECT_GT(b.top, 100.0);
+  EXPECT_LT(b.largest, a.largest);  // the conflict: by the largest ratio, b was the closer
+  EXPECT_TRUE(a < b);
 }
 
 }  // namespace

@@ -47,9 +47,10 @@ const char* WithinTolerancesMessage(SolveStatus status) {
 
 // How far an unconverged answer is from the tolerances, from the solver's
 // last evaluation (Solve re-verifies its q there by FK).
-std::pair<double, double> Merit(const IkSolver& solver) { return solver.evaluation().shortfall(); }
-constexpr std::pair<double, double> kNoMerit{std::numeric_limits<double>::infinity(),
-                                             std::numeric_limits<double>::infinity()};
+Shortfall Merit(const IkSolver& solver) { return solver.evaluation().shortfall(); }
+constexpr Shortfall kNoMerit{std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::infinity()};
 
 // Smaller is better, among answers that were found.
 double Score(RaceMode mode, const SolveResult& r, const VectorX& seed) {
@@ -127,7 +128,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   int found_rank = kNoAnswer;
   int solutions = 0;
   double best_score = std::numeric_limits<double>::infinity();
-  std::pair<double, double> best_merit = kNoMerit;
+  Shortfall best_merit = kNoMerit;
   bool have_best = false;
   SolveStatus budget_status = SolveStatus::kTimeBudget;
   for (;;) {
@@ -147,7 +148,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       }
       if (mode_ == RaceMode::kSpeed || ++solutions >= kMaxSolutions) break;
     } else if (!found) {
-      const std::pair<double, double> merit = Merit(*base_);
+      const Shortfall merit = Merit(*base_);
       if (!have_best || merit < best_merit) {
         best_q_ = attempt_.q;
         best_merit = merit;
@@ -370,11 +371,11 @@ void RaceSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   winner_ = best;
   if (best < 0) {
     // No answer: the closest member's point, with the budget that ended it.
-    std::pair<double, double> best_merit = kNoMerit;
+    Shortfall best_merit = kNoMerit;
     best = -1;
     for (std::size_t i = 0; i < members_.size(); ++i) {
       if (!members_[i].racing) continue;
-      const std::pair<double, double> merit = Merit(*members_[i].solver);
+      const Shortfall merit = Merit(*members_[i].solver);
       if (best < 0 || merit < best_merit) {
         best_merit = merit;
         best = static_cast<int>(i);

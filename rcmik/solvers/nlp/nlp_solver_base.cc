@@ -55,7 +55,7 @@ void NlpSolverBase::KeepTheSeedIfCloser(const Pose& X_BEd, SolveResult& result) 
   if (!result.q.allFinite() || result.q == seed_) return;
   IkEvaluation& evaluation = mutable_evaluation();
   evaluation.Evaluate(result.q, X_BEd, /*with_tasks=*/false);
-  const std::pair<double, double> reached = evaluation.shortfall();
+  const Shortfall reached = evaluation.shortfall();
   evaluation.Evaluate(seed_, X_BEd, /*with_tasks=*/false);
   if (!(evaluation.shortfall() < reached)) return;
   result.q = seed_;

@@ -170,10 +170,11 @@ TEST_P(NlpSeedTest, AnUnconvergedPointIsNoFartherFromTheTolerancesThanItsSeed) {
     if (result.status != SolveStatus::kConverged && result.status != SolveStatus::kFallback) {
       ++unconverged;
       at_seed.Evaluate(seed, instance.path[i], /*with_tasks=*/false);
-      const std::pair<double, double> reached = solver->evaluation().shortfall();
-      EXPECT_LE(reached, at_seed.shortfall())
-          << "point " << i << " (" << ToString(result.status) << "): error ratio " << reached.second
-          << " against the seed's " << at_seed.shortfall().second << "; RCM error "
+      const Shortfall reached = solver->evaluation().shortfall();
+      EXPECT_FALSE(at_seed.shortfall() < reached)
+          << "point " << i << " (" << ToString(result.status) << "): top level's error ratio "
+          << reached.top << ", largest " << reached.largest << " against the seed's "
+          << at_seed.shortfall().top << ", " << at_seed.shortfall().largest << "; RCM error "
           << result.rcm_error << " m";
     }
     seed = result.q;
