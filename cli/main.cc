@@ -1,6 +1,7 @@
 // The rcmik command line. CLI11 lives in this translation unit only (it is
 // slow to compile); each subcommand is a plain function in its own file.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <iostream>
 
 #include "cli/compare_command.h"
@@ -148,6 +149,14 @@ int main(int argc, char** argv) {
         }
         const std::size_t first = std::min(value.find_first_not_of('0', digits), value.size() - 1);
         value = (value[0] == '-' ? "-" : "") + value.substr(first);
+        // CLI11 saturates a value past the 64-bit range (--seed 1e23's digits
+        // had been reported as 9223372036854775807).
+        long long parsed = 0;
+        const auto [end, error] =
+            std::from_chars(value.data(), value.data() + value.size(), parsed);
+        if (error != std::errc() || end != value.data() + value.size()) {
+          return "'" + value + "' is out of range";
+        }
         return std::string();
       },
       "", "decimal integer");

@@ -317,6 +317,8 @@ TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
   EXPECT_THAT(leading_zero.out, HasSubstr("\"points\": 10,"));
   ExpectError(Rcmik(dir, "suite --jobs 0x2 --cases 1"), kUsage,
               "--jobs: expected a decimal integer");
+  ExpectError(Rcmik(dir, "suite --seed 99999999999999999999999 --cases 1"), kUsage,
+              "--seed: '99999999999999999999999' is out of range");
   ExpectError(Rcmik(dir, "compare --max-time-ms 0x1p3"), kUsage,
               "--max-time-ms: expected a decimal number, got '0x1p3'");
 }
