@@ -164,7 +164,7 @@ class IkEvaluation {
   // and RCM errors alone had returned a restart 28 cm through one and ranked
   // a position or axis stack by the orientation it leaves free; and one that
   // keeps the top level (the RCM) beats one that gives it up for the pose:
-  // ipopt's clock-cut iterates at unreachable points, 0.5-1.1 m off the
+  // ipopt's clock-cut iterates at unreachable points, 0.4-1.1 m off the
   // trocar, had ranked ahead of their seeds, which kept it (a helper's sweep).
   Shortfall shortfall() const;
 
