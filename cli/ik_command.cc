@@ -12,6 +12,7 @@
 
 #include "cli/arguments.h"
 #include "cli/exit_codes.h"
+#include "cli/json_output.h"
 #include "cli/track_command.h"
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
@@ -252,9 +253,7 @@ nlohmann::ordered_json IkSummaryJson(const IkRun& run) {
       min_clearance = std::min(min_clearance, r.min_clearance_m);
       violations += r.min_clearance_m < -run.tolerance ? 1 : 0;
     }
-    j["min_clearance_m"] = std::isfinite(min_clearance) ? nlohmann::ordered_json(min_clearance)
-                                                        : nlohmann::ordered_json(nullptr);
-    j["clearance_violations"] = violations;
+    AddClearanceJson(j, min_clearance, violations);
   }
   return j;
 }

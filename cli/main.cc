@@ -138,25 +138,24 @@ int main(int argc, char** argv) {
     }
   }
   // CLI11 reads 0x10 as 16 and 010 as 8 (hexadecimal and octal): a count
-  // is decimal digits, with an optional sign; leading zeros are dropped.
+  // is decimal digits with an optional sign, handed on as from_chars reads
+  // it (so without leading zeros).
   const CLI::Validator decimal_integer(
       [](std::string& value) {
         if (value.empty()) return std::string("must not be empty");
-        const std::size_t digits = value[0] == '+' || value[0] == '-' ? 1 : 0;
-        if (digits == value.size() ||
-            value.find_first_not_of("0123456789", digits) != std::string::npos) {
+        std::string_view digits = value;
+        if (digits.front() == '+') digits.remove_prefix(1);
+        long long parsed = 0;
+        const char* end = digits.data() + digits.size();
+        const auto [stop, error] = std::from_chars(digits.data(), end, parsed);
+        if (digits.empty() || (digits.front() == '-' && value.front() == '+') || stop != end ||
+            (error != std::errc() && error != std::errc::result_out_of_range)) {
           return "expected a decimal integer, got '" + value + "'";
         }
-        const std::size_t first = std::min(value.find_first_not_of('0', digits), value.size() - 1);
-        value = (value[0] == '-' ? "-" : "") + value.substr(first);
         // CLI11 saturates a value past the 64-bit range (--seed 1e23's digits
         // had been reported as 9223372036854775807).
-        long long parsed = 0;
-        const auto [end, error] =
-            std::from_chars(value.data(), value.data() + value.size(), parsed);
-        if (error != std::errc() || end != value.data() + value.size()) {
-          return "'" + value + "' is out of range";
-        }
+        if (error == std::errc::result_out_of_range) return "'" + value + "' is out of range";
+        value = std::to_string(parsed);
         return std::string();
       },
       "", "decimal integer");

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "cli/exit_codes.h"
+#include "cli/json_output.h"
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/input_error.h"
 #include "rcmik/problems/scenario.h"
@@ -42,12 +43,7 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["max_rcm_error_m"] = s.max_rcm_error_m;
   j["rcm_undefined_points"] = s.rcm_undefined_points;
   j["rcm_beyond_shaft_points"] = s.rcm_beyond_shaft_points;
-  if (s.has_clearance) {
-    j["min_clearance_m"] = std::isfinite(s.min_clearance_m)
-                               ? nlohmann::ordered_json(s.min_clearance_m)
-                               : nlohmann::ordered_json(nullptr);  // no point has one
-    j["clearance_violations"] = s.clearance_violations;
-  }
+  if (s.has_clearance) AddClearanceJson(j, s.min_clearance_m, s.clearance_violations);
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;
   j["joint_limit_violations"] = s.joint_limit_violations;

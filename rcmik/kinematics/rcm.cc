@@ -22,7 +22,6 @@ RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_li
   // numerical_error; a helper's sweep). Tried at three configurations
   // spread over the joint ranges (rad for continuous joints).
   const int n = model.num_joints();
-  Data data(model);
   bool apart = false;
   for (const double fraction : {0.31, 0.57, 0.83}) {
     VectorX q(n);
@@ -31,10 +30,7 @@ RcmGeometry RcmGeometry::FromLinks(const Model& model, const std::string& pre_li
       q[j] = std::isfinite(lower) && std::isfinite(upper) ? lower + fraction * (upper - lower)
                                                           : 4.0 * fraction;
     }
-    ForwardKinematics(model, data, q);
-    const Vector3 p_s =
-        data.X_BF[rcm.post_frame].translation() - data.X_BF[rcm.pre_frame].translation();
-    apart |= p_s.norm() >= kMinShaftLength;
+    apart |= ShaftDefinedAt(model, rcm, q);
   }
   if (!apart) {
     throw InputError(model.source() + ": shaft links '" + pre_link + "' and '" + post_link +

@@ -156,40 +156,34 @@ TEST(RcmInputTest, WithoutQ0OnlyShaftLinksThatAlwaysCoincideAreRefused) {
                 "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
   EXPECT_THAT(InputErrorMessage([&] { LoadScenario(fixed); }),
               HasSubstr("have the same origin at every configuration"));
-  dir.Write("symmetric.urdf", R"(<robot name="insertion">
+  // A 3-joint arm whose shaft links a -> b are joined by `joint` (type and
+  // limits) at a zero offset; the scenario file of its RCM, named `name`.
+  const auto shaft_arm = [&](const std::string& name, const std::string& joint) {
+    dir.Write(name + ".urdf", R"(<robot name=")" + name + R"(">
   <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
     <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-  <joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
-    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-0.2" upper="0.2" effort="0" velocity="1"/></joint>
+  )" + joint + R"(
   <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
     <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
 </robot>)");
-  const std::string prismatic =
-      dir.Write("prismatic.yaml",
-                "chain: {urdf: symmetric.urdf, base: base, tip: tip}\n"
-                "rcm: {trocar: [0.0, 0.0, 0.4], shaft_from: a, shaft_to: b}\n"
-                "path: {type: helix, center: [0.0, 0.0, 0.5], radius: 0.01, points: 10,\n"
-                "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
+    return dir.Write(name + ".yaml",
+                     "chain: {urdf: " + name +
+                         ".urdf, base: base, tip: tip}\n"
+                         "rcm: {trocar: [0.0, 0.0, 0.4], shaft_from: a, shaft_to: b}\n"
+                         "path: {type: helix, center: [0.0, 0.0, 0.5], radius: 0.01, points: 10,\n"
+                         "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
+  };
+  const std::string prismatic = shaft_arm(
+      "prismatic", R"(<joint name="insert" type="prismatic"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-0.2" upper="0.2" effort="0" velocity="1"/></joint>)");
   EXPECT_NO_THROW(LoadScenario(prismatic));
   // A revolute joint about the shaft link's origin moves no origin: refused
   // as the fixed joint is (it had been accepted as "movable", every solve then
   // numerical_error; a helper's sweep).
-  dir.Write("revolute.urdf", R"(<robot name="revolute">
-  <link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
-    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-  <joint name="spin" type="revolute"><parent link="a"/><child link="b"/>
-    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="0" velocity="1"/></joint>
-  <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/>
-    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="0" velocity="1"/></joint>
-</robot>)");
-  const std::string revolute =
-      dir.Write("revolute.yaml",
-                "chain: {urdf: revolute.urdf, base: base, tip: tip}\n"
-                "rcm: {trocar: [0.0, 0.0, 0.4], shaft_from: a, shaft_to: b}\n"
-                "path: {type: helix, center: [0.0, 0.0, 0.5], radius: 0.01, points: 10,\n"
-                "       orientation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n");
+  const std::string revolute = shaft_arm(
+      "revolute", R"(<joint name="spin" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="0" velocity="1"/></joint>)");
   EXPECT_THAT(InputErrorMessage([&] { LoadScenario(revolute); }),
               HasSubstr("shaft links 'a' and 'b' have the same origin at every configuration"));
 }
