@@ -1,8 +1,8 @@
 // The rcmik command line. CLI11 lives in this translation unit only (it is
 // slow to compile); each subcommand is a plain function in its own file.
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <iostream>
+#include <limits>
 
 #include "cli/compare_command.h"
 #include "cli/exit_codes.h"
@@ -138,27 +138,28 @@ int main(int argc, char** argv) {
     }
   }
   // CLI11 reads 0x10 as 16 and 010 as 8 (hexadecimal and octal): a count
-  // is decimal digits with an optional sign, handed on as from_chars reads
-  // it (so without leading zeros).
-  const CLI::Validator decimal_integer(
-      [](std::string& value) {
-        if (value.empty()) return std::string("must not be empty");
-        std::string_view digits = value;
-        if (digits.front() == '+') digits.remove_prefix(1);
-        long long parsed = 0;
-        const char* end = digits.data() + digits.size();
-        const auto [stop, error] = std::from_chars(digits.data(), end, parsed);
-        if (digits.empty() || (digits.front() == '-' && value.front() == '+') || stop != end ||
-            (error != std::errc() && error != std::errc::result_out_of_range)) {
-          return "expected a decimal integer, got '" + value + "'";
-        }
-        // CLI11 saturates a value past the 64-bit range (--seed 1e23's digits
-        // had been reported as 9223372036854775807).
-        if (error == std::errc::result_out_of_range) return "'" + value + "' is out of range";
-        value = std::to_string(parsed);
-        return std::string();
-      },
-      "", "decimal integer");
+  // is decimal digits with an optional sign (ParseInteger), handed on
+  // without leading zeros, within the range of the option's type (CLI11's
+  // own message past it had been "Could not convert: --points = 2147483648").
+  auto decimal_integer = [](long long max) {
+    return CLI::Validator(
+        [max](std::string& value) {
+          if (value.empty()) return std::string("must not be empty");
+          long long parsed = 0;
+          const rcmik::IntegerText read = rcmik::ParseInteger(value, parsed);
+          if (read == rcmik::IntegerText::kNotAnInteger) {
+            return "expected a decimal integer, got '" + value + "'";
+          }
+          // CLI11 saturates a value past the 64-bit range (--seed 1e23's
+          // digits had been reported as 9223372036854775807).
+          if (read == rcmik::IntegerText::kOutOfRange || parsed > max || parsed < -max - 1) {
+            return "'" + value + "' is out of range (at most " + std::to_string(max) + ")";
+          }
+          value = std::to_string(parsed);
+          return std::string();
+        },
+        "", "decimal integer");
+  };
   // A number as scenario files and --q read it (ParseNumber: no hexadecimal).
   const CLI::Validator decimal_number(
       [](std::string& value) {
@@ -167,11 +168,11 @@ int main(int argc, char** argv) {
                                                  : "expected a decimal number, got '" + value + "'";
       },
       "", "decimal number");
-  for (CLI::Option* option :
-       {track_points_option, compare_points_option, suite->get_option("--cases"),
-        suite->get_option("--seed"), suite->get_option("--jobs")}) {
-    option->transform(decimal_integer);
+  for (CLI::Option* option : {track_points_option, compare_points_option,
+                              suite->get_option("--cases"), suite->get_option("--jobs")}) {
+    option->transform(decimal_integer(std::numeric_limits<int>::max()));
   }
+  suite->get_option("--seed")->transform(decimal_integer(std::numeric_limits<long long>::max()));
   for (CLI::Option* option :
        {compare_max_time_option, ik->get_option("--max-time-ms"), ik->get_option("--tolerance")}) {
     option->check(decimal_number);

@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -93,12 +92,8 @@ class Reader {
 
   double Number(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, key, "expected a number");
-    std::string_view text = node.Scalar();
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
     double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || ptr != text.data() + text.size() || ec != std::errc() ||
-        !std::isfinite(value)) {
+    if (!ParseNumber(node.Scalar(), value) || !std::isfinite(value)) {
       Fail(node, key, "expected a finite number, got '" + node.Scalar() + "'");
     }
     return value;
@@ -106,12 +101,12 @@ class Reader {
 
   long long Integer(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, key, "expected an integer");
-    std::string_view text = node.Scalar();
     long long value = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || ptr != text.data() + text.size() || ec != std::errc()) {
+    const IntegerText read = ParseInteger(node.Scalar(), value);
+    if (read == IntegerText::kNotAnInteger) {
       Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
     }
+    if (read == IntegerText::kOutOfRange) Fail(node, key, "integer out of range: " + node.Scalar());
     return value;
   }
 

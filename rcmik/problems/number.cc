@@ -56,6 +56,20 @@ bool ParseNumber(std::string_view text, double& value) {
   return true;
 }
 
+IntegerText ParseInteger(std::string_view text, long long& value) {
+  // from_chars takes a '-' but not a '+': one sign, either.
+  const bool plus = !text.empty() && text.front() == '+';
+  if (plus) text.remove_prefix(1);
+  if (text.empty() || text.front() == '+' || (plus && text.front() == '-')) {
+    return IntegerText::kNotAnInteger;
+  }
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ptr != end) return IntegerText::kNotAnInteger;
+  if (ec == std::errc::result_out_of_range) return IntegerText::kOutOfRange;
+  return ec == std::errc() ? IntegerText::kInteger : IntegerText::kNotAnInteger;
+}
+
 std::string FormatNumber(double value) {
   std::ostringstream out;
   out.precision(10);

@@ -1,5 +1,5 @@
-// The one number parser of scenario files, CSV paths and the command line,
-// and the one format of numbers in their messages.
+// The one number and integer parser of scenario files, suite files, CSV paths
+// and the command line, and the one format of numbers in their messages.
 #pragma once
 
 #include <string>
@@ -17,6 +17,15 @@ namespace rcmik {
 // spaces (callers trim), no hexadecimal. Returns false, leaving `value`
 // unspecified, if `text` is not such a number.
 bool ParseNumber(std::string_view text, double& value);
+
+// How ParseInteger read its text.
+enum class IntegerText { kInteger, kNotAnInteger, kOutOfRange };
+
+// Parses the whole of `text` as a decimal integer: an optional sign (+ or
+// -), then decimal digits ("010" is 10: no octal, no hexadecimal, no
+// exponent, no spaces). kOutOfRange past the 64-bit range (`value` then
+// unspecified); the caller checks any narrower range with its own message.
+IntegerText ParseInteger(std::string_view text, long long& value);
 
 // `value` for a message: 10 significant digits, exponent where due ("1e-05",
 // "0.035"), so that a small value is not printed as 0.000010.

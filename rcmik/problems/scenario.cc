@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -145,15 +144,12 @@ class Reader {
     if (!node.IsScalar() || !PlainOr(node, {"int"})) {
       Fail(node, key, "expected an integer, got " + Describe(node));
     }
-    std::string_view text = node.Scalar();
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
     long long value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (text.empty() || ptr != end || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
+    const IntegerText read = ParseInteger(node.Scalar(), value);
+    if (read == IntegerText::kNotAnInteger) {
       Fail(node, key, "expected an integer, got '" + node.Scalar() + "'");
     }
-    if (ec == std::errc::result_out_of_range || value < std::numeric_limits<int>::min() ||
+    if (read == IntegerText::kOutOfRange || value < std::numeric_limits<int>::min() ||
         value > std::numeric_limits<int>::max()) {
       Fail(node, key, "integer out of range: " + node.Scalar());
     }

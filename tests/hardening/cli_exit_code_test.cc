@@ -315,6 +315,11 @@ TEST(CliScenarioTest, BadPointsAndManipulabilityValues) {
       dir, "track --scenario " + scenario + " --solver hqp --manipulability off --points 010");
   EXPECT_EQ(leading_zero.exit_code, kOk) << leading_zero.err;
   EXPECT_THAT(leading_zero.out, HasSubstr("\"points\": 10,"));
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points +-5"), kUsage,
+              "--points: expected a decimal integer, got '+-5'");
+  // Past the int of --points, CLI11's own message had been "Could not convert".
+  ExpectError(Rcmik(dir, "track --scenario " + scenario + " --solver hqp --points 2147483648"),
+              kUsage, "--points: '2147483648' is out of range (at most 2147483647)");
   ExpectError(Rcmik(dir, "suite --jobs 0x2 --cases 1"), kUsage,
               "--jobs: expected a decimal integer");
   ExpectError(Rcmik(dir, "suite --seed 99999999999999999999999 --cases 1"), kUsage,

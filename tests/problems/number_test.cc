@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace rcmik {
 namespace {
@@ -51,6 +52,36 @@ TEST(ParseNumberTest, RejectsWhatIsNotANumber) {
         "+-1", "--1", "++1", "0x10", "1f",  ".",     "-.", ".in", ".infinity", "true"}) {
     double value = 0.0;
     EXPECT_FALSE(ParseNumber(text, value)) << "'" << text << "'";
+  }
+}
+
+TEST(ParseIntegerTest, DecimalIntegersWithOneOptionalSign) {
+  const std::pair<const char*, long long> cases[] = {
+      {"0", 0},   {"7", 7},    {"+5", 5},
+      {"-3", -3}, {"-03", -3}, {"010", 10},
+      {"00", 0},  {"-0", 0},   {"9223372036854775807", 9223372036854775807LL}};
+  for (const auto& [text, expected] : cases) {
+    long long value = -1;
+    EXPECT_EQ(ParseInteger(text, value), IntegerText::kInteger) << text;
+    EXPECT_EQ(value, expected) << text;
+  }
+}
+
+TEST(ParseIntegerTest, RejectsWhatIsNotADecimalInteger) {
+  // "+-5" had been read as -5 by the scenario and suite readers (each
+  // stripped the '+' before from_chars).
+  for (const char* text : {"", "+", "-", "+-5", "-+5", "++5", "--5", "0x10", "1e1", "1.0", " 5",
+                           "5 ", "1_000", "five", "inf"}) {
+    long long value = 0;
+    EXPECT_EQ(ParseInteger(text, value), IntegerText::kNotAnInteger) << "'" << text << "'";
+  }
+}
+
+TEST(ParseIntegerTest, PastSixtyFourBitsIsOutOfRange) {
+  for (const char* text :
+       {"9223372036854775808", "-9223372036854775809", "+99999999999999999999999"}) {
+    long long value = 0;
+    EXPECT_EQ(ParseInteger(text, value), IntegerText::kOutOfRange) << text;
   }
 }
 

@@ -590,6 +590,10 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"PointsBeyondAnyInteger",
                   {{"points: 100", "points: 99999999999999999999999"}},
                   "path.points: integer out of range: 99999999999999999999999"},
+        // It had been read as -5 (the '+' stripped before from_chars).
+        ErrorCase{"PointsWithTwoSigns",
+                  {{"points: 100", "points: +-5"}},
+                  "path.points: expected an integer, got '+-5'"},
         ErrorCase{"MaxIterationsNotAnInteger",
                   {{"max_iterations: 10000", "max_iterations: many"}},
                   "solver.max_iterations: expected an integer, got 'many'"},

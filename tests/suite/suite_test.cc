@@ -112,6 +112,13 @@ TEST(SuiteFile, BadInputNamesFileAndKey) {
   EXPECT_THAT(LoadError(key), HasSubstr("suite.yaml: casess: unknown key"));
   const std::string zero = EditedSuite(dir, "cases: 2", "cases: 0");
   EXPECT_THAT(LoadError(zero), HasSubstr("suite.yaml: cases: must be between 1 and 100000"));
+  // The scenario files' integers and numbers: one sign, decimal ("+-2"
+  // had been read as -2; "+2" refused, though scenario files take it).
+  const std::string signs = EditedSuite(dir, "cases: 2", "cases: +-2");
+  EXPECT_THAT(LoadError(signs), HasSubstr("suite.yaml: cases: expected an integer, got '+-2'"));
+  const std::string hex = EditedSuite(dir, "cases: 2", "cases: 0x2");
+  EXPECT_THAT(LoadError(hex), HasSubstr("suite.yaml: cases: expected an integer, got '0x2'"));
+  EXPECT_EQ(LoadSuiteFile(EditedSuite(dir, "cases: 2", "cases: +2")).cases, 2);
   const std::string link = EditedSuite(dir, "shaft_to: pitch_link\n", "shaft_to: no_link\n");
   EXPECT_THAT(LoadError(link), HasSubstr("suite.yaml: robots[0]:"));
   EXPECT_THAT(LoadError(link), HasSubstr("no_link"));
