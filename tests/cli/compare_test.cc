@@ -16,6 +16,7 @@
 #include "cli/compare_report.h"
 #include "cli/exit_codes.h"
 #include "rcmik/kinematics/input_error.h"
+#include "tests/support/data_files.h"
 #include "tests/support/input_error_message.h"
 #include "tests/support/require_solver.h"
 
@@ -28,9 +29,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::string Scenario(const std::string& name) {
-  return std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml";
-}
+std::string Scenario(const std::string& name) { return testing::ScenarioFile(name); }
 
 std::string ReadFile(const fs::path& file) {
   std::ifstream in(file);

@@ -19,12 +19,13 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 
 namespace rcmik {
 namespace {
 
 Scenario Load(const std::string& name) {
-  Scenario scenario = LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml");
+  Scenario scenario = LoadScenario(testing::ScenarioFile(name));
   scenario.solver.max_time_ms = 1e4;  // iterations decide, not the machine's load
   return scenario;
 }

@@ -17,6 +17,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/data_files.h"
 #include "tests/support/require_solver.h"
 
 namespace rcmik {
@@ -25,8 +26,7 @@ namespace {
 constexpr double kNoClock = 1e6;  // ms: the iteration budget decides
 
 ScenarioInstance Load(const std::string& name, int points = 1) {
-  return InstantiateScenario(
-      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/" + name + ".yaml"), points);
+  return InstantiateScenario(LoadScenario(testing::ScenarioFile(name)), points);
 }
 
 SolverSettings IkSettings(double max_time_ms, int max_iterations) {
@@ -300,8 +300,7 @@ TEST(Race, StopsAtItsBudgetOnAnUnreachableTarget) {
 // first objection refused every race with a ceres member (found by a sweep).
 TEST(Race, AMemberThatCannotTakeTheStackSitsOut) {
   RCMIK_REQUIRE_SOLVER("ceres");
-  Scenario scenario =
-      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc2_helix_tissue_plane.yaml");
+  Scenario scenario = LoadScenario(testing::ScenarioFile("kc2_helix_tissue_plane"));
   scenario.solver = IkSettings(kNoClock, 20000);
   const ScenarioInstance instance = InstantiateScenario(scenario, 20);
   const std::optional<Stack> stack = ScenarioStack(instance, StackLayout::kTwoLevel);
