@@ -45,7 +45,10 @@ nlohmann::ordered_json KinematicsJson(const Model& model, const Eigen::Ref<const
     }
     nlohmann::ordered_json rcm_report;
     rcm_report["point"] = VectorJson(state.p_rcm_B);
-    rcm_report["error"] = state.error;
+    // "error" as track and ik report it (to the shaft segment); "line_error"
+    // eq. 17's (to the shaft's line); equal while 0 <= shaft_fraction <= 1.
+    rcm_report["error"] = state.segment_error;
+    rcm_report["line_error"] = state.error;
     rcm_report["shaft_fraction"] = state.shaft_fraction;
     rcm_report["jacobian"] = MatrixJson(state.J_rcm);
     report["rcm"] = rcm_report;

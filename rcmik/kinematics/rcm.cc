@@ -1,5 +1,6 @@
 #include "rcmik/kinematics/rcm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -75,6 +76,7 @@ bool ComputeRcm(const Model& model, const Data& data, int pre_frame, int post_fr
   state.shaft_length = p_s.norm();
   if (!(state.shaft_length >= kMinShaftLength)) {
     state.error = std::numeric_limits<double>::infinity();
+    state.segment_error = state.error;
     state.J_rcm.setZero();
     return false;
   }
@@ -86,6 +88,8 @@ bool ComputeRcm(const Model& model, const Data& data, int pre_frame, int post_fr
   state.residual_B = p_trocar_B - state.p_rcm_B;
   state.error = state.residual_B.norm();
   state.shaft_fraction = along / state.shaft_length;
+  state.beyond_shaft = std::max({0.0, -along, along - state.shaft_length});
+  state.segment_error = std::hypot(state.error, state.beyond_shaft);
   if (!with_jacobian) return true;
 
   // Eqs. 15-16: J_rcm = P J_pre + (s r^T + (s.r) I) P (J_post - J_pre) / |p_s|, P = I - s s^T.

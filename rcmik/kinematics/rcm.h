@@ -5,6 +5,12 @@
 // s = p_s / |p_s| and r = p_trocar - p_pre:
 //   p_rcm   = p_pre + s s^T r                         (closest point to the trocar)
 //   e_rcm   = |p_trocar - p_rcm|                      (eq. 17)
+//   e_seg   = sqrt(e_rcm^2 + b^2),  b = max(0, -s.r, s.r - |p_s|)
+// e_seg is the distance from the trocar to the shaft itself, the segment
+// between the two frames: eq. 17's distance to the line while the trocar
+// projects onto the segment (b = 0), more where the line alone passes it
+// (the instrument out of the port); it is the RCM error that convergence
+// checks and reports use.
 //   J_rcm   = (I - s s^T) J_pre + (s r^T + (s.r) I) ds/dq      (eq. 15)
 //   ds/dq   = (I - s s^T) (J_post - J_pre) / |p_s|              (eq. 16)
 // with J_pre, J_post the linear (3 x n) parts of the frame Jacobians. (The
@@ -39,8 +45,10 @@ struct RcmState {
 
   Vector3 p_rcm_B = Vector3::Zero();            // RCM point on the shaft line
   Vector3 residual_B = Vector3::Zero();         // p_trocar - p_rcm
-  double error = 0.0;                           // e_rcm = |residual|
+  double error = 0.0;                           // e_rcm = |residual| (eq. 17, to the line)
   double shaft_fraction = 0.0;                  // 0 at p_pre, 1 at p_post
+  double beyond_shaft = 0.0;                    // b, m: the trocar's projection past an end
+  double segment_error = 0.0;                   // e_seg, m: the trocar to the shaft segment
   double shaft_length = 0.0;                    // |p_post - p_pre|
   Vector3 shaft_direction_B = Vector3::Zero();  // s = (p_post - p_pre) / |p_post - p_pre|
   Matrix3X J_rcm;                               // 3 x n, d p_rcm / dq
@@ -50,7 +58,7 @@ struct RcmState {
 
 // Requires ForwardKinematics at q. Returns false when the shaft frames
 // coincide (|p_s| below kMinShaftLength): the shaft line is then undefined,
-// error is +inf and J_rcm zero. Otherwise fills `state` and returns true;
+// error and segment_error are +inf and J_rcm zero. Otherwise fills `state` and returns true;
 // without `with_jacobian`, everything but J_rcm (and its scratch), which is
 // left as it was.
 inline constexpr double kMinShaftLength = 1e-9;  // m

@@ -114,8 +114,10 @@ class IkEvaluation {
 
   // Results of the last Evaluate.
   const Data& data() const { return data_; }
-  double pose_error() const { return pose_error_; }                         // |Log6(X_BE^-1 X_BEd)|
-  double rcm_error() const { return has_rcm() ? rcm_state().error : 0.0; }  // m
+  double pose_error() const { return pose_error_; }  // |Log6(X_BE^-1 X_BEd)|
+  // m: the trocar to the shaft segment (RcmState::segment_error; eq. 17's
+  // distance to the line while the trocar projects onto the segment).
+  double rcm_error() const { return has_rcm() ? rcm_state().segment_error : 0.0; }
   // J_rcm only after an Evaluate with tasks.
   const RcmState& rcm_state() const { return *rcm_state_; }
   double manipulability() const { return manipulability_; }  // m of the 6 x n tip Jacobian

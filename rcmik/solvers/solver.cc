@@ -517,6 +517,15 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       return true;
     }
     if (evaluation_->has_rcm() && !evaluation_->rcm_valid()) {
+      if (backtracks >= 0) {
+        // Halved back kMaxBacktracks times and still closed: the point ends
+        // where the step started, where the RCM is defined.
+        result.q = q_step_start_;
+        result.status = SolveStatus::kStalled;
+        result.message =
+            "every step toward the target closes the shaft (the RCM undefined); stopped before it";
+        return false;
+      }
       result.status = SolveStatus::kNumericalError;
       result.message = "the shaft frames coincide: the RCM is undefined";
       return false;

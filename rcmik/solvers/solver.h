@@ -32,7 +32,9 @@
 // In phases 1 and 3 a step after which the RCM is undefined (the shaft
 // frames coincide: a joint between them, e.g. an insertion joint, at the
 // value where they meet) is halved back toward where it started, at most
-// kMaxBacktracks times, before the point ends numerical_error; so is one
+// kMaxBacktracks times, before the point ends `stalled` where that step
+// started (numerical_error only where the RCM was undefined before any
+// step); so is one
 // after which an inequality (a distance constraint) is violated by more
 // than its tolerance and than before the step (the step's linearised
 // constraint holds only to first order: wqp's whole steps, pulled by a pose

@@ -42,11 +42,37 @@ bool RcmTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::
                   ctx.with_jacobian)) {
     return false;
   }
-  const Eigen::Matrix<double, 3, 2> U =
-      ws.frozen_basis ? *ws.frozen_basis : ShaftNormalBasis(ws.state.shaft_direction_B);
-  value.noalias() = U.transpose() * ws.state.residual_B;
-  if (ctx.with_jacobian) jacobian.noalias() = -U.transpose() * ws.state.J_rcm;
+  const RcmState& st = ws.state;
+  const Vector3& s = st.shaft_direction_B;
+  if (!ws.frozen_basis && st.beyond_shaft > 0.0) {
+    // The trocar projects past an end of the shaft: the rows measure it from
+    // that end, d = p_trocar - p_end (|d| = e_seg), along e1 = d / |d| and
+    // e2 perpendicular to d and the shaft, so that a step pulls the end back
+    // over the trocar (insertion) rather than only the line through it. At
+    // the end itself the rows are a rotation of the line's (the same span,
+    // perpendicular to s, and the same Jacobian there: docs/tasks.md).
+    const bool past_post = st.shaft_fraction > 1.0;
+    const Vector3 d = st.residual_B + (past_post ? st.beyond_shaft : -st.beyond_shaft) * s;
+    Eigen::Matrix<double, 3, 2> E;
+    E.col(0) = d / d.norm();
+    const Vector3 side = s.cross(E.col(0));
+    E.col(1) =
+        side.norm() > 1e-9 ? Vector3(side.normalized()) : Vector3(ShaftNormalBasis(s).col(0));
+    value.noalias() = E.transpose() * d;
+    if (ctx.with_jacobian) {
+      jacobian.noalias() = -E.transpose() * (past_post ? st.J_post : st.J_pre).topRows<3>();
+    }
+    return true;
+  }
+  const Eigen::Matrix<double, 3, 2> U = ws.frozen_basis ? *ws.frozen_basis : ShaftNormalBasis(s);
+  value.noalias() = U.transpose() * st.residual_B;
+  if (ctx.with_jacobian) jacobian.noalias() = -U.transpose() * st.J_rcm;
   return true;
+}
+
+double RcmTask::Error(const TaskWorkspace& workspace,
+                      const Eigen::Ref<const VectorX>& /*value*/) const {
+  return State(workspace).segment_error;
 }
 
 }  // namespace rcmik

@@ -5,7 +5,11 @@
 //
 // U = ShaftNormalBasis(s): the two directions perpendicular to the shaft,
 // where p_trocar - p_rcm always lies (p_rcm is the closest point of the line),
-// so |c| = e_rcm. U is taken at q (the differential solvers; its own
+// so |c| = e_rcm. Its error (Error, what convergence is checked on) is the
+// distance to the shaft segment, e_seg (rcm.h): a trocar that only the
+// shaft's line passes, beyond an end of the segment, does not meet the RCM
+// (the rows cannot pull it back along the shaft; the strict solvers' guard
+// keeps a step from pushing it further out). U is taken at q (the differential solvers; its own
 // derivative multiplies the residual and vanishes at c = 0), or frozen at a
 // given shaft direction with FreezeBasis (the NLP backends, whose constraint
 // Jacobian must be exact: docs/nlp_solvers.md).
@@ -31,6 +35,8 @@ class RcmTask final : public Task {
   std::unique_ptr<TaskWorkspace> MakeWorkspace(const Model& model) const override;
   bool Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::Ref<VectorX> value,
                 Eigen::Ref<MatrixX> jacobian) const override;
+  double Error(const TaskWorkspace& workspace,
+               const Eigen::Ref<const VectorX>& value) const override;
 
   // Evaluate then uses the basis of this shaft direction instead of the
   // current one (nullopt: back to the current one).

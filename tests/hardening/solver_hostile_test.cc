@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -405,10 +406,17 @@ struct InsertionArm {
 
 // A step that closes the shaft (the RCM undefined at the new q) is halved
 // back toward where it started instead of ending the point
-// numerical_error: wqp converges (it ended numerical_error at the limit
-// before), and no differential solver ends numerical_error.
+// numerical_error, and no differential solver ends numerical_error. The
+// target asks the trocar past ins_link (the insertion stage, short of the
+// tool's end): a conflict for this shaft, whose segment the strict solvers
+// hold (stalled, the RCM met); wqp's soft trade walks the insertion onto
+// the limit that closes the shaft and stops before it (it had ended
+// numerical_error there, and before the RCM was measured to the segment it
+// had "converged" with the trocar beyond ins_link).
 TEST(ShaftThatCloses, AStepThatClosesTheShaftIsHalvedBack) {
   const InsertionArm arm;
+  Data data(arm.model);
+  RcmState rcm(arm.model);
   for (const char* name : {"hqp", "hqp3", "wqp", "nsp"}) {
     SolverSettings settings;
     settings.max_time_ms = 1000.0;  // iterations decide
@@ -417,10 +425,15 @@ TEST(ShaftThatCloses, AStepThatClosesTheShaftIsHalvedBack) {
     SolveResult result;
     solver->Solve(arm.target, arm.seed, result);
     EXPECT_NE(result.status, SolveStatus::kNumericalError) << name << ": " << result.message;
-    if (std::string(name) == "wqp") {
-      EXPECT_EQ(result.status, SolveStatus::kConverged);
-    }
     EXPECT_TRUE(std::isfinite(result.rcm_error)) << name;
+    ForwardKinematics(arm.model, data, result.q);
+    ASSERT_TRUE(ComputeRcm(arm.model, data, arm.rcm, rcm)) << name;
+    if (std::string(name) == "wqp") {
+      EXPECT_EQ(result.status, SolveStatus::kStalled) << result.message;
+      EXPECT_THAT(result.message, HasSubstr("closes the shaft"));
+    } else {
+      EXPECT_LE(rcm.segment_error, settings.rcm_error_max) << name;
+    }
   }
 }
 
@@ -566,10 +579,12 @@ TEST(TrackPathSeeding, AFailedPointIsNotUsedAsTheNextSeed) {
 // RCM error's average and maximum are over the other points. Its status is
 // numerical_error whatever the solver said (point 3 fails max_iterations at
 // the lower limits, where the shaft is closed too).
-// The RCM error measures the trocar to the shaft's line (eq. 17); a trocar on
-// that line 5 cm beyond p_post is met with the tool's wrist, not its shaft,
-// at every point, which the summary counts (a helper's sweep: such runs
-// "converged" with nothing to tell them from a trocar on the shaft).
+// The RCM error measures the trocar to the shaft segment; a trocar on the
+// shaft's line 5 cm beyond p_post is met by the tool's wrist, not its shaft:
+// such points had "converged" (the error measured to the line, eq. 17) with
+// nothing to tell them from a trocar on the shaft but this count (a helper's
+// sweep). Now the strict solver pulls the shaft over the trocar, and no
+// point counts as converged while the trocar is beyond it.
 TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
   Scenario scenario = LoadScenario(DataFile("scenarios/kc1_helix_rcm.yaml"));
   scenario.solver.max_time_ms = 1e5;
@@ -583,7 +598,7 @@ TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
   }
 
   // The tip held where it is at q0, with the trocar on the shaft's line 5 cm
-  // beyond p_post: q0 meets both, so every point converges at once.
+  // beyond p_post: at q0 the RCM error is those 5 cm.
   Data data(instance.model);
   ForwardKinematics(instance.model, data, instance.scenario.q0);
   const Vector3 pre = data.X_BF[static_cast<std::size_t>(instance.rcm->pre_frame)].translation();
@@ -592,16 +607,32 @@ TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
   scenario.start = StartMode::kQ0;
   RcmGeometry beyond_rcm = *instance.rcm;
   beyond_rcm.p_trocar_B = scenario.rcm->trocar;
+  RcmState state(instance.model);
+  ASSERT_TRUE(ComputeRcm(instance.model, data, beyond_rcm, state));
+  EXPECT_LT(state.error, 1e-12);  // on the line
+  EXPECT_NEAR(state.segment_error, 0.05, 1e-12);
   const Pose tip = data.X_BF[static_cast<std::size_t>(instance.model.tip_frame())];
   const ScenarioInstance held{scenario, instance.model, beyond_rcm, std::vector<Pose>(3, tip)};
   solver->Setup(held.model, held.rcm, held.scenario.solver);
   const TrackResult beyond = TrackPath(*solver, held);
-  const double expected = 1.0 + 0.05 / (post - pre).norm();
+  int beyond_points = 0;
   for (const PointRecord& p : beyond.points) {
-    EXPECT_EQ(p.status, SolveStatus::kConverged);
-    EXPECT_NEAR(p.shaft_fraction, expected, 1e-6);
+    // The reported RCM error is the FK distance from the trocar to the segment.
+    ForwardKinematics(instance.model, data, p.q);
+    const Vector3 a = data.X_BF[static_cast<std::size_t>(beyond_rcm.pre_frame)].translation();
+    const Vector3 b = data.X_BF[static_cast<std::size_t>(beyond_rcm.post_frame)].translation();
+    const double t =
+        std::clamp((beyond_rcm.p_trocar_B - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    EXPECT_NEAR(p.rcm_error_m, (a + t * (b - a) - beyond_rcm.p_trocar_B).norm(), 1e-12);
+    // The strict solver's top level: the shaft, not its line, over the trocar.
+    EXPECT_LE(p.rcm_error_m, scenario.solver.rcm_error_max);
+    const bool met = p.status == SolveStatus::kConverged || p.status == SolveStatus::kFallback;
+    if (met) {
+      EXPECT_LE(p.shaft_fraction, 1.0 + 1e-5 / (b - a).norm()) << p.shaft_fraction;
+    }
+    beyond_points += p.shaft_fraction > 1.0 ? 1 : 0;
   }
-  EXPECT_EQ(beyond.summary.rcm_beyond_shaft_points, 3);
+  EXPECT_EQ(beyond.summary.rcm_beyond_shaft_points, beyond_points);
 }
 
 TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {

@@ -5,6 +5,8 @@
 // value-only evaluation (with_tasks false) with the full one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <string>
 
 #include "rcmik/kinematics/manipulability.h"
@@ -114,7 +116,19 @@ TEST(IkEvaluation, ReportsWhatTheKinematicsLayerComputes) {
         const double pose_error = PoseError(data.X_BF[model.tip_frame()], X_BEd).norm();
 
         EXPECT_NEAR(full.pose_error(), pose_error, 1e-14) << where;
-        EXPECT_NEAR(full.rcm_error(), rcm_state.error, 1e-14) << where;
+        EXPECT_NEAR(full.rcm_error(), rcm_state.segment_error, 1e-14) << where;
+        // The RCM error is the trocar's distance to the shaft segment, here
+        // by brute force: the nearest of 2001 points along it (1e-3 of its
+        // length apart: within 5e-4 of its length).
+        const Vector3 a = data.X_BF[instance.rcm->pre_frame].translation();
+        const Vector3 b = data.X_BF[instance.rcm->post_frame].translation();
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int t = 0; t <= 2000; ++t) {
+          nearest =
+              std::min(nearest, (a + (t / 2000.0) * (b - a) - instance.rcm->p_trocar_B).norm());
+        }
+        EXPECT_NEAR(full.rcm_error(), nearest, 5e-4 * (b - a).norm()) << where;
+        EXPECT_LE(full.rcm_error(), nearest + 1e-14) << where;
         EXPECT_TRUE(full.rcm_state().J_rcm.isApprox(rcm_state.J_rcm, 1e-12)) << where;
         EXPECT_NEAR(full.manipulability(), m, 1e-12 * m) << where;
         EXPECT_TRUE(full.manipulability_gradient().isApprox(gradient, 1e-10)) << where;

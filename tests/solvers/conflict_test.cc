@@ -14,6 +14,7 @@
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
 
 namespace rcmik {
 namespace {
@@ -28,9 +29,9 @@ constexpr double kMinConflictPoseError = 0.05;
 // wqp keeps 10-80 mm of RCM error on these points: 1000 tolerances and more.
 constexpr double kWeightedRcmErrorFactor = 100.0;
 
-ScenarioInstance ConflictScenario(bool manipulability) {
-  Scenario scenario =
-      LoadScenario(std::string(RCMIK_DATA_DIR) + "/scenarios/kc1_conflict_rcm.yaml");
+ScenarioInstance ConflictScenario(bool manipulability,
+                                  const std::string& name = "kc1_conflict_rcm") {
+  Scenario scenario = LoadScenario(testing::ScenarioFile(name));
   scenario.solver.manipulability = manipulability;
   scenario.solver.max_time_ms = kTimeBudgetMs;
   scenario.solver.max_iterations = kMaxIterations;
@@ -180,7 +181,54 @@ TEST_P(StrictSolver, TheHoldOfTheUpperLevelsKeepsEachOfThem) {
   }
 }
 
+// Following the pose would pull the shaft out until its line alone passes
+// the trocar (tests/data/random11_conflict_rcm.yaml, a random 7-joint arm):
+// the strict solvers hold the shaft itself over it (the RCM error is the
+// trocar's distance to the segment between the shaft frames). With the
+// error measured to the line (eq. 17), hqp had reported every point
+// `converged` with the trocar 0.8-0.9 shaft lengths past w1_link.
+TEST_P(StrictSolver, HoldsTheShaftNotOnlyItsLineOverTheTrocar) {
+  const ScenarioInstance instance = ConflictScenario(false, "test/random11_conflict_rcm");
+  const TrackResult result = Track(GetParam(), instance);
+  ASSERT_EQ(result.points.size(), static_cast<std::size_t>(kPathPoints));
+  for (const PointRecord& p : result.points) {
+    const std::string where = GetParam() + " point " + std::to_string(p.index);
+    EXPECT_NE(p.status, SolveStatus::kConverged) << where;
+    EXPECT_LT(p.rcm_error_m, instance.scenario.solver.rcm_error_max) << where;
+    EXPECT_LE(p.shaft_fraction, 1.0 + 1e-4) << where;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Conflict, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));
+
+// Whatever a solver returns there, a point it calls converged or fallback has
+// the trocar on the shaft segment by forward kinematics (ipopt and
+// hqp_restart had called all of them converged, the trocar past w1_link).
+class EverySolver : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EverySolver, MeetsTheRcmOnlyWithTheTrocarOnTheShaft) {
+  ScenarioInstance instance = ConflictScenario(false, "test/random11_conflict_rcm");
+  instance.scenario.solver.max_time_ms = 20.0;  // a restart wrapper stops on its clock
+  const TrackResult result = Track(GetParam(), instance);
+  Data data(instance.model);
+  for (const PointRecord& p : result.points) {
+    if (p.status != SolveStatus::kConverged && p.status != SolveStatus::kFallback) continue;
+    ForwardKinematics(instance.model, data, p.q);
+    const Vector3 a = data.X_BF[instance.rcm->pre_frame].translation();
+    const Vector3 b = data.X_BF[instance.rcm->post_frame].translation();
+    const Vector3 t = instance.rcm->p_trocar_B;
+    const double along = std::clamp((t - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    EXPECT_LT((a + along * (b - a) - t).norm(), instance.scenario.solver.rcm_error_max)
+        << GetParam() << " point " << p.index;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, ::testing::ValuesIn(SolverNames()),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;
+                           std::replace(name.begin(), name.end(), ':', '_');
+                           return name;
+                         });
 
 TEST(WeightedSolver, TradesTheRcmForThePoseUnderConflict) {
   const ScenarioInstance instance = ConflictScenario(false);

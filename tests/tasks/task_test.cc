@@ -294,6 +294,73 @@ TEST_F(TaskMeaning, RcmRowsAreTheRcmResidual) {
   EXPECT_GT((moved - value).norm(), 1e-3);
 }
 
+// A trocar past an end of the shaft segment (the line alone through it, or
+// beside it): the rows measure it from that end, c = E^T (p_trocar - p_end)
+// with E = [d / |d|, a unit vector perpendicular to d and the shaft], so
+// |c| = c_1 = |d| = the error, and dc/dq = -E^T dp_end/dq, here against
+// central differences of p_end by forward kinematics. (The rows turn with d,
+// so their Jacobian is the Gauss-Newton model of d in that frame, not the
+// derivative of c_2 = 0.) At the end itself they span the line rows' plane.
+TEST_F(TaskMeaning, BeyondTheShaftTheRowsMeasureFromItsEnd) {
+  RcmTask task(model_, "interface_link", "pitch_link_1");
+  const int pre = task.pre_frame(), post = task.post_frame();
+  const Vector3 p_pre = data_.X_BF[pre].translation(), p_post = data_.X_BF[post].translation();
+  const Vector3 s = (p_post - p_pre).normalized();
+  const Vector3 side = ShaftNormalBasis(s).col(0);
+  const int n = model_.num_joints();
+  const auto end_position = [&](int frame, const VectorX& q) -> VectorX {
+    Data data(model_);
+    ForwardKinematics(model_, data, q);
+    return data.X_BF[frame].translation();
+  };
+  struct Case {
+    Vector3 trocar;
+    int end;
+  };
+  for (const Case& c : {Case{p_post + 0.05 * s + 0.01 * side, post}, Case{p_post + 0.04 * s, post},
+                        Case{p_pre - 0.03 * s + 0.02 * side, pre}}) {
+    auto ws = task.MakeWorkspace(model_);
+    VectorX value(2);
+    MatrixX jacobian(2, n);
+    ASSERT_TRUE(
+        task.Evaluate({model_, data_, q_, Pose::Identity(), c.trocar}, *ws, value, jacobian));
+    const Vector3 d = c.trocar - data_.X_BF[c.end].translation();
+    EXPECT_NEAR(value[0], d.norm(), 1e-12);
+    EXPECT_NEAR(value[1], 0.0, 1e-12);
+    EXPECT_NEAR(task.Error(*ws, value), d.norm(), 1e-12);
+    EXPECT_NEAR(RcmTask::State(*ws).segment_error, d.norm(), 1e-12);
+    // -jacobian = E^T G, G = dp_end/dq (3 x n, rank 3 on KC-2): recover E.
+    MatrixX G(3, n);
+    const double h = 1e-6;
+    for (int j = 0; j < n; ++j) {
+      VectorX plus = q_, minus = q_;
+      plus[j] += h;
+      minus[j] -= h;
+      G.col(j) = (end_position(c.end, plus) - end_position(c.end, minus)) / (2.0 * h);
+    }
+    const Eigen::Matrix<double, 3, 2> E =
+        (-jacobian * G.transpose() * (G * G.transpose()).inverse()).transpose();
+    EXPECT_LT((-E.transpose() * G - jacobian).norm(), 1e-6 * jacobian.norm());
+    EXPECT_LT((E.transpose() * E - Eigen::Matrix2d::Identity()).norm(), 1e-6);
+    EXPECT_LT((E.col(0) - d.normalized()).norm(), 1e-6);
+    EXPECT_LT(std::abs(E.col(1).dot(s)), 1e-6);
+  }
+  // Just past p_post and just before it, 1 cm beside the line: the two row
+  // sets span one plane with one Jacobian there (a rotation of each other).
+  const Vector3 offset = 0.01 * side;
+  MatrixX outside(2, n), inside(2, n);
+  VectorX value(2);
+  auto ws = task.MakeWorkspace(model_);
+  ASSERT_TRUE(task.Evaluate({model_, data_, q_, Pose::Identity(), p_post + 1e-9 * s + offset}, *ws,
+                            value, outside));
+  EXPECT_GT(RcmTask::State(*ws).beyond_shaft, 0.0);
+  ASSERT_TRUE(task.Evaluate({model_, data_, q_, Pose::Identity(), p_post - 1e-9 * s + offset}, *ws,
+                            value, inside));
+  EXPECT_EQ(RcmTask::State(*ws).beyond_shaft, 0.0);
+  EXPECT_LT((outside.transpose() * outside - inside.transpose() * inside).norm(),
+            1e-6 * (inside.transpose() * inside).norm());
+}
+
 TEST_F(TaskMeaning, DistanceIsTheClearanceLeft) {
   const Vector3 p = data_.X_BF[model_.tip_frame()].translation();
   // A plane 5 mm below the tip, normal up: clearance 5 mm - min.
