@@ -332,6 +332,21 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
   } else if (result.status == SolveStatus::kFallback && !evaluation_->Converged()) {
     result.status = SolveStatus::kNumericalError;
     result.message = "the fallback point does not meet the tolerances by forward kinematics";
+  } else if ((result.status == SolveStatus::kTimeBudget ||
+              result.status == SolveStatus::kMaxIterations) &&
+             evaluation_->Converged()) {
+    // A budget ran out at a q that meets every tolerance (an NLP backend's
+    // seed, kept as the closer answer, when the target is the seed's pose):
+    // the tolerances are met, the solve was not finished. (ipopt had said
+    // time_budget on a loaded machine at a point 4e-12 from its target; a
+    // helper's sweep.)
+    result.clock_cut = result.clock_cut || result.status == SolveStatus::kTimeBudget;
+    result.message = result.status == SolveStatus::kTimeBudget
+                         ? "the time budget ran out at a configuration that meets the "
+                           "tolerances; the objective was not optimised"
+                         : "the iteration budget ran out at a configuration that meets the "
+                           "tolerances; the objective was not optimised";
+    result.status = SolveStatus::kFallback;
   }
   if (result.status == SolveStatus::kTimeBudget) result.clock_cut = true;
   result.solve_time_us =

@@ -89,7 +89,8 @@ enum class SolveStatus {
                     // task (e.g. a pose the RCM does not allow); not converged
   kFallback,        // tolerances met by the restoration fallback
                     // (rcmik/solvers/restoration.h) after the backend's own solve
-                    // stopped; the objective was not optimised; not `converged`
+                    // stopped, or at the q where a time or iteration budget ran
+                    // out; the objective was not optimised; not `converged`
 };
 std::string_view ToString(SolveStatus status);
 // Every status, in declaration order (for reports that list all of them).

@@ -13,6 +13,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rcmik/kinematics/data.h"
@@ -97,6 +98,38 @@ class HostileInputs : public ::testing::TestWithParam<std::string> {
     }
   }
 };
+
+// A target that the seed already meets, under a budget that is spent at
+// once: every solver returns a q within the tolerances, and says converged
+// or fallback, never time_budget or max_iterations (an NLP backend that
+// keeps its seed when the clock stops had said time_budget at a point 4e-12
+// from its target; a helper's sweep).
+TEST_P(HostileInputs, ABudgetSpentAtTheTargetIsNotAFailure) {
+  ScenarioInstance instance = Instance();
+  Data data(instance.model);
+  const VectorX& seed = instance.scenario.q0;
+  ForwardKinematics(instance.model, data, seed);
+  const Pose at_seed = data.X_BF[static_cast<std::size_t>(instance.model.tip_frame())];
+  RcmGeometry rcm = *instance.rcm;
+  RcmState state(instance.model);
+  ASSERT_TRUE(ComputeRcm(instance.model, data, rcm, state));
+  rcm.p_trocar_B = state.p_rcm_B;  // the trocar on the shaft at the seed
+  for (const auto& [time_ms, iterations] : {std::pair{1e-6, 10000}, std::pair{1e4, 1}}) {
+    SolverSettings settings = instance.scenario.solver;
+    settings.max_time_ms = time_ms;
+    settings.max_iterations = iterations;
+    auto solver = CreateSolver(GetParam());
+    solver->Setup(instance.model, rcm, settings);
+    SolveResult result;
+    solver->Solve(at_seed, seed, result);
+    SCOPED_TRACE(GetParam() + " max_time_ms " + std::to_string(time_ms) + " max_iterations " +
+                 std::to_string(iterations) + ": " + result.message);
+    EXPECT_TRUE(result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback)
+        << ToString(result.status);
+    EXPECT_LT(result.pose_error, settings.max_error);
+    EXPECT_LT(result.rcm_error, settings.rcm_error_max);
+  }
+}
 
 TEST_P(HostileInputs, TargetsFarOutsideTheWorkspace) {
   const ScenarioInstance instance = Instance();
