@@ -43,6 +43,8 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["max_rcm_error_m"] = s.max_rcm_error_m;
   j["rcm_undefined_points"] = s.rcm_undefined_points;
   j["rcm_beyond_shaft_points"] = s.rcm_beyond_shaft_points;
+  j["max_joint_step"] = s.max_joint_step;
+  j["max_joint_step_point"] = s.max_joint_step_point;
   if (s.has_clearance) AddClearanceJson(j, s.min_clearance_m, s.clearance_violations);
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;

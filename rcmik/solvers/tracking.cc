@@ -329,6 +329,13 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     s.max_pose_error = std::max(s.max_pose_error, p.pose_error);
     total_iterations += p.iterations;
     times.push_back(p.solve_us);
+    if (!result.points.empty()) {
+      const double step = (p.q - result.points.back().q).lpNorm<Eigen::Infinity>();
+      if (step > s.max_joint_step || s.max_joint_step_point < 0) {
+        s.max_joint_step = step;
+        s.max_joint_step_point = p.index;
+      }
+    }
     result.points.push_back(std::move(p));
   }
   if (s.points > 0) {

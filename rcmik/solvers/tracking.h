@@ -47,11 +47,20 @@ struct TrackSummary {
   // to 1e300 m).
   double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
   int rcm_undefined_points = 0;
-  // Points whose shaft_fraction is outside [0, 1]: the RCM error (eq. 17)
-  // measures the trocar to the shaft's line, as in the paper, and there the
-  // line meets the trocar beyond the segment between the shaft links (a
-  // trocar past the wrist, or on the line's extension behind p_pre).
+  // Points whose shaft_fraction is outside [0, 1]: the shaft's line meets
+  // the trocar beyond the segment between the shaft links (a trocar past the
+  // wrist, or behind p_pre). The RCM error measures the trocar to that
+  // segment (RcmState::segment_error), so such a point meets the RCM only
+  // within its tolerance of an end.
   int rcm_beyond_shaft_points = 0;
+  // The largest joint motion between consecutive points' returned q,
+  // max_k |q_k - q_k-1|_inf (rad; m for a prismatic joint), and its k (-1
+  // with fewer than two points): the optimisation, or an NLP backend's
+  // whole solve, may move a redundant arm along its self-motion between two
+  // close targets (a helper's sweep: 1-2.3 rad between points 12 mm apart),
+  // which no error shows.
+  double max_joint_step = 0.0;
+  int max_joint_step_point = -1;
   // With distance tasks or constraints (has_clearance): the smallest
   // clearance over the points (PointRecord::min_clearance_m; NaN if no point
   // has one), and the points below -max_error, the tolerance within which a

@@ -668,13 +668,20 @@ TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
   EXPECT_EQ(beyond.summary.rcm_beyond_shaft_points, beyond_points);
 }
 
-TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
-  const InsertionArm arm;
+// A scenario on the insertion arm from its seed, for the scripted solver's
+// answers (targets: arm.target at every point).
+Scenario ScriptedScenario(const InsertionArm& arm) {
   Scenario scenario;
   scenario.name = "insertion_arm";
   scenario.start = StartMode::kQ0;
   scenario.q0 = arm.seed;
   scenario.rcm = RcmSpec{arm.rcm.p_trocar_B, "interface_link", "ins_link", std::nullopt};
+  return scenario;
+}
+
+TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
+  const InsertionArm arm;
+  const Scenario scenario = ScriptedScenario(arm);
   VectorX closed = arm.seed;
   closed[7] = 0.0;  // the insertion joint at its lower limit: the shaft frames coincide
   const std::vector<VectorX> answers = {arm.seed, closed, arm.seed, arm.seed};
@@ -694,6 +701,24 @@ TEST(TrackPathSummary, PointsWithoutAnRcmAreCountedApart) {
                    0.5 * (result.points[0].rcm_error_m + result.points[2].rcm_error_m));
   EXPECT_DOUBLE_EQ(s.max_rcm_error_m,
                    std::max(result.points[0].rcm_error_m, result.points[2].rcm_error_m));
+}
+
+// The largest joint motion between consecutive points is reported, with
+// the point it ends at, whatever the points' statuses.
+TEST(TrackPathSummary, TheLargestJointStepIsReported) {
+  const InsertionArm arm;
+  const Scenario scenario = ScriptedScenario(arm);
+  VectorX swung = arm.seed;
+  swung[1] += 0.3;
+  VectorX turned = swung;
+  turned[3] -= 0.7;
+  const std::vector<VectorX> answers = {arm.seed, swung, turned, turned};
+  const ScenarioInstance instance{scenario, arm.model, arm.rcm, std::vector<Pose>(4, arm.target)};
+  ScriptedSolver solver(answers, /*failing=*/{});
+  solver.Setup(instance.model, instance.rcm, scenario.solver);
+  const TrackResult result = TrackPath(solver, instance);
+  EXPECT_NEAR(result.summary.max_joint_step, 0.7, 1e-12);
+  EXPECT_EQ(result.summary.max_joint_step_point, 2);
 }
 
 // `seeding: predicted` predicts only from two consecutive points that met
