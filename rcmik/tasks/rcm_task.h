@@ -5,14 +5,19 @@
 //
 // U = ShaftNormalBasis(s): the two directions perpendicular to the shaft,
 // where p_trocar - p_rcm always lies (p_rcm is the closest point of the line),
-// so |c| = e_rcm. Its error (Error, what convergence is checked on) is the
-// distance to the shaft segment, e_seg (rcm.h): a trocar that only the
-// shaft's line passes, beyond an end of the segment, does not meet the RCM
-// (the rows cannot pull it back along the shaft; the strict solvers' guard
-// keeps a step from pushing it further out). U is taken at q (the differential solvers; its own
+// so |c| = e_rcm. U is taken at q (the differential solvers; its own
 // derivative multiplies the residual and vanishes at c = 0), or frozen at a
 // given shaft direction with FreezeBasis (the NLP backends, whose constraint
 // Jacobian must be exact: docs/nlp_solvers.md).
+//
+// Its error (Error, what convergence is checked on) is the distance to the
+// shaft segment, e_seg (rcm.h): a trocar that only the shaft's line passes,
+// beyond an end of the segment, does not meet the RCM. There, with the basis
+// taken at q, the rows measure the trocar from that end,
+//   c = E^T (p_trocar - p_end),  dc/dq = -E^T J_end (linear part),
+// E = [d / |d|, perpendicular to d and s], d = p_trocar - p_end, so that a
+// step pulls the shaft back over the trocar (docs/tasks.md); with a frozen
+// basis they stay the line's.
 #pragma once
 
 #include <optional>

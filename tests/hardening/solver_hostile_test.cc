@@ -25,6 +25,7 @@
 #include "rcmik/solvers/tracking.h"
 #include "tests/hardening/hardening_support.h"
 #include "tests/support/input_error_message.h"
+#include "tests/support/shaft_distance.h"
 #include "tests/support/stack_of_types.h"
 
 namespace rcmik {
@@ -651,17 +652,13 @@ TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
   int beyond_points = 0;
   for (const PointRecord& p : beyond.points) {
     // The reported RCM error is the FK distance from the trocar to the segment.
-    ForwardKinematics(instance.model, data, p.q);
-    const Vector3 a = data.X_BF[static_cast<std::size_t>(beyond_rcm.pre_frame)].translation();
-    const Vector3 b = data.X_BF[static_cast<std::size_t>(beyond_rcm.post_frame)].translation();
-    const double t =
-        std::clamp((beyond_rcm.p_trocar_B - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-    EXPECT_NEAR(p.rcm_error_m, (a + t * (b - a) - beyond_rcm.p_trocar_B).norm(), 1e-12);
+    EXPECT_NEAR(p.rcm_error_m, testing::TrocarToShaftSegment(instance.model, beyond_rcm, p.q),
+                1e-12);
     // The strict solver's top level: the shaft, not its line, over the trocar.
     EXPECT_LE(p.rcm_error_m, scenario.solver.rcm_error_max);
     const bool met = p.status == SolveStatus::kConverged || p.status == SolveStatus::kFallback;
     if (met) {
-      EXPECT_LE(p.shaft_fraction, 1.0 + 1e-5 / (b - a).norm()) << p.shaft_fraction;
+      EXPECT_LE(p.shaft_fraction, 1.0 + 1e-5 / (post - pre).norm()) << p.shaft_fraction;
     }
     beyond_points += p.shaft_fraction > 1.0 ? 1 : 0;
   }

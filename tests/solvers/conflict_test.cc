@@ -15,6 +15,7 @@
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/data_files.h"
+#include "tests/support/shaft_distance.h"
 
 namespace rcmik {
 namespace {
@@ -210,15 +211,10 @@ TEST_P(EverySolver, MeetsTheRcmOnlyWithTheTrocarOnTheShaft) {
   ScenarioInstance instance = ConflictScenario(false, "test/random11_conflict_rcm");
   instance.scenario.solver.max_time_ms = 20.0;  // a restart wrapper stops on its clock
   const TrackResult result = Track(GetParam(), instance);
-  Data data(instance.model);
   for (const PointRecord& p : result.points) {
     if (p.status != SolveStatus::kConverged && p.status != SolveStatus::kFallback) continue;
-    ForwardKinematics(instance.model, data, p.q);
-    const Vector3 a = data.X_BF[instance.rcm->pre_frame].translation();
-    const Vector3 b = data.X_BF[instance.rcm->post_frame].translation();
-    const Vector3 t = instance.rcm->p_trocar_B;
-    const double along = std::clamp((t - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-    EXPECT_LT((a + along * (b - a) - t).norm(), instance.scenario.solver.rcm_error_max)
+    EXPECT_LT(testing::TrocarToShaftSegment(instance.model, *instance.rcm, p.q),
+              instance.scenario.solver.rcm_error_max)
         << GetParam() << " point " << p.index;
   }
 }

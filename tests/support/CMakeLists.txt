@@ -1,5 +1,5 @@
-add_library(rcmik_test_support STATIC data_files.cc finite_difference.cc stack_of_types.cc
-                                      synthetic_chain.cc)
+add_library(rcmik_test_support STATIC data_files.cc finite_difference.cc shaft_distance.cc
+                                      stack_of_types.cc synthetic_chain.cc)
 target_link_libraries(rcmik_test_support PUBLIC rcmik::rcmik GTest::gtest)
 target_include_directories(rcmik_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rcmik_test_support PRIVATE RCMIK_DATA_DIR="${RCMIK_DATA_DIR}"
