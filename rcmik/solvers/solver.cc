@@ -11,6 +11,10 @@
 
 namespace rcmik {
 namespace {
+
+// DoSolve: the message of a point that the corner escape converged (solver.h).
+constexpr const char* kEscapeMessage =
+    "converged from the seed moved off the joint limits at which the first correction stalled";
 // A step that leaves the limits by more than this counts as a limit clamp.
 constexpr double kLimitSlack = 1e-9;
 // The first problem `check(entry, where)` finds over the stack's entries,
@@ -240,6 +244,9 @@ void IkSolver::Setup(const Model& model, const std::optional<RcmGeometry>& rcm,
   q_trial_.setZero(n);
   q_converged_.setZero(n);
   q_step_start_.setZero(n);
+  q_seed_.setZero(n);
+  q_first_.setZero(n);
+  q_escape_.setZero(n);
   curvature_.Resize(n);
   objective_gradient_.setZero(n);
   DoSetup();
@@ -872,23 +879,75 @@ void IkSolver::Optimise(const Pose& X_BEd, SolveResult& result) {
   objective_scale_ = 1.0;
 }
 
+bool IkSolver::LimitEscapeSeed(const Model& model, const VectorX& seed, const VectorX& q_stalled,
+                               VectorX& escape) {
+  escape = seed;
+  bool moved = false;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    const double lower = model.lower_limits()[j], upper = model.upper_limits()[j];
+    const double range = upper - lower;
+    if (!std::isfinite(range) || !(range > 0.0)) continue;
+    double& value = escape[j];
+    if (q_stalled[j] >= upper - kHeldLimitFraction * range) {
+      value = std::min(value, upper - kLimitEscapeFraction * range);
+    } else if (q_stalled[j] <= lower + kHeldLimitFraction * range) {
+      value = std::max(value, lower + kLimitEscapeFraction * range);
+    }
+    moved = moved || value != seed[j];
+  }
+  return moved;
+}
+
 void IkSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   const SolverSettings& s = settings();
   const bool optimise = s.manipulability && s.manipulability_steps > 0 && s.gains.K_t3 > 0.0;
+  const double handover = optimise ? kHandoverBand : 0.0;
+  q_seed_ = result.q;
   // With the optimisation, phase 1 hands over once the errors are within
   // kHandoverBand: phase 2's steps go on correcting them as they optimise.
-  const bool handed_over = Correct(X_BEd, result, optimise ? kHandoverBand : 0.0);
-  if (!handed_over && (result.status != SolveStatus::kConverged || !optimise)) return;
+  bool handed_over = Correct(X_BEd, result, handover);
+  // The corner escape (header): phase 1 once more from the seed moved off
+  // the limits it stalled at; if that does not converge, the first attempt stands.
+  bool escaped = false;
+  const char* first_message = result.message;
+  const auto first_attempt_stands = [&] {
+    result.q = q_first_;
+    result.status = SolveStatus::kStalled;
+    result.message = first_message;
+  };
+  if (!handed_over && result.status == SolveStatus::kStalled &&
+      LimitEscapeSeed(problem_->model(), q_seed_, result.q, q_escape_)) {
+    q_first_ = result.q;
+    result.q = q_escape_;
+    result.message = "";
+    OnSolveStart();
+    handed_over = Correct(X_BEd, result, handover);
+    escaped = true;
+    if (!handed_over && result.status != SolveStatus::kConverged) {
+      first_attempt_stands();
+      return;
+    }
+  }
+  if (!handed_over && (result.status != SolveStatus::kConverged || !optimise)) {
+    if (escaped) result.message = kEscapeMessage;
+    return;
+  }
   q_converged_ = result.q;
   Optimise(X_BEd, result);
   Correct(X_BEd, result);
-  if (result.status == SolveStatus::kConverged) return;
+  if (result.status == SolveStatus::kConverged) {
+    if (escaped) result.message = kEscapeMessage;
+    return;
+  }
   // The optimisation may never cost the point its convergence: back to
   // phase 1's end, corrected on if it was handed over before converging.
   result.q = q_converged_;
   if (handed_over) {
     Correct(X_BEd, result);
-    if (result.status != SolveStatus::kConverged) return;
+    if (result.status != SolveStatus::kConverged) {
+      if (escaped) first_attempt_stands();
+      return;
+    }
   }
   result.status = SolveStatus::kConverged;
   result.message =

@@ -62,6 +62,15 @@
 // alone, so that its RCM error is back under tolerance where the RCM can be
 // met (such a Solve may overrun max_time_ms and max_iterations by those
 // steps, which its iteration count includes).
+// The corner escape: a point whose phase 1 ends `stalled` at a q with joints
+// within kHeldLimitFraction of their range from a limit (a local minimum of
+// the errors that those limits hold, e.g. a corner that the optimisation of
+// the points before drove the arm into) is corrected once more from its seed
+// with each of those joints at least kLimitEscapeFraction of its range
+// inside that limit; if that does not converge, the first attempt is
+// returned, its iterations counted. A point it converges says so in its
+// message (tests/data/random16_helix_rcm.yaml: hqp had converged 23 of its
+// 40 points with the optimisation on; docs/manipulability.md).
 #pragma once
 
 #include <atomic>
@@ -269,6 +278,16 @@ class IkSolver {
   // Phase 2 ends once a step raises log m by less than this (m then climbs
   // on at the next path point, which starts from this one's q).
   static constexpr double kMinLogManipulabilityGain = 3e-5;
+  // The corner escape (header): a joint within this fraction of its range
+  // from a limit at a stalled q is held there ...
+  static constexpr double kHeldLimitFraction = 1e-2;
+  // ... and the escape's seed has it at least this fraction inside.
+  static constexpr double kLimitEscapeFraction = 0.1;
+  // The corner escape's seed: `seed` with each joint of finite range that is
+  // held at a limit at `q_stalled` moved inside it as above, into `escape`
+  // (sized as seed); false if that moves no joint.
+  static bool LimitEscapeSeed(const Model& model, const VectorX& seed, const VectorX& q_stalled,
+                              VectorX& escape);
 
  protected:
   // Called at the end of Setup, with problem() and evaluation() ready: size
@@ -387,6 +406,8 @@ class IkSolver {
   std::optional<Stack> given_stack_;
   VectorX qdot_, step_, top_step_, level_step_, q_trial_, q_converged_;
   VectorX q_step_start_;  // Correct: where the last step started
+  // DoSolve: the seed, the first attempt's q and the corner escape's seed.
+  VectorX q_seed_, q_first_, q_escape_;
   // The guard's shares of the rest (ComputeStep with cuts), one per column,
   // cut_[j] of each taken out, cut_levels_[j] the first level in it.
   MatrixX cut_steps_;

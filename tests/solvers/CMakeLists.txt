@@ -4,6 +4,7 @@ rcmik_add_test(conflict_test SOURCES conflict_test.cc)
 target_compile_definitions(conflict_test PRIVATE RCMIK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rcmik_add_test(hqp_slack_test SOURCES hqp_slack_test.cc)
 rcmik_add_test(optimisation_phase_test SOURCES optimisation_phase_test.cc)
+rcmik_add_test(limit_escape_test SOURCES limit_escape_test.cc)
 rcmik_add_test(seed_predictor_test SOURCES seed_predictor_test.cc)
 rcmik_add_test(secant_model_test SOURCES secant_model_test.cc)
 rcmik_add_test(solver_allocation_test SOURCES solver_allocation_test.cc

@@ -12,6 +12,7 @@
 #include "rcmik/solvers/seed_predictor.h"
 #include "rcmik/solvers/tracking.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/data_files.h"
 
 namespace rcmik {
 namespace {
@@ -45,6 +46,35 @@ TEST_P(DifferentialSolver, StepAndSolveDoNotAllocate) {
     EXPECT_EQ(counter.Stop(), 0) << name;
     EXPECT_TRUE(result.q.allFinite());
   }
+}
+
+// The corner escape (solver.h) allocates nothing either: a point of
+// tests/data/random16_helix_rcm.yaml whose first correction stalls at the
+// joint limits (limit_escape_test), solved again from the same seed.
+TEST_P(DifferentialSolver, TheCornerEscapeDoesNotAllocate) {
+  Scenario scenario = LoadScenario(testing::ScenarioFile("test/random16_helix_rcm"));
+  scenario.solver.max_time_ms = 1e4;  // the iterations decide, not the machine's load
+  const ScenarioInstance instance = InstantiateScenario(scenario);
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  SolveResult result;
+  VectorX seed = scenario.q0;
+  std::size_t corner = 0;  // the first point the escape converged
+  for (std::size_t i = 0; i < instance.path.size() && corner == 0; ++i) {
+    solver->Solve(instance.path[i], seed, result, i == 0 ? nullptr : &result.optimisation);
+    if (std::string(result.message).find("moved off the joint limits") != std::string::npos) {
+      corner = i;
+    } else if (result.status == SolveStatus::kConverged) {
+      seed = result.q;
+    }
+  }
+  if (corner == 0) GTEST_SKIP() << GetParam() << " took no escape on this path";
+  const OptimisationState carried = result.optimisation;
+  testing::AllocationCounter counter;
+  solver->Solve(instance.path[corner], seed, result);
+  solver->Solve(instance.path[corner], seed, result, &carried);
+  EXPECT_EQ(counter.Stop(), 0);
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
 }
 
 // The same with a task stack of its own: a position task below the RCM, a

@@ -1,0 +1,124 @@
+// The corner escape (IkSolver, solver.h): a point whose correction stalls
+// with joints held at their limits is corrected once more from its seed with
+// those joints moved inside. On tests/data/random16_helix_rcm.yaml the
+// optimisation of the first points drives j5 and the insertion to their
+// upper limits, and the correction of the next point stalls there (hqp had
+// converged 23 of its 40 points with the optimisation on, nsp 34; all 40
+// with it off).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "rcmik/kinematics/data.h"
+#include "rcmik/kinematics/model.h"
+#include "rcmik/problems/scenario.h"
+#include "rcmik/solvers/registry.h"
+#include "rcmik/solvers/tracking.h"
+#include "tests/support/data_files.h"
+#include "tests/support/shaft_distance.h"
+
+namespace rcmik {
+namespace {
+
+ScenarioInstance CornerScenario() {
+  Scenario scenario = LoadScenario(testing::ScenarioFile("test/random16_helix_rcm"));
+  scenario.solver.max_time_ms = 1e4;  // the iterations decide, not the machine's load
+  return InstantiateScenario(scenario);
+}
+
+class StrictSolver : public ::testing::TestWithParam<std::string> {};
+
+// Each point from the last converged q, the optimisation's state carried, as
+// TrackPath does; every point converges, checked by forward kinematics, and
+// some of them only by the escape, which says so and counts both attempts.
+TEST_P(StrictSolver, ConvergesWhereTheOptimisationDroveTheArmIntoACorner) {
+  const ScenarioInstance instance = CornerScenario();
+  ASSERT_TRUE(instance.scenario.solver.manipulability);
+  auto solver = CreateSolver(GetParam());
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  const Model& model = instance.model;
+  Data data(model);
+  VectorX seed = instance.scenario.q0;
+  SolveResult result;
+  int escaped = 0;
+  for (std::size_t i = 0; i < instance.path.size(); ++i) {
+    const std::string where = GetParam() + " point " + std::to_string(i);
+    solver->Solve(instance.path[i], seed, result, i == 0 ? nullptr : &result.optimisation);
+    ASSERT_EQ(result.status, SolveStatus::kConverged) << where << ": " << result.message;
+    if (std::string(result.message).find("moved off the joint limits") != std::string::npos) {
+      ++escaped;
+      EXPECT_GT(result.iterations, IkSolver::kStallWindow) << where;
+    }
+    ForwardKinematics(model, data, result.q);
+    const Pose& tip = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+    EXPECT_LT((tip.translation() - instance.path[i].translation()).norm(),
+              instance.scenario.solver.max_error)
+        << where;
+    EXPECT_LT(testing::TrocarToShaftSegment(model, *instance.rcm, result.q),
+              instance.scenario.solver.rcm_error_max)
+        << where;
+    EXPECT_TRUE((result.q.array() >= model.lower_limits().array()).all() &&
+                (result.q.array() <= model.upper_limits().array()).all())
+        << where;
+    seed = result.q;
+  }
+  EXPECT_GT(escaped, 0) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Corner, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));
+
+// The escape's seed: only the joints held at a limit move, each to a tenth
+// of its range inside that limit unless the seed is further inside already;
+// a continuous joint never moves; nothing to move, no escape.
+TEST(LimitEscapeSeed, MovesOnlyTheJointsHeldAtALimit) {
+  const ScenarioInstance instance = CornerScenario();
+  const Model& model = instance.model;
+  const int n = model.num_joints();
+  const VectorX lower = model.lower_limits(), upper = model.upper_limits();
+  int continuous = -1, upper_held = -1, lower_held = -1, inside = -1;
+  for (int j = 0; j < n; ++j) {
+    if (!std::isfinite(upper[j] - lower[j])) {
+      continuous = j;
+    } else if (upper_held < 0) {
+      upper_held = j;
+    } else if (lower_held < 0) {
+      lower_held = j;
+    } else if (inside < 0) {
+      inside = j;
+    }
+  }
+  ASSERT_GE(continuous, 0);
+  ASSERT_GE(inside, 0);
+  const VectorX mid = 0.5 * (lower + upper);
+  VectorX seed = VectorX::Zero(n);
+  VectorX stalled = VectorX::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    if (j != continuous) seed[j] = stalled[j] = mid[j];
+  }
+  VectorX escape;
+  EXPECT_FALSE(IkSolver::LimitEscapeSeed(model, seed, stalled, escape));
+  EXPECT_EQ(escape, seed);
+
+  const double range_up = upper[upper_held] - lower[upper_held];
+  const double range_low = upper[lower_held] - lower[lower_held];
+  seed[upper_held] = upper[upper_held];  // at the limit in the seed too
+  stalled[upper_held] = upper[upper_held] - 0.5 * IkSolver::kHeldLimitFraction * range_up;
+  seed[lower_held] = lower[lower_held] + 0.02 * range_low;
+  stalled[lower_held] = lower[lower_held];
+  stalled[inside] = lower[inside];  // held, but the seed's middle is further inside
+  seed[continuous] = stalled[continuous] = 1e3;
+  ASSERT_TRUE(IkSolver::LimitEscapeSeed(model, seed, stalled, escape));
+  EXPECT_DOUBLE_EQ(escape[upper_held],
+                   upper[upper_held] - IkSolver::kLimitEscapeFraction * range_up);
+  EXPECT_DOUBLE_EQ(escape[lower_held],
+                   lower[lower_held] + IkSolver::kLimitEscapeFraction * range_low);
+  for (int j = 0; j < n; ++j) {
+    if (j != upper_held && j != lower_held) {
+      EXPECT_EQ(escape[j], seed[j]) << "joint " << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rcmik
