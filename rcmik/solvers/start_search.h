@@ -34,6 +34,11 @@ struct StartSearchOptions {
   // running one stops (kStartSearchSeconds; a search on a 1000-joint chain
   // had run for minutes).
   double max_time_s = kStartSearchSeconds;
+  // The path the start is for after the searched target (its points 1, 2,
+  // ...), and with a moving trocar each point's trocar (empty: the
+  // target's throughout). Empty (the default): a start for the target alone.
+  std::vector<Pose> path;
+  std::vector<Vector3> trocars;
 };
 
 struct StartAttempt {
@@ -41,6 +46,10 @@ struct StartAttempt {
   VectorX q;     // where it ended
   bool converged = false;
   bool clear_of_limits = false;  // ClearOfLimits(q)
+  // Of a converged attempt: the points of StartSearchOptions::path that the
+  // same IK reaches from q in order, each from the last one reached, up to
+  // the first it does not (path following by continuation).
+  int followed = 0;
   int iterations = 0;
   double pose_error = 0.0, rcm_error = 0.0, manipulability = 0.0;  // at q
 };
@@ -74,10 +83,12 @@ bool ClearOfLimits(const Model& model, const Eigen::Ref<const VectorX>& q);
 // options.max_restarts samples of JointSampler(model, options.seed), stopping
 // once options.compare attempts have converged (pose error below
 // settings.max_error and, with an RCM, RCM error below settings.rcm_error_max,
-// all joints within their limits). Selection rule: among those first K
-// converged attempts, one clear of the limits (ClearOfLimits) before one that
-// is not, then the highest manipulability m(q) (the earliest on a tie); with
-// K = 1 simply the first that converges.
+// all joints within their limits) and one of them is clear of the limits and
+// follows all of options.path. Selection rule: among the converged attempts,
+// the one that follows the most points of options.path, then one clear of
+// the limits (ClearOfLimits) before one that is not, then the highest
+// manipulability m(q) (the earliest on a tie); with K = 1 and no path simply
+// the first that converges.
 // The solve is of `stack`'s equalities (without one, the paper's pose and
 // RCM), so a position or axis stack is not asked for the full pose.
 StartSearchResult SearchStart(const Model& model, const std::optional<RcmGeometry>& rcm,

@@ -114,7 +114,17 @@ VectorX StartConfiguration(const ScenarioInstance& instance) {
   const Scenario& scenario = instance.scenario;
   if (scenario.start == StartMode::kAuto) {
     if (instance.path.empty()) return NominalConfiguration(instance.model);
-    const StartSearchOptions options;
+    // A start for the path, when the path is followed (not with `seeding:
+    // common`, whose points are each solved from the start).
+    StartSearchOptions options;
+    if (scenario.seeding != SeedingMode::kCommon) {
+      options.path.assign(instance.path.begin() + 1, instance.path.end());
+      if (scenario.rcm && scenario.rcm->motion) {
+        for (int i = 1; i < static_cast<int>(instance.path.size()); ++i) {
+          options.trocars.push_back(scenario.rcm->TrocarAt(i));
+        }
+      }
+    }
     const StartSearchResult search =
         SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options,
                     StartStack(instance));

@@ -91,9 +91,11 @@ struct TrackResult {
 // first path point solved once from q0 by the Levenberg-Marquardt restoration
 // of rcmik/solvers/restoration.h (the stack's hard rows, no objective); with
 // `start: auto` (the default without q0) the first path point solved from the
-// joint-range midpoints and seeded restarts, the converged attempt of highest
-// manipulability among the first 4 chosen, one clear of the joint limits
-// first (SearchStart, rcmik/solvers/start_search.h, default options). A start so found that crosses
+// joint-range midpoints and seeded restarts, the converged attempt whose
+// solve follows the most of the rest of the path chosen (unless `seeding:
+// common`), then one clear of the joint limits, then the highest
+// manipulability (SearchStart, rcmik/solvers/start_search.h, default
+// options with the path). A start so found that crosses
 // one of the scenario's inequalities (a distance constraint) is then moved back by the strict hqp
 // on the scenario's stack (manipulability off, kStartBudgetMs), so that it
 // holds them. Deterministic, so the same for every solver. Throws
@@ -121,7 +123,8 @@ inline constexpr double kStartBudgetMs = 1e5;
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance);
 // Same from `start`, StartConfiguration(instance) computed once by a caller
 // that tracks the scenario with several solvers (compare, suite): for
-// `start: auto` that is up to 16 solves of the first point per run.
+// `start: auto` that is up to 16 solves of the first point, each converged
+// one followed along the path, per run.
 TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const VectorX& start);
 
 // Sets `solver` up for the scenario: its chain, RCM, `settings` and the

@@ -36,6 +36,13 @@ bool WithinLimits(const Model& model, const VectorX& q) {
          (q.array() <= model.upper_limits().array()).all();
 }
 
+// The options StartConfiguration searches with: the path after its first point.
+StartSearchOptions PathOptions(const ScenarioInstance& instance) {
+  StartSearchOptions options;
+  options.path.assign(instance.path.begin() + 1, instance.path.end());
+  return options;
+}
+
 // Pose and RCM errors of q for the first path point, by forward kinematics.
 struct Errors {
   double pose, rcm;
@@ -110,9 +117,9 @@ TEST(AutoStart, AScenarioWithoutQ0StartsOnTheFirstPointThroughTheTrocar) {
   EXPECT_LT(e.rcm, scenario.solver.rcm_error_max);
   // Deterministic: the same configuration from a fresh instance.
   EXPECT_EQ(StartConfiguration(InstantiateScenario(scenario, 5)), q);
-  // It is SearchStart's choice with the default options.
-  const StartSearchResult search =
-      SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front());
+  // It is SearchStart's choice with the default options and the rest of the path.
+  const StartSearchResult search = SearchStart(instance.model, instance.rcm, scenario.solver,
+                                               instance.path.front(), PathOptions(instance));
   ASSERT_TRUE(search.found());
   EXPECT_EQ(search.attempts[search.chosen].q, q);
 }
@@ -189,18 +196,20 @@ TEST(AutoStart, ARestartSucceedsWhereTheMidpointsFail) {
 // Selection rule: the highest m among the first K converged attempts (the
 // search stops at the K-th), the earliest on a tie; K = 1: the first converged.
 // The rule of SearchStart: among the converged attempts (the first K, and
-// on until one is clear of the limits), one clear of them first, then the
-// highest m.
+// on until one is clear of the limits and follows the whole path), the one
+// that follows the most path points, then one clear of the limits, then
+// the highest m.
 int ExpectedChoice(const StartSearchResult& search) {
+  const auto better = [](const StartAttempt& a, const StartAttempt& chosen) {
+    if (a.followed != chosen.followed) return a.followed > chosen.followed;
+    if (a.clear_of_limits != chosen.clear_of_limits) return a.clear_of_limits;
+    return a.manipulability > chosen.manipulability;
+  };
   int expected = -1;
   for (std::size_t i = 0; i < search.attempts.size(); ++i) {
     const StartAttempt& a = search.attempts[i];
     if (!a.converged) continue;
-    const StartAttempt* chosen =
-        expected < 0 ? nullptr : &search.attempts[static_cast<std::size_t>(expected)];
-    if (chosen == nullptr || (a.clear_of_limits != chosen->clear_of_limits
-                                  ? a.clear_of_limits
-                                  : a.manipulability > chosen->manipulability)) {
+    if (expected < 0 || better(a, search.attempts[static_cast<std::size_t>(expected)])) {
       expected = static_cast<int>(i);
     }
   }
@@ -263,6 +272,42 @@ TEST(AutoStart, PrefersAStartClearOfTheJointLimits) {
   auto solver = CreateSolver("hqp");
   solver->Setup(instance.model, instance.rcm, scenario.solver);
   const TrackResult result = TrackPath(*solver, instance);
+  EXPECT_EQ(result.summary.converged, result.summary.points);
+}
+
+// random06_helix_rcm_auto: the start the rule chose for the first point
+// alone (the highest m of the first four) follows the helix only part of
+// the way, and every solver had converged 15 of its 40 points. With the
+// path, the search ranks its starts by the points its IK follows from them
+// and takes one that follows all of them; hqp then converges every point.
+TEST(AutoStart, PrefersAStartThatFollowsThePath) {
+  const Scenario scenario =
+      LoadScenario(std::string(RCMIK_TEST_DATA_DIR) + "/random06_helix_rcm_auto.yaml");
+  const ScenarioInstance instance = InstantiateScenario(scenario);
+  const int rest = static_cast<int>(instance.path.size()) - 1;
+  const StartSearchResult alone =
+      SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front());
+  const StartSearchResult search = SearchStart(instance.model, instance.rcm, scenario.solver,
+                                               instance.path.front(), PathOptions(instance));
+  ASSERT_TRUE(alone.found());
+  ASSERT_TRUE(search.found());
+  // The same attempts in the same order; the first point's choice follows
+  // less of the path than the path's choice, which follows all of it.
+  ASSERT_LT(static_cast<std::size_t>(alone.chosen), search.attempts.size());
+  EXPECT_EQ(search.attempts[static_cast<std::size_t>(alone.chosen)].q,
+            alone.attempts[static_cast<std::size_t>(alone.chosen)].q);
+  EXPECT_LT(search.attempts[static_cast<std::size_t>(alone.chosen)].followed, rest);
+  EXPECT_EQ(search.attempts[static_cast<std::size_t>(search.chosen)].followed, rest);
+  EXPECT_EQ(search.chosen, ExpectedChoice(search));
+  for (const StartAttempt& a : alone.attempts) EXPECT_EQ(a.followed, 0);
+
+  const VectorX start = StartConfiguration(instance);
+  EXPECT_EQ(start, search.attempts[static_cast<std::size_t>(search.chosen)].q);
+  SolverSettings settings = scenario.solver;
+  settings.manipulability = false;
+  auto solver = CreateSolver("hqp");
+  solver->Setup(instance.model, instance.rcm, settings);
+  const TrackResult result = TrackPath(*solver, instance, start);
   EXPECT_EQ(result.summary.converged, result.summary.points);
 }
 
