@@ -70,7 +70,7 @@
 // inside that limit; if that does not converge, the first attempt is
 // returned, its iterations counted. A point it converges says so in its
 // message (tests/data/random16_helix_rcm.yaml: hqp had converged 23 of its
-// 40 points with the optimisation on; docs/manipulability.md).
+// 40 points with the optimisation on, now 40; docs/manipulability.md).
 #pragma once
 
 #include <atomic>
@@ -282,7 +282,7 @@ class IkSolver {
   // from a limit at a stalled q is held there ...
   static constexpr double kHeldLimitFraction = 1e-2;
   // ... and the escape's seed has it at least this fraction inside.
-  static constexpr double kLimitEscapeFraction = 0.1;
+  static constexpr double kLimitEscapeFraction = 0.25;
   // The corner escape's seed: `seed` with each joint of finite range that is
   // held at a limit at `q_stalled` moved inside it as above, into `escape`
   // (sized as seed); false if that moves no joint.

@@ -2,13 +2,14 @@
 // with joints held at their limits is corrected once more from its seed with
 // those joints moved inside. On tests/data/random16_helix_rcm.yaml the
 // optimisation of the first points drives j5 and the insertion to their
-// upper limits, and the correction of the next point stalls there (hqp had
-// converged 23 of its 40 points with the optimisation on, nsp 34; all 40
-// with it off).
+// upper limits, and the correction of the next point stalls there (hqp and
+// wqp had converged 23 of its 40 points with the optimisation on, nsp 34;
+// all 40 with it off).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
@@ -21,21 +22,24 @@
 namespace rcmik {
 namespace {
 
-ScenarioInstance CornerScenario() {
-  Scenario scenario = LoadScenario(testing::ScenarioFile("test/random16_helix_rcm"));
+ScenarioInstance CornerScenario(const std::string& name = "test/random16_helix_rcm") {
+  Scenario scenario = LoadScenario(testing::ScenarioFile(name));
   scenario.solver.max_time_ms = 1e4;  // the iterations decide, not the machine's load
   return InstantiateScenario(scenario);
 }
 
-class StrictSolver : public ::testing::TestWithParam<std::string> {};
+class DifferentialSolver : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 
 // Each point from the last converged q, the optimisation's state carried, as
 // TrackPath does; every point converges, checked by forward kinematics, and
 // some of them only by the escape, which says so and counts both attempts.
-TEST_P(StrictSolver, ConvergesWhereTheOptimisationDroveTheArmIntoACorner) {
-  const ScenarioInstance instance = CornerScenario();
+// Also on tests/data/random26_lissajous_rcm.yaml, whose corners a tenth of
+// the held joints' ranges did not leave (28 of 40 points had converged).
+TEST_P(DifferentialSolver, ConvergesWhereTheOptimisationDroveTheArmIntoACorner) {
+  const auto& [solver_name, file] = GetParam();
+  const ScenarioInstance instance = CornerScenario(file);
   ASSERT_TRUE(instance.scenario.solver.manipulability);
-  auto solver = CreateSolver(GetParam());
+  auto solver = CreateSolver(solver_name);
   SetupForScenario(*solver, instance, instance.scenario.solver);
   const Model& model = instance.model;
   Data data(model);
@@ -43,7 +47,7 @@ TEST_P(StrictSolver, ConvergesWhereTheOptimisationDroveTheArmIntoACorner) {
   SolveResult result;
   int escaped = 0;
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
-    const std::string where = GetParam() + " point " + std::to_string(i);
+    const std::string where = solver_name + " " + file + " point " + std::to_string(i);
     solver->Solve(instance.path[i], seed, result, i == 0 ? nullptr : &result.optimisation);
     ASSERT_EQ(result.status, SolveStatus::kConverged) << where << ": " << result.message;
     if (std::string(result.message).find("moved off the joint limits") != std::string::npos) {
@@ -63,12 +67,15 @@ TEST_P(StrictSolver, ConvergesWhereTheOptimisationDroveTheArmIntoACorner) {
         << where;
     seed = result.q;
   }
-  EXPECT_GT(escaped, 0) << GetParam();
+  EXPECT_GT(escaped, 0) << solver_name << " " << file;
 }
 
-INSTANTIATE_TEST_SUITE_P(Corner, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));
+INSTANTIATE_TEST_SUITE_P(Corner, DifferentialSolver,
+                         ::testing::Combine(::testing::Values("hqp", "hqp3", "wqp", "nsp"),
+                                            ::testing::Values("test/random16_helix_rcm",
+                                                              "test/random26_lissajous_rcm")));
 
-// The escape's seed: only the joints held at a limit move, each to a tenth
+// The escape's seed: only the joints held at a limit move, each to a quarter
 // of its range inside that limit unless the seed is further inside already;
 // a continuous joint never moves; nothing to move, no escape.
 TEST(LimitEscapeSeed, MovesOnlyTheJointsHeldAtALimit) {
