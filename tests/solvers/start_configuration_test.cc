@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -309,6 +310,33 @@ TEST(AutoStart, PrefersAStartThatFollowsThePath) {
   solver->Setup(instance.model, instance.rcm, settings);
   const TrackResult result = TrackPath(*solver, instance, start);
   EXPECT_EQ(result.summary.converged, result.summary.points);
+}
+
+// Each point of the path is followed with its own trocar (a moving one,
+// rcm.motion): with the trocar 10 m away from the third point after the
+// first on, every converged start follows exactly two points.
+TEST(AutoStart, ThePathIsFollowedWithEachPointsTrocar) {
+  const Scenario scenario = LoadScenario(AutoFile());
+  const ScenarioInstance instance = InstantiateScenario(scenario, 6);
+  StartSearchOptions options = PathOptions(instance);
+  const Vector3 trocar = instance.rcm->p_trocar_B;
+  options.trocars = {trocar, trocar, trocar + Vector3(10.0, 0.0, 0.0), trocar, trocar};
+  ASSERT_EQ(options.trocars.size(), options.path.size());
+  const StartSearchResult search =
+      SearchStart(instance.model, instance.rcm, scenario.solver, instance.path.front(), options);
+  ASSERT_TRUE(search.found());
+  for (std::size_t i = 0; i < search.attempts.size(); ++i) {
+    const StartAttempt& a = search.attempts[i];
+    EXPECT_EQ(a.followed, a.converged ? 2 : 0) << "attempt " << i;
+  }
+  // The search's own trocar is the target's again for every attempt: the
+  // same attempts converge as with a fixed trocar.
+  const StartSearchResult fixed = SearchStart(instance.model, instance.rcm, scenario.solver,
+                                              instance.path.front(), PathOptions(instance));
+  for (std::size_t i = 0; i < std::min(search.attempts.size(), fixed.attempts.size()); ++i) {
+    EXPECT_EQ(search.attempts[i].converged, fixed.attempts[i].converged) << "attempt " << i;
+    EXPECT_EQ(search.attempts[i].q, fixed.attempts[i].q) << "attempt " << i;
+  }
 }
 
 TEST(AutoStart, AnUnreachableTrocarIsAnInputErrorWithTheClosestAttempt) {
