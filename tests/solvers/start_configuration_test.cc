@@ -277,8 +277,9 @@ TEST(AutoStart, PrefersAStartClearOfTheJointLimits) {
 }
 
 // random06_helix_rcm_auto: the start the rule chose for the first point
-// alone (the highest m of the first four) follows the helix only part of
-// the way, and every solver had converged 15 of its 40 points. With the
+// alone (the highest m; no converged start is clear of the limits, so the
+// search ran all 16 attempts) follows the helix only part of the way, and
+// every solver had converged 15 of its 40 points. With the
 // path, the search ranks its starts by the points its IK follows from them
 // and takes one that follows all of them; hqp then converges every point.
 TEST(AutoStart, PrefersAStartThatFollowsThePath) {
