@@ -6,6 +6,8 @@
 namespace rcmik {
 namespace {
 
+using RowMajor6X = ManipulabilityWorkspace::RowMajor6X;
+
 // det(J J^T) below this counts as singular: m is not differentiable there.
 constexpr double kSingularDeterminant = 1e-300;
 
@@ -13,7 +15,7 @@ constexpr double kSingularDeterminant = 1e-300;
 // loops of compile-time length that the compiler unrolls: Eigen's LLT of a
 // fixed 6 x 6 matrix costs about 700 instructions per factorisation here
 // (callgrind), several times the arithmetic, and every evaluation of m
-// factors one.
+// factors one. (An L D L^T without the square roots measured no faster.)
 template <int Rows>
 struct SmallCholesky {
   double L[Rows][Rows] = {};  // L[i][j], j <= i
@@ -40,26 +42,37 @@ struct SmallCholesky {
     for (int i = 0; i < Rows; ++i) product *= L[i][i];
     return product;
   }
-  // x = A^-1 b (forward, then back substitution).
-  template <typename In, typename Out>
-  void Solve(const In& b, Out&& x) const {
-    double y[Rows];
+  // Y = A^-1 Y in place for the n columns of Y (Rows x n, row-major):
+  // forward, then back substitution, row by row, each row's update running
+  // over the columns (independent, so in SIMD lanes: one column at a time
+  // was a chain of dependent divisions, 16 % of the time of hqp on
+  // kc2_helix_rcm, perf).
+  void SolveColumns(double* Y, Eigen::Index n) const {
     for (int i = 0; i < Rows; ++i) {
-      double sum = b[i];
-      for (int k = 0; k < i; ++k) sum -= L[i][k] * y[k];
-      y[i] = sum / L[i][i];
+      double* yi = Y + i * n;
+      for (int k = 0; k < i; ++k) {
+        const double l = L[i][k];
+        const double* yk = Y + k * n;
+        for (Eigen::Index c = 0; c < n; ++c) yi[c] -= l * yk[c];
+      }
+      const double d = L[i][i];
+      for (Eigen::Index c = 0; c < n; ++c) yi[c] /= d;
     }
     for (int i = Rows - 1; i >= 0; --i) {
-      double sum = y[i];
-      for (int k = i + 1; k < Rows; ++k) sum -= L[k][i] * y[k];
-      y[i] = sum / L[i][i];
+      double* yi = Y + i * n;
+      for (int k = i + 1; k < Rows; ++k) {
+        const double l = L[k][i];
+        const double* yk = Y + k * n;
+        for (Eigen::Index c = 0; c < n; ++c) yi[c] -= l * yk[c];
+      }
+      const double d = L[i][i];
+      for (Eigen::Index c = 0; c < n; ++c) yi[c] /= d;
     }
-    for (int i = 0; i < Rows; ++i) x[i] = y[i];
   }
 };
 
 template <int Rows>
-double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<VectorX>* gradient) {
+double Compute(const Eigen::Ref<const Matrix6X>& J, RowMajor6X* B, Eigen::Ref<VectorX>* gradient) {
   const auto Js = J.topRows<Rows>();
   // A = J J^T as a sum of fixed-size outer products: Eigen's general product
   // kernel (packing, blocking) costs more than the arithmetic at n ~ 10.
@@ -84,7 +97,8 @@ double Compute(const Eigen::Ref<const Matrix6X>& J, Matrix6X* B, Eigen::Ref<Vect
   //   S_i = sum_{j>=i} v_j x Bv_j + w_j x Bw_j,  P_i = sum_{j<i} Bv_j x w_j,
   //   dm/dq_i = m (w_i . S_i + v_i . P_i)        (see manipulability.h).
   const int n = static_cast<int>(J.cols());
-  for (int i = 0; i < n; ++i) cholesky.Solve(Js.col(i), B->col(i));
+  B->topRows<Rows>() = Js;
+  cholesky.SolveColumns(B->data(), n);
   Vector3 suffix = Vector3::Zero();
   for (int i = n - 1; i >= 0; --i) {
     suffix += J.col(i).head<3>().cross(B->col(i).head<3>());

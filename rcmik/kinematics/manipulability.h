@@ -24,11 +24,13 @@ enum class ManipulabilityKind {
 class ManipulabilityWorkspace {
  public:
   explicit ManipulabilityWorkspace(int num_joints);
+  // Row-major: the gradient's triangular solves run along its rows.
+  using RowMajor6X = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
 
  private:
   friend double ManipulabilityAndGradient(const Eigen::Ref<const Matrix6X>&, ManipulabilityKind,
                                           ManipulabilityWorkspace&, Eigen::Ref<VectorX>);
-  Matrix6X B_;  // A^-1 J
+  RowMajor6X B_;  // A^-1 J (its first 3 rows for kTranslational)
 };
 
 // m of a frame Jacobian J (6 x n). Returns 0 when J J^T is singular (e.g. n < rows),
