@@ -361,7 +361,7 @@ void IkSolver::Solve(const Pose& X_BEd, const Eigen::Ref<const VectorX>& seed, S
 }
 
 bool IkSolver::BudgetLeft(SolveResult& result, double fraction) const {
-  if (result.iterations >= fraction * settings().max_iterations) return false;
+  if (result.iterations >= fraction * max_iterations()) return false;
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
   // ShareBudget: a spent wrapper's budget counts as the clock.
@@ -488,7 +488,6 @@ bool IkSolver::LevelsWithinBands(int k, int from) const {
 }
 
 bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_ratio) {
-  const SolverSettings& s = settings();
   // The top level is guarded when it is a strict solver's and lower levels exist.
   const bool guard_top = strict_priorities() && problem_->stack().num_levels() > 1;
   optimising_ = false;
@@ -552,7 +551,7 @@ bool IkSolver::Correct(const Pose& X_BEd, SolveResult& result, double handover_r
       result.message = "the shaft frames coincide: the RCM is undefined";
       return false;
     }
-    if (result.iterations >= s.max_iterations) {
+    if (result.iterations >= max_iterations()) {
       result.status = SolveStatus::kMaxIterations;
       break;
     }

@@ -229,6 +229,15 @@ class IkSolver {
     outer_ = outer;
     stop_ = stop;
   }
+  // ... and the iteration budget of the following Solves: at most `cap`
+  // (below settings().max_iterations; <= 0: none), so that a wrapper's
+  // attempts share its budget (each gets what the ones before left).
+  void CapIterations(int cap) { iteration_cap_ = cap; }
+  // The iteration budget of a Solve: max_iterations, or the cap if lower.
+  int max_iterations() const {
+    const int budget = settings().max_iterations;
+    return iteration_cap_ > 0 && iteration_cap_ < budget ? iteration_cap_ : budget;
+  }
 
   // Capability: a higher-priority task is never traded for a lower one (hqp,
   // hqp3, nsp). A weighted solver (wqp) and the NLP backends say false.
@@ -429,6 +438,7 @@ class IkSolver {
   std::chrono::steady_clock::time_point start_;
   const IkSolver* outer_ = nullptr;          // ShareBudget
   const std::atomic<bool>* stop_ = nullptr;  // ShareBudget
+  int iteration_cap_ = 0;                    // CapIterations
 };
 
 }  // namespace rcmik

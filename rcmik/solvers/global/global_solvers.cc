@@ -116,7 +116,6 @@ StepStatus RestartSolver::DoStep(Eigen::Ref<VectorX> qdot) {
 }
 
 void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
-  const SolverSettings& s = settings();
   const bool has_rcm = problem().has_rcm();
   seed_q_ = result.q;
   start_ = result.q;
@@ -132,6 +131,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
   bool have_best = false;
   SolveStatus budget_status = SolveStatus::kTimeBudget;
   for (;;) {
+    base_->CapIterations(max_iterations() - result.iterations);  // what the attempts left
     base_->Solve(X_BEd, start_, attempt_);
     result.iterations += std::max(attempt_.iterations, 1);
     result.limit_clamps += attempt_.limit_clamps;
@@ -161,7 +161,7 @@ void RestartSolver::DoSolve(const Pose& X_BEd, SolveResult& result) {
       result.clock_cut = true;  // the clock ended the restarts
       break;
     }
-    if (result.iterations >= s.max_iterations) {
+    if (result.iterations >= max_iterations()) {
       budget_status = SolveStatus::kMaxIterations;
       break;
     }
@@ -300,6 +300,7 @@ void RaceSolver::RunMember(std::size_t i) {
     m.rank = kNoAnswer;
     return;
   }
+  m.solver->CapIterations(max_iterations());  // each member: the race's budget
   m.solver->Solve(*target_, start_, m.result);
   m.rank = AnswerRank(m.result, *m.solver);
   if (m.rank < kNoAnswer) {

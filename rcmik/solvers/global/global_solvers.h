@@ -27,9 +27,10 @@
 //
 // Budgets: max_time_ms is the wall clock of the whole Solve (every attempt,
 // every member; an NLP backend's attempt gets kAttemptShare of it).
-// max_iterations bounds the sum of one member's attempts' iterations: no
-// attempt starts once it is reached (the last one may take up to
-// max_iterations itself, its own budget). The inner solves end with the
+// max_iterations bounds the sum of one member's attempts' iterations: each
+// attempt's budget is what the ones before left (IkSolver::CapIterations),
+// and none starts once it is spent (a differential attempt may still take
+// its RCM hold, up to twice kHoldSteps more). The inner solves end with the
 // wrapper's budget through IkSolver::ShareBudget; a race's members also see
 // its stop flag.
 //

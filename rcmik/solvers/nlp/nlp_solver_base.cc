@@ -66,7 +66,7 @@ void NlpSolverBase::KeepTheSeedIfCloser(const Pose& X_BEd, SolveResult& result) 
 
 void NlpSolverBase::Backend(const Pose& X_BEd, SolveResult& result, int spent, bool relaxed,
                             int cap) {
-  backend_iterations_ = std::min(cap, settings().max_iterations - spent);
+  backend_iterations_ = std::min(cap, max_iterations() - spent);
   if (backend_iterations_ <= 0) {
     result.iterations = spent;
     result.status = SolveStatus::kMaxIterations;
@@ -84,7 +84,7 @@ void NlpSolverBase::Backend(const Pose& X_BEd, SolveResult& result, int spent, b
 
 void NlpSolverBase::SolvePoseNlp(const Pose& X_BEd, SolveResult& result) {
   // Every stage takes what the point's iteration budget has left.
-  const int budget = settings().max_iterations;
+  const int budget = max_iterations();
   const auto out_of_time = [this] { return TimeBudgetExceeded(); };
   const auto solve = [&](SolveResult& r, int spent) { Backend(X_BEd, r, spent); };
   int restoration_iterations = 0;  // a failed restoration's, before the first solve

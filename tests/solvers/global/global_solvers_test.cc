@@ -134,6 +134,33 @@ TEST(Restart, UnreachableTargetEndsWithTheBudget) {
   EXPECT_LT(result.solve_time_us, 2000.0 + 50000.0);  // the budget plus scheduling slack
 }
 
+// The attempts share the wrapper's iteration budget: each gets what the
+// ones before left, so the sum stays within max_iterations (plus the
+// differential solvers' RCM hold, twice kHoldSteps). Each attempt had the
+// whole budget, and the last one took the sum past it: hqp_restart 1060,
+// ceres_restart up to 1218 of 1000 (a helper's hostile inputs).
+TEST(Restart, TheAttemptsShareTheIterationBudget) {
+  const ScenarioInstance instance = Load("kc1_lissajous");
+  Pose far = instance.path[0];
+  far.translation() += Vector3(5.0, 0.0, 0.0);
+  for (const std::string name : {"hqp_restart", "restart:nsp", "ceres_restart", "nlopt_restart"}) {
+    if (name == "ceres_restart" && !SolverAvailable("ceres")) continue;
+    if (name == "nlopt_restart" && !SolverAvailable("nlopt")) continue;
+    for (const int budget : {300, 1000}) {
+      auto restart = CreateSolver(name);
+      restart->Setup(instance.model, instance.rcm, IkSettings(kNoClock, budget));
+      SolveResult result;
+      restart->Solve(far, instance.scenario.q0, result);
+      EXPECT_EQ(result.status, SolveStatus::kMaxIterations) << name;
+      // The NLP backends' first attempt may take the whole budget here.
+      if (name == "hqp_restart" || name == "restart:nsp") {
+        EXPECT_GE(LastRestarts(*restart), 1) << name;
+      }
+      EXPECT_LE(result.iterations, budget + 2 * IkSolver::kHoldSteps) << name << ", " << budget;
+    }
+  }
+}
+
 // No attempt converges (a position 1.1 m away, beyond reach): the one
 // returned is the closest by the stack's own error ratios. Ranked by the
 // full pose error, which counts the orientation a position stack leaves
