@@ -194,6 +194,11 @@ void AddRcmViolations(const TrackResult& result, double rcm_error_max, Json& run
 
 // Runs the figure script on `out`; fills the figures or the reason there are none.
 void DrawFigures(const CompareArguments& args, ReportInput& report, std::ostream& progress) {
+  if (args.figures && report.summary["runs"].empty()) {
+    report.figures_not_drawn = "every run was refused: nothing was measured.";
+    progress << "rcmik compare: no figures: " << report.figures_not_drawn << "\n";
+    return;
+  }
   std::vector<std::string> arguments;
   for (const ReportScenario& s : report.scenarios) {
     if (s.conflict) arguments.insert(arguments.end(), {"--conflict", s.name});

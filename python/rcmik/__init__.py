@@ -133,7 +133,7 @@ def _yaml_text(value, key):
         raise ValueError(f"Solver {key}: expected a list (or YAML text), got {type(value).__name__}")
     import yaml  # python3-yaml
 
-    return yaml.dump(_plain(value), Dumper=_quoting_dumper(), default_flow_style=True)
+    return yaml.dump(_plain(value, key), Dumper=_quoting_dumper(), default_flow_style=True)
 
 
 def _quoting_dumper():
@@ -151,14 +151,23 @@ def _quoting_dumper():
     return QuotingDumper
 
 
-def _plain(value):
-    """numpy scalars and arrays, and paths, in a scenario dict as plain Python values."""
+def _plain(value, key=""):
+    """numpy scalars and arrays, and paths, in a scenario dict as plain Python values;
+    any other value that is not a str, number, bool, None, list, tuple or dict (bytes, a
+    set, an object) is refused, naming its key, before YAML would write it as something else
+    (bytes as a base64 !!binary, a set as a mapping)."""
+    def at(sub):
+        return f"{key}.{sub}" if key else str(sub)
+
     if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
+        return {k: _plain(v, at(k)) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, f"{key}[{i}]") for i, v in enumerate(value)]
     if hasattr(value, "tolist"):  # numpy array or scalar
-        return _plain(value.tolist())
+        return _plain(value.tolist(), key)
     if isinstance(value, os.PathLike):  # pathlib.Path: a path as a file has it
         return os.fspath(value)
-    return value
+    if value is None or isinstance(value, (str, bool, int, float)):
+        return value
+    raise ValueError(f"{key or 'value'}: expected a string, number, bool, list or dict, "
+                     f"got {type(value).__name__}")

@@ -363,6 +363,16 @@ def test_argument_types(kc2_helix):
         bad = dict(keys, solver=dict(keys["solver"], max_error=text))
         with pytest.raises(ValueError, match="solver.max_error: expected a number, got the string"):
             rcmik.scenario_from_dict(bad)
+    # Values YAML would write as something else are refused by key (a helper's
+    # sweep: bytes became a base64 !!binary file name, a set "a mapping").
+    for bad, message in ((dict(keys, chain=dict(keys["chain"], urdf=b"kc2.urdf")),
+                          "chain.urdf: expected a string, number, bool, list or dict, got bytes"),
+                         (dict(keys, q0=set(keys["q0"])), "q0: expected a string, .* got set"),
+                         (dict(keys, q0=[0.0, 1j]), r"q0\[1\]: expected .* got complex")):
+        with pytest.raises(ValueError, match=message):
+            rcmik.scenario_from_dict(bad)
+    with pytest.raises(ValueError, match=r"tasks\[1\]\[0\].type: expected .* got bytes"):
+        rcmik.Solver("hqp", chain, tasks=[["rcm"], [{"type": b"pose"}]])
 
 
 @pytest.mark.parametrize("name", ["hqp", "nsp", "ceres"])

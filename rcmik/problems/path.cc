@@ -171,14 +171,17 @@ std::vector<Pose> CsvPath(const std::string& file) {
       }
     }
     Eigen::Quaterniond q(values[3], values[4], values[5], values[6]);
-    // stableNorm: the plain norm overflows to inf for entries near 1e155 and
-    // more, and the quaternion normalised by it became the identity.
-    const double norm = q.coeffs().stableNorm();
+    // Scaled by its largest entry first: the norm of finite entries can
+    // overflow (1.5e308 twice: 2.1e308), and the quaternion divided by an
+    // infinite norm became the identity.
+    const double scale = q.coeffs().cwiseAbs().maxCoeff();
+    if (scale > 0.0) q.coeffs() /= scale;
+    const double norm = scale * q.coeffs().norm();
     if (!(norm >= kMinQuaternionNorm)) {
       throw InputError(where + "the quaternion (qw,qx,qy,qz) has norm " + FormatNumber(norm) +
                        ", below " + FormatNumber(kMinQuaternionNorm) + ": no rotation");
     }
-    q.coeffs() /= norm;
+    q.normalize();
     path.push_back(MakePose(Vector3(values[0], values[1], values[2]), q.toRotationMatrix()));
   }
   if (path.empty()) {

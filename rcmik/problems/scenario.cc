@@ -826,6 +826,23 @@ ScenarioInstance InstantiateScenario(const Scenario& scenario, int points_overri
   } catch (const InputError& e) {
     Fail(SourceName(scenario), "path", e.what());
   }
+  // Finite keys can still make a pose or a trocar overflow (a center of
+  // 1.7e308 plus a radius of 1e308; a motion period of 1e-320), which no
+  // solver can be given.
+  const PathSpec& spec = scenario.path;
+  const char* keys = spec.type == PathType::kHelix       ? "path (center, radius)"
+                     : spec.type == PathType::kLissajous ? "path (center, amplitudes)"
+                                                         : "path";
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!path[i].matrix().allFinite()) {
+      Fail(SourceName(scenario), keys,
+           "the pose of path point " + std::to_string(i) + " is not finite (overflow)");
+    }
+    if (scenario.rcm && !scenario.rcm->TrocarAt(static_cast<int>(i)).allFinite()) {
+      Fail(SourceName(scenario), scenario.rcm->motion ? "rcm.motion" : "rcm.trocar",
+           "the trocar at path point " + std::to_string(i) + " is not finite (overflow)");
+    }
+  }
   return ScenarioInstance{scenario, std::move(checked.model), checked.rcm, std::move(path)};
 }
 

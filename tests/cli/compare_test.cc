@@ -839,6 +839,24 @@ TEST_F(CompareTest, StackScenarioFigures) {
   EXPECT_THAT(md, Not(HasSubstr("manipulability_kc1_helix_sphere.png")));
 }
 
+// Every run refused (nsp takes no distance constraint): nothing to draw, and
+// results.md says why; the figure script was run and died on zero panels.
+TEST_F(CompareTest, WithEveryRunRefusedNoFigureIsDrawn) {
+  CompareArguments args;
+  args.scenarios = {Scenario("kc1_helix_sphere")};
+  args.solvers = {"nsp"};
+  args.points = 3;
+  args.out = (dir_ / "out").string();
+  std::stringstream progress;
+  const Json summary = RunCompare(args, progress);
+  EXPECT_TRUE(summary.at("runs").empty());
+  EXPECT_EQ(summary.at("refused").size(), 2u);
+  EXPECT_THAT(progress.str(), HasSubstr("no figures: every run was refused"));
+  EXPECT_THAT(progress.str(), Not(HasSubstr("plot_results.py failed")));
+  EXPECT_THAT(ReadFile(dir_ / "out" / "results.md"),
+              HasSubstr("Figures were not drawn: every run was refused: nothing was measured."));
+}
+
 TEST_F(CompareTest, BinaryExitCodesForBadArguments) {
   const std::string scenario = " --scenarios " + Scenario("kc1_helix_rcm");
   const std::string out = " --out " + (dir_ / "out").string();

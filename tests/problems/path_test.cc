@@ -281,13 +281,15 @@ TEST_F(CsvPathTest, ErrorsNameTheFileAndTheLine) {
 }
 
 // A quaternion is normalised without overflow: (1e300, 1e300, 0, 0) is 90 deg
-// about x (its plain norm overflowed and the pose became the identity).
+// about x (its plain norm overflowed and the pose became the identity), and
+// so is (1.5e308, 1.5e308, 0, 0), whose norm (2.1e308) is not a double at all.
 TEST_F(CsvPathTest, HugeQuaternionsKeepTheirRotation) {
-  const std::vector<Pose> path =
-      CsvPath(Write("huge.csv", "1,2,3,1e300,1e300,0,0\n1,2,3,0,0,1e200,0\n"));
-  ASSERT_EQ(path.size(), 2u);
+  const std::vector<Pose> path = CsvPath(
+      Write("huge.csv", "1,2,3,1e300,1e300,0,0\n1,2,3,0,0,1e200,0\n1,2,3,1.5e308,1.5e308,0,0\n"));
+  ASSERT_EQ(path.size(), 3u);
   ExpectRotation(path[0], Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix());
   ExpectRotation(path[1], Eigen::AngleAxisd(M_PI, Vector3::UnitY()).toRotationMatrix());
+  ExpectRotation(path[2], Eigen::AngleAxisd(M_PI / 2, Vector3::UnitX()).toRotationMatrix());
 }
 
 TEST_F(CsvPathTest, AFileWithoutPosesIsAnError) {

@@ -435,6 +435,34 @@ TEST_F(ScenarioFileTest, InstantiateRevalidatesAScenarioEditedInCode) {
   EXPECT_EQ(InstantiateScenario(good, 1).path.size(), 1u);  // an override may ask for one point
 }
 
+// Finite keys whose poses or trocars overflow (a helper's hostile inputs:
+// the path then reached the solvers as inf and every output said -nan).
+TEST_F(ScenarioFileTest, PathsAndTrocarsThatOverflowAreRefused) {
+  const std::string helix =
+      Write("helix.yaml", Edit({{"  center: [0.468, -0.024, 0.279]\n  radius: 0.035\n",
+                                 "  center: [1.7e308, 0, 0]\n  radius: 1.0e308\n"}}));
+  const Scenario h = LoadScenario(helix);
+  EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(h); }),
+              HasSubstr(helix + ": path (center, radius): the pose of path point 0 is not "
+                                "finite (overflow)"));
+  const std::string period =
+      Write("period.yaml", Edit({{"  shaft_to: pitch_link\n",
+                                  "  shaft_to: pitch_link\n"
+                                  "  motion: {amplitude: [0, 0, 0.005], period: 1.0e-320}\n"}}));
+  const Scenario p = LoadScenario(period);
+  EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(p); }),
+              HasSubstr(period + ": rcm.motion: the trocar at path point 1 is not finite"));
+  const std::string trocar = Write(
+      "trocar.yaml", Edit({{"  trocar: [0.406, -0.024, 0.415]\n  shaft_from: interface_link\n"
+                            "  shaft_to: pitch_link\n",
+                            "  trocar: [1.7e308, -0.024, 0.415]\n  shaft_from: interface_link\n"
+                            "  shaft_to: pitch_link\n"
+                            "  motion: {amplitude: [1.0e308, 0, 0], period: 4}\n"}}));
+  const Scenario t = LoadScenario(trocar);
+  EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(t); }),
+              HasSubstr(trocar + ": rcm.motion: the trocar at path point 1 is not finite"));
+}
+
 TEST_F(ScenarioFileTest, CsvPathErrorsNameTheScenarioKeyAndTheCsvLine) {
   const std::string csv_path = "  type: csv\n  file: p.csv\n";
   const std::string helix =
