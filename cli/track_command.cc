@@ -45,6 +45,7 @@ nlohmann::ordered_json SummaryJson(const TrackResult& result) {
   j["rcm_beyond_shaft_points"] = s.rcm_beyond_shaft_points;
   j["max_joint_step"] = s.max_joint_step;
   j["max_joint_step_point"] = s.max_joint_step_point;
+  j["earlier_seed_points"] = s.earlier_seed_points;
   if (s.has_clearance) AddClearanceJson(j, s.min_clearance_m, s.clearance_violations);
   j["avg_pose_error"] = s.avg_pose_error;
   j["max_pose_error"] = s.max_pose_error;

@@ -689,6 +689,10 @@ Checked CheckScenario(const Scenario& scenario) {
   std::optional<RcmGeometry> rcm = MakeRcm(scenario, model);
   CheckPathSpec(scenario);
   CheckSolver(scenario);
+  if (scenario.retry_seeds < 0 || scenario.retry_seeds > kMaxRetrySeeds) {
+    Fail(SourceName(scenario), "retry_seeds",
+         "must be between 0 and " + std::to_string(kMaxRetrySeeds) + " (earlier points)");
+  }
   BuildScenarioStack(scenario, model, StackLayout::kTwoLevel);  // names a bad task entry
   return Checked{std::move(model), rcm};
 }
@@ -715,8 +719,8 @@ Scenario ScenarioFromYaml(const std::string& text, const std::string& file,
 
   const Reader r(file, fs::path(base_dir));
   r.CheckMap(root, "",
-             {"description", "chain", "rcm", "q0", "start", "seeding", "path", "solver", "tasks",
-              "constraints"});
+             {"description", "chain", "rcm", "q0", "start", "seeding", "retry_seeds", "path",
+              "solver", "tasks", "constraints"});
 
   Scenario scenario;
   scenario.file = file;
@@ -761,6 +765,13 @@ Scenario ScenarioFromYaml(const std::string& text, const std::string& file,
     } else {
       r.Fail(seeding, "seeding",
              "unknown seeding '" + mode + "' (expected previous, common or predicted)");
+    }
+  }
+  if (const YAML::Node retry = root["retry_seeds"]; retry.IsDefined()) {
+    scenario.retry_seeds = r.Integer(retry, "retry_seeds");
+    if (scenario.retry_seeds < 0 || scenario.retry_seeds > kMaxRetrySeeds) {
+      r.Fail(retry, "retry_seeds",
+             "must be between 0 and " + std::to_string(kMaxRetrySeeds) + " (earlier points)");
     }
   }
   scenario.path = ReadPath(r, r.Require(root, "", "path"));

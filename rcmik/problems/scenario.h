@@ -59,6 +59,10 @@ enum class SeedingMode {
                // consecutive points met the tolerances; else as `previous`
 };
 
+// The default and the largest accepted `retry_seeds`.
+inline constexpr int kDefaultRetrySeeds = 8;
+inline constexpr int kMaxRetrySeeds = 64;
+
 struct Scenario {
   std::string name;         // file name without extension
   std::string file;         // the scenario file, as given to LoadScenario
@@ -68,6 +72,10 @@ struct Scenario {
   VectorX q0;                  // chain order; empty when the file has none (start: auto)
   StartMode start = StartMode::kQ0;
   SeedingMode seeding = SeedingMode::kPrevious;
+  // Key `retry_seeds`: a point that fails against the joint limits right
+  // after converged points is solved again from the converged q of up to
+  // this many earlier points (TrackPath, rcmik/solvers/tracking.h); 0: never.
+  int retry_seeds = kDefaultRetrySeeds;
   PathSpec path;
   SolverSettings solver;
   // Key `tasks`: priority levels, highest first (empty: each solver's

@@ -260,6 +260,17 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   // Phase 2's state, carried like the seed (IkSolver::Solve). The default
   // one starts afresh, as no state does: tau = 1 and a model of no size.
   OptimisationState carried;
+  // The seeds before the current one, for the retry of a point that fails
+  // against the joint limits (header): a ring of the last retry_seeds
+  // converged q and their phase-2 states.
+  const int retry_seeds = common_seed ? 0 : instance.scenario.retry_seeds;
+  std::vector<VectorX> earlier_q(static_cast<std::size_t>(retry_seeds),
+                                 VectorX::Zero(model.num_joints()));
+  std::vector<OptimisationState> earlier_state(static_cast<std::size_t>(retry_seeds));
+  int earlier_count = 0, earlier_next = 0;
+  VectorX escape(model.num_joints());  // LimitEscapeSeed's seed, unused: its test decides
+  SolveResult retry;
+  retry.q.resize(model.num_joints());
   Data data(model);  // for the shaft fraction at each returned q, outside the timing
   RcmState rcm_state(model);
   std::optional<RcmGeometry> at_point = instance.rcm;  // its trocar set per point
@@ -281,6 +292,34 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     }
     solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, &carried);
     solve.solve_time_us += predict_us;
+    const auto met = [](const SolveResult& r) {
+      return r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback;
+    };
+    int earlier_seed = 0;
+    if (!met(solve) && met_in_a_row > 0 && earlier_count > 0 &&
+        IkSolver::LimitEscapeSeed(model, seed, solve.q, escape)) {
+      int iterations = solve.iterations, limit_clamps = solve.limit_clamps;
+      double solve_us = solve.solve_time_us;
+      bool clock_cut = solve.clock_cut;
+      for (int back = 1; back <= earlier_count; ++back) {
+        const std::size_t slot =
+            static_cast<std::size_t>((earlier_next - back + retry_seeds) % retry_seeds);
+        solver.Solve(instance.path[i], earlier_q[slot], retry, &earlier_state[slot]);
+        iterations += retry.iterations;
+        limit_clamps += retry.limit_clamps;
+        solve_us += retry.solve_time_us;
+        clock_cut |= retry.clock_cut;
+        if (met(retry)) {
+          std::swap(solve, retry);
+          earlier_seed = back;
+          break;
+        }
+      }
+      solve.iterations = iterations;
+      solve.limit_clamps = limit_clamps;
+      solve.solve_time_us = solve_us;
+      solve.clock_cut = clock_cut;
+    }
     PointRecord p;
     p.index = static_cast<int>(i);
     p.status = solve.status;
@@ -292,6 +331,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     p.limit_violation = solve.limit_violation;
     p.limit_clamps = solve.limit_clamps;
     p.clock_cut = solve.clock_cut;
+    p.earlier_seed = earlier_seed;
     p.min_clearance_m = std::numeric_limits<double>::infinity();
     if (clearance && solve.q.allFinite()) {
       clearance->Evaluate(solve.q, instance.path[i], /*with_tasks=*/false);
@@ -309,6 +349,12 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     }
     if (solve.status == SolveStatus::kConverged || solve.status == SolveStatus::kFallback) {
       if (!common_seed) {
+        if (retry_seeds > 0) {
+          earlier_q[static_cast<std::size_t>(earlier_next)] = seed;
+          earlier_state[static_cast<std::size_t>(earlier_next)] = carried;
+          earlier_next = (earlier_next + 1) % retry_seeds;
+          earlier_count = std::min(earlier_count + 1, retry_seeds);
+        }
         last = seed;
         seed = solve.q;  // both meet the tolerances (re-checked by Solve)
         carried = solve.optimisation;
@@ -321,6 +367,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     s.joint_limit_violations += p.limit_violation ? 1 : 0;
     s.limit_clamps += p.limit_clamps;
     s.clock_cut_points += p.clock_cut ? 1 : 0;
+    s.earlier_seed_points += p.earlier_seed > 0 ? 1 : 0;
     s.avg_manipulability += p.manipulability;
     s.max_manipulability = std::max(s.max_manipulability, p.manipulability);
     s.min_manipulability = std::min(s.min_manipulability, p.manipulability);

@@ -22,6 +22,10 @@ struct PointRecord {
   bool limit_violation = false;  // SolveResult::limit_violation (the solver's own q)
   bool clock_cut = false;        // SolveResult::clock_cut
   int limit_clamps = 0;
+  // > 0: the point failed from the last converged q and was solved from the
+  // converged q of the point this many before that one (Scenario::retry_seeds);
+  // its iterations and solve_us count every attempt.
+  int earlier_seed = 0;
   double min_clearance_m = 0.0;      // SolveResult::min_clearance (+inf without constraints)
   Vector3 trocar = Vector3::Zero();  // the point's trocar (m, base frame; zero without RCM)
   // Where p_rcm, the shaft line's point nearest the trocar, lies at q: 0 at
@@ -61,6 +65,9 @@ struct TrackSummary {
   // which no error shows.
   double max_joint_step = 0.0;
   int max_joint_step_point = -1;
+  // Points that met the tolerances from an earlier point's q only
+  // (PointRecord::earlier_seed > 0).
+  int earlier_seed_points = 0;
   // With distance tasks or constraints (has_clearance): the smallest
   // clearance over the points (PointRecord::min_clearance_m; NaN if no point
   // has one), and the points below -max_error, the tolerance within which a
@@ -116,6 +123,15 @@ inline constexpr double kStartBudgetMs = 1e5;
 // the last two points met the tolerances, with the last solution moved by the
 // task-space part of the last motion (SeedPredictor,
 // rcmik/solvers/seed_predictor.h; its time counts in the point's solve_us).
+// A point that fails right after a converged one, with a joint held at a
+// limit at its q (IkSolver::LimitEscapeSeed's test), is solved again from
+// the converged q (and phase-2 state) of up to Scenario::retry_seeds earlier
+// points, most recent first, until one attempt meets the tolerances: the
+// optimisation can move the arm along its self-motion into joint limits
+// where the path ahead cannot be followed, and the points before that drift
+// lie outside that dead end (docs/manipulability.md "Dead ends of the
+// optimisation"). Each attempt has the solver's budgets; the point's
+// iterations and solve_us count them all.
 // `solver` must be set up for the scenario's chain, with an RCM on its shaft
 // exactly when the scenario has one (SetupForScenario does it; throws
 // InputError otherwise); its trocar is set to the scenario's (at every point

@@ -435,6 +435,24 @@ TEST_F(ScenarioFileTest, InstantiateRevalidatesAScenarioEditedInCode) {
   EXPECT_EQ(InstantiateScenario(good, 1).path.size(), 1u);  // an override may ask for one point
 }
 
+// retry_seeds: TrackPath's retry of a point that fails against the joint
+// limits from earlier points' q (rcmik/solvers/tracking.h), 0 to 64.
+TEST_F(ScenarioFileTest, RetrySeedsIsACountOfEarlierPoints) {
+  EXPECT_EQ(LoadScenario(Write("case.yaml", BaseYaml())).retry_seeds, kDefaultRetrySeeds);
+  EXPECT_EQ(LoadScenario(Write("off.yaml", "retry_seeds: 0\n" + BaseYaml())).retry_seeds, 0);
+  EXPECT_EQ(LoadScenario(Write("most.yaml", "retry_seeds: 64\n" + BaseYaml())).retry_seeds, 64);
+  EXPECT_THAT(LoadError("retry_seeds: 65\n" + BaseYaml()),
+              HasSubstr("case.yaml: retry_seeds: must be between 0 and 64 (earlier points)"));
+  EXPECT_THAT(LoadError("retry_seeds: -1\n" + BaseYaml()),
+              HasSubstr("case.yaml: retry_seeds: must be between 0 and 64"));
+  EXPECT_THAT(LoadError("retry_seeds: 2.5\n" + BaseYaml()),
+              HasSubstr("case.yaml: retry_seeds: expected an integer"));
+  Scenario edited = LoadScenario(Write("case.yaml", BaseYaml()));
+  edited.retry_seeds = 100;
+  EXPECT_THAT(InputErrorMessage([&] { InstantiateScenario(edited); }),
+              HasSubstr(": retry_seeds: must be between 0 and 64"));
+}
+
 // Finite keys whose poses or trocars overflow (a helper's hostile inputs:
 // the path then reached the solvers as inf and every output said -nan).
 TEST_F(ScenarioFileTest, PathsAndTrocarsThatOverflowAreRefused) {

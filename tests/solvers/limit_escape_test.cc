@@ -4,7 +4,8 @@
 // optimisation of the first points drives j5 and the insertion to their
 // upper limits, and the correction of the next point stalls there (hqp and
 // wqp had converged 23 of its 40 points with the optimisation on, nsp 34;
-// all 40 with it off).
+// all 40 with it off). And TrackPath's retry from earlier points' q, for a
+// dead end that no escape from the point's own seed leaves (DeadEnd, below).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 
 #include "rcmik/kinematics/data.h"
 #include "rcmik/kinematics/model.h"
+#include "rcmik/kinematics/se3.h"
 #include "rcmik/problems/scenario.h"
 #include "rcmik/solvers/registry.h"
 #include "rcmik/solvers/tracking.h"
@@ -74,6 +76,72 @@ INSTANTIATE_TEST_SUITE_P(Corner, DifferentialSolver,
                          ::testing::Combine(::testing::Values("hqp", "hqp3", "wqp", "nsp"),
                                             ::testing::Values("test/random16_helix_rcm",
                                                               "test/random26_lissajous_rcm")));
+
+// A dead end (tests/data/random09_helix_rcm.yaml): the optimisation moves the
+// arm along its self-motion onto the limits of j5 and the insertion, from
+// where point 7 cannot be reached (no seed near there converges, nor the
+// corner escape's). TrackPath solves it again from an earlier point's q, and
+// the whole path is followed; without the retry (retry_seeds: 0) hqp, hqp3
+// and nsp had converged 13 of the 40 points. Every point is checked by
+// forward kinematics: tip position, orientation (Log3), RCM, limits.
+class DeadEnd : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeadEnd, TrackPathRetriesFromAnEarlierPointsSeed) {
+  const std::string& solver_name = GetParam();
+  ScenarioInstance instance = CornerScenario("test/random09_helix_rcm");
+  ASSERT_TRUE(instance.scenario.solver.manipulability);
+  ASSERT_EQ(instance.scenario.retry_seeds, kDefaultRetrySeeds);
+  auto solver = CreateSolver(solver_name);
+  SetupForScenario(*solver, instance, instance.scenario.solver);
+  const TrackResult result = TrackPath(*solver, instance);
+  const Model& model = instance.model;
+  const SolverSettings& s = instance.scenario.solver;
+  Data data(model);
+  EXPECT_EQ(result.summary.converged, static_cast<int>(instance.path.size())) << solver_name;
+  EXPECT_GT(result.summary.earlier_seed_points, 0) << solver_name;
+  int retried = 0;
+  for (const PointRecord& p : result.points) {
+    const std::string where = solver_name + " point " + std::to_string(p.index);
+    retried += p.earlier_seed > 0 ? 1 : 0;
+    if (p.earlier_seed > 0) {
+      EXPECT_LE(p.earlier_seed, kDefaultRetrySeeds) << where;
+      EXPECT_GT(p.iterations, IkSolver::kStallWindow) << where;  // the failed attempt counts
+    }
+    if (p.status != SolveStatus::kConverged) continue;
+    ForwardKinematics(model, data, p.q);
+    const Pose& tip = data.X_BF[static_cast<std::size_t>(model.tip_frame())];
+    const Pose& target = instance.path[static_cast<std::size_t>(p.index)];
+    EXPECT_LT((tip.translation() - target.translation()).norm(), s.max_error) << where;
+    EXPECT_LT(Log3(tip.linear().transpose() * target.linear()).norm(), s.max_error) << where;
+    EXPECT_LT(testing::TrocarToShaftSegment(model, *instance.rcm, p.q), s.rcm_error_max) << where;
+    EXPECT_TRUE((p.q.array() >= model.lower_limits().array()).all() &&
+                (p.q.array() <= model.upper_limits().array()).all())
+        << where;
+  }
+  EXPECT_EQ(retried, result.summary.earlier_seed_points);
+
+  instance.scenario.retry_seeds = 0;
+  const TrackResult without = TrackPath(*solver, instance);
+  EXPECT_EQ(without.summary.earlier_seed_points, 0);
+  EXPECT_LT(without.summary.converged, result.summary.converged) << solver_name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Retry, DeadEnd, ::testing::Values("hqp", "hqp3", "wqp", "nsp"));
+
+// The retry runs only at a point that fails against the joint limits right
+// after a converged one: kc1_conflict_rcm's points, which fail by design
+// from the first on, take none, nor do the paper's paths, which converge.
+TEST(DeadEnd, NoRetryWhereEveryPointFailsOrConverges) {
+  for (const std::string name : {"kc1_conflict_rcm", "kc2_helix_rcm"}) {
+    Scenario scenario = LoadScenario(testing::ScenarioFile(name));
+    scenario.solver.max_time_ms = 1e4;
+    const ScenarioInstance instance = InstantiateScenario(scenario, 20);
+    auto solver = CreateSolver("hqp");
+    SetupForScenario(*solver, instance, instance.scenario.solver);
+    const TrackResult result = TrackPath(*solver, instance);
+    EXPECT_EQ(result.summary.earlier_seed_points, 0) << name;
+  }
+}
 
 // The escape's seed: only the joints held at a limit move, each to a quarter
 // of its range inside that limit unless the seed is further inside already;
