@@ -278,6 +278,10 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   // set up with another one had reported its own RCM errors, 7e-8 m where
   // the scenario's trocar was 48 mm off the shaft; a helper's sweep).
   if (rcm && !moving_trocar) solver.SetTrocar(rcm->TrocarAt(0));
+  // A point that meets the tolerances seeds the next one.
+  const auto met = [](const SolveResult& r) {
+    return r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback;
+  };
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -292,9 +296,6 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     }
     solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, &carried);
     solve.solve_time_us += predict_us;
-    const auto met = [](const SolveResult& r) {
-      return r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback;
-    };
     int earlier_seed = 0;
     if (!met(solve) && met_in_a_row > 0 && earlier_count > 0 &&
         IkSolver::LimitEscapeSeed(model, seed, solve.q, escape)) {
@@ -347,7 +348,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
         p.shaft_fraction = rcm_state.shaft_fraction;
       }
     }
-    if (solve.status == SolveStatus::kConverged || solve.status == SolveStatus::kFallback) {
+    if (met(solve)) {
       if (!common_seed) {
         if (retry_seeds > 0) {
           earlier_q[static_cast<std::size_t>(earlier_next)] = seed;
