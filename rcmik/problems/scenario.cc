@@ -618,6 +618,12 @@ std::optional<RcmGeometry> MakeRcm(const Scenario& scenario, const Model& model)
   return geometry;
 }
 
+// Why `retry_seeds` is refused ("" if it is not).
+std::string RetrySeedsError(int retry_seeds) {
+  if (retry_seeds >= 0 && retry_seeds <= kMaxRetrySeeds) return "";
+  return "must be between 0 and " + std::to_string(kMaxRetrySeeds) + " (earlier points)";
+}
+
 void CheckSolver(const Scenario& scenario) {
   if (const std::string m = scenario.solver.Validate(); !m.empty()) {
     throw InputError(SourceName(scenario) + ": solver." + m);
@@ -689,9 +695,8 @@ Checked CheckScenario(const Scenario& scenario) {
   std::optional<RcmGeometry> rcm = MakeRcm(scenario, model);
   CheckPathSpec(scenario);
   CheckSolver(scenario);
-  if (scenario.retry_seeds < 0 || scenario.retry_seeds > kMaxRetrySeeds) {
-    Fail(SourceName(scenario), "retry_seeds",
-         "must be between 0 and " + std::to_string(kMaxRetrySeeds) + " (earlier points)");
+  if (const std::string m = RetrySeedsError(scenario.retry_seeds); !m.empty()) {
+    Fail(SourceName(scenario), "retry_seeds", m);
   }
   BuildScenarioStack(scenario, model, StackLayout::kTwoLevel);  // names a bad task entry
   return Checked{std::move(model), rcm};
@@ -769,9 +774,8 @@ Scenario ScenarioFromYaml(const std::string& text, const std::string& file,
   }
   if (const YAML::Node retry = root["retry_seeds"]; retry.IsDefined()) {
     scenario.retry_seeds = r.Integer(retry, "retry_seeds");
-    if (scenario.retry_seeds < 0 || scenario.retry_seeds > kMaxRetrySeeds) {
-      r.Fail(retry, "retry_seeds",
-             "must be between 0 and " + std::to_string(kMaxRetrySeeds) + " (earlier points)");
+    if (const std::string m = RetrySeedsError(scenario.retry_seeds); !m.empty()) {
+      r.Fail(retry, "retry_seeds", m);  // with the line; CheckScenario has no node
     }
   }
   scenario.path = ReadPath(r, r.Require(root, "", "path"));

@@ -268,7 +268,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
                                  VectorX::Zero(model.num_joints()));
   std::vector<OptimisationState> earlier_state(static_cast<std::size_t>(retry_seeds));
   int earlier_count = 0, earlier_next = 0;
-  VectorX escape(model.num_joints());  // LimitEscapeSeed's seed, unused: its test decides
+  VectorX escape(model.num_joints());  // LimitEscapeSeed's seed, unused: its return decides
   SolveResult retry;
   retry.q.resize(model.num_joints());
   Data data(model);  // for the shaft fraction at each returned q, outside the timing

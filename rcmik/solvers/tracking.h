@@ -124,8 +124,9 @@ inline constexpr double kStartBudgetMs = 1e5;
 // task-space part of the last motion (SeedPredictor,
 // rcmik/solvers/seed_predictor.h; its time counts in the point's solve_us).
 // A point that fails right after a converged one, with a joint held at a
-// limit at its q (IkSolver::LimitEscapeSeed's test), is solved again from
-// the converged q (and phase-2 state) of up to Scenario::retry_seeds earlier
+// limit at its q that the seed does not already hold a quarter of its range
+// inside (IkSolver::LimitEscapeSeed: the corner escape would move it), is
+// solved again from the converged q (and phase-2 state) of up to Scenario::retry_seeds earlier
 // points, most recent first, until one attempt meets the tolerances: the
 // optimisation can move the arm along its self-motion into joint limits
 // where the path ahead cannot be followed, and the points before that drift
