@@ -79,6 +79,8 @@ IkEvaluation::TaskRows IkEvaluation::MakeRows(const StackTask& t) const {
   TaskRows rows;
   rows.value.setZero(t.task->rows());
   rows.jacobian.setZero(t.task->rows(), num_joints());
+  rows.extra_value.setZero(t.task->max_extra_rows());
+  rows.extra_jacobian.setZero(t.task->max_extra_rows(), num_joints());
   rows.workspace = t.task->MakeWorkspace(model());
   return rows;
 }
@@ -98,8 +100,12 @@ void IkEvaluation::EvaluateStack(const Eigen::Ref<const VectorX>& q, const Pose&
   min_clearance_ = std::numeric_limits<double>::infinity();
   auto evaluate = [&](const StackTask& t, TaskRows& rows) {
     const bool objective = t.task->kind() == TaskKind::kObjective;
-    rows.valid = t.task->Evaluate(objective && !with_objectives ? value_context : context,
-                                  *rows.workspace, rows.value, rows.jacobian);
+    const TaskContext& task_context = objective && !with_objectives ? value_context : context;
+    rows.valid = t.task->Evaluate(task_context, *rows.workspace, rows.value, rows.jacobian);
+    rows.extra_rows = rows.valid && rows.extra_value.size() > 0
+                          ? t.task->EvaluateExtra(task_context, *rows.workspace, rows.extra_value,
+                                                  rows.extra_jacobian)
+                          : 0;
     rows.error = rows.valid ? t.task->Error(*rows.workspace, rows.value)
                             : std::numeric_limits<double>::infinity();
     if (t.task->type() == "distance" && rows.valid) {

@@ -133,6 +133,11 @@ class IkEvaluation {
   struct TaskRows {
     VectorX value;     // c(q), task.rows()
     MatrixX jacobian;  // dc/dq, task.rows() x n; after an Evaluate with tasks
+    // Task::EvaluateExtra's rows: the first extra_rows of extra_value
+    // (task.max_extra_rows()) and extra_jacobian (max_extra_rows() x n).
+    VectorX extra_value;
+    MatrixX extra_jacobian;
+    int extra_rows = 0;
     double error = 0.0;
     bool valid = true;  // false where the task is undefined at q
     std::unique_ptr<TaskWorkspace> workspace;

@@ -7,6 +7,11 @@ struct RcmWorkspace final : TaskWorkspace {
   explicit RcmWorkspace(const Model& model) : state(model) {}
   RcmState state;
   std::optional<Eigen::Matrix<double, 3, 2>> frozen_basis;
+  // Past an end at the last Evaluate (basis taken at q): the third direction
+  // e3 of E and d = p_trocar - p_end; beyond_end 0 elsewhere, +1 past p_post,
+  // -1 past p_pre.
+  int beyond_end = 0;
+  Vector3 e3 = Vector3::Zero(), d = Vector3::Zero();
 };
 
 }  // namespace
@@ -44,6 +49,7 @@ bool RcmTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::
   }
   const RcmState& st = ws.state;
   const Vector3& s = st.shaft_direction_B;
+  ws.beyond_end = 0;
   if (!ws.frozen_basis && st.beyond_shaft > 0.0) {
     // The trocar projects past an end of the shaft: the rows measure it from
     // that end, d = p_trocar - p_end (|d| = e_seg), along e1 = d / |d| and
@@ -62,12 +68,27 @@ bool RcmTask::Evaluate(const TaskContext& ctx, TaskWorkspace& workspace, Eigen::
     if (ctx.with_jacobian) {
       jacobian.noalias() = -E.transpose() * (past_post ? st.J_post : st.J_pre).topRows<3>();
     }
+    ws.beyond_end = past_post ? 1 : -1;
+    ws.e3 = E.col(0).cross(E.col(1));
+    ws.d = d;
     return true;
   }
   const Eigen::Matrix<double, 3, 2> U = ws.frozen_basis ? *ws.frozen_basis : ShaftNormalBasis(s);
   value.noalias() = U.transpose() * st.residual_B;
   if (ctx.with_jacobian) jacobian.noalias() = -U.transpose() * st.J_rcm;
   return true;
+}
+
+int RcmTask::EvaluateExtra(const TaskContext& ctx, const TaskWorkspace& workspace,
+                           Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const {
+  const auto& ws = static_cast<const RcmWorkspace&>(workspace);
+  if (ws.beyond_end == 0) return 0;
+  value[0] = ws.e3.dot(ws.d);
+  if (ctx.with_jacobian) {
+    const Matrix6X& J_end = ws.beyond_end > 0 ? ws.state.J_post : ws.state.J_pre;
+    jacobian.row(0).noalias() = -ws.e3.transpose() * J_end.topRows<3>();
+  }
+  return 1;
 }
 
 double RcmTask::Error(const TaskWorkspace& workspace,

@@ -17,7 +17,9 @@
 //   c = E^T (p_trocar - p_end),  dc/dq = -E^T J_end (linear part),
 // E = [d / |d|, perpendicular to d and s], d = p_trocar - p_end, so that a
 // step pulls the shaft back over the trocar (docs/tasks.md); with a frozen
-// basis they stay the line's.
+// basis they stay the line's. Two rows leave the third direction of d free
+// to first order, which a lower level's pull (a pose the RCM does not allow)
+// takes; the differential solvers add it there (EvaluateExtra).
 #pragma once
 
 #include <optional>
@@ -42,6 +44,12 @@ class RcmTask final : public Task {
                 Eigen::Ref<MatrixX> jacobian) const override;
   double Error(const TaskWorkspace& workspace,
                const Eigen::Ref<const VectorX>& value) const override;
+  // Past an end (basis taken at q), the third row e3^T d, e3 = e1 x e2
+  // (value 0, Jacobian -e3^T J_end): with the two rows it pins the end to
+  // the trocar (docs/tasks.md).
+  int max_extra_rows() const override { return 1; }
+  int EvaluateExtra(const TaskContext& ctx, const TaskWorkspace& workspace,
+                    Eigen::Ref<VectorX> value, Eigen::Ref<MatrixX> jacobian) const override;
 
   // Evaluate then uses the basis of this shaft direction instead of the
   // current one (nullopt: back to the current one).

@@ -90,6 +90,21 @@ class Task {
   // the largest violation max(0, -c_i) for an inequality, 0 for an objective.
   virtual double Error(const TaskWorkspace& workspace,
                        const Eigen::Ref<const VectorX>& value) const;
+
+  // Rows an equality task adds to its rows() where those leave a direction
+  // of its error free to first order (the RCM with the trocar past an end of
+  // its shaft: rcm_task.h), at most max_extra_rows(). EvaluateExtra, called
+  // after Evaluate with the same context and workspace, writes them (value:
+  // max_extra_rows(); jacobian: max_extra_rows() x n, only with
+  // ctx.with_jacobian) and returns how many it wrote, 0 where rows() say
+  // everything. The differential solvers (hqp, hqp3, wqp, nsp) take them
+  // with the task's rows; the NLP backends, whose constraints must be
+  // smooth, and Error do not.
+  virtual int max_extra_rows() const { return 0; }
+  virtual int EvaluateExtra(const TaskContext& /*ctx*/, const TaskWorkspace& /*workspace*/,
+                            Eigen::Ref<VectorX> /*value*/, Eigen::Ref<MatrixX> /*jacobian*/) const {
+    return 0;
+  }
 };
 
 // Frame index of `link` on the model's chain; throws InputError naming the

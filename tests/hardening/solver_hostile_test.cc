@@ -443,25 +443,33 @@ struct InsertionArm {
 // numerical_error, and no differential solver ends numerical_error. The
 // target asks the trocar past ins_link (the insertion stage, short of the
 // tool's end): a conflict for this shaft, whose segment the strict solvers
-// hold (stalled, the RCM met); wqp's soft trade walks the insertion onto
+// hold (stalled, the RCM met); with the trocar 10 % along the shaft from
+// interface_link at the seed, wqp's soft trade walks the insertion onto
 // the limit that closes the shaft and stops before it (it had ended
 // numerical_error there, and before the RCM was measured to the segment it
-// had "converged" with the trocar beyond ins_link).
+// had "converged" with the trocar beyond ins_link). (With the trocar
+// halfway, the RCM's third row past the shaft's end now holds wqp off that
+// limit: rcm_task.h.)
 TEST(ShaftThatCloses, AStepThatClosesTheShaftIsHalvedBack) {
   const InsertionArm arm;
   Data data(arm.model);
+  ForwardKinematics(arm.model, data, arm.seed);
+  const Vector3 p_pre = data.X_BF[arm.rcm.pre_frame].translation();
+  const Vector3 p_post = data.X_BF[arm.rcm.post_frame].translation();
+  const RcmGeometry near_pre = RcmGeometry::FromLinks(arm.model, "interface_link", "ins_link",
+                                                      p_pre + 0.1 * (p_post - p_pre));
   RcmState rcm(arm.model);
   for (const char* name : {"hqp", "hqp3", "wqp", "nsp"}) {
     SolverSettings settings;
     settings.max_time_ms = 1000.0;  // iterations decide
     auto solver = CreateSolver(name);
-    solver->Setup(arm.model, arm.rcm, settings);
+    solver->Setup(arm.model, near_pre, settings);
     SolveResult result;
     solver->Solve(arm.target, arm.seed, result);
     EXPECT_NE(result.status, SolveStatus::kNumericalError) << name << ": " << result.message;
     EXPECT_TRUE(std::isfinite(result.rcm_error)) << name;
     ForwardKinematics(arm.model, data, result.q);
-    ASSERT_TRUE(ComputeRcm(arm.model, data, arm.rcm, rcm)) << name;
+    ASSERT_TRUE(ComputeRcm(arm.model, data, near_pre, rcm)) << name;
     if (std::string(name) == "wqp") {
       EXPECT_EQ(result.status, SolveStatus::kStalled) << result.message;
       EXPECT_THAT(result.message, HasSubstr("closes the shaft"));

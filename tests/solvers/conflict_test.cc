@@ -200,6 +200,33 @@ TEST_P(StrictSolver, HoldsTheShaftNotOnlyItsLineOverTheTrocar) {
   }
 }
 
+// Past the shaft's end (tests/data/random12_conflict_rcm.yaml, a random
+// 12-joint arm): the pose pulls the shaft out until the trocar lies past
+// w1_link, where the rcm task's two rows leave one direction of
+// p_trocar - p_end free to first order. hqp and hqp3 had ended 16 of the
+// 40 points with the trocar up to 21.7 mm off the shaft, nsp 2 (78 mm);
+// with the third row there (rcm_task.h) every point keeps it, by forward
+// kinematics, with the optimisation off and on.
+TEST_P(StrictSolver, HoldsTheShaftsEndOverTheTrocar) {
+  Scenario scenario = LoadScenario(testing::ScenarioFile("test/random12_conflict_rcm"));
+  scenario.solver.max_time_ms = kTimeBudgetMs;
+  scenario.solver.max_iterations = kMaxIterations;
+  for (bool manipulability : {false, true}) {
+    scenario.solver.manipulability = manipulability;
+    const ScenarioInstance instance = InstantiateScenario(scenario);
+    const TrackResult result = Track(GetParam(), instance);
+    ASSERT_EQ(result.points.size(), 40u);
+    for (const PointRecord& p : result.points) {
+      const std::string where = GetParam() + " manipulability " + (manipulability ? "on" : "off") +
+                                " point " + std::to_string(p.index);
+      EXPECT_NE(p.status, SolveStatus::kConverged) << where;
+      EXPECT_LT(testing::TrocarToShaftSegment(instance.model, *instance.rcm, p.q),
+                scenario.solver.rcm_error_max)
+          << where;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Conflict, StrictSolver, ::testing::Values("hqp", "hqp3", "nsp"));
 
 // Whatever a solver returns there, a point it calls converged or fallback has

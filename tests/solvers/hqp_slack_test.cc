@@ -49,8 +49,12 @@ std::vector<VectorX> SlackCascade(const HierarchicalQpSolver& solver, double& ma
         A = (w * p.settings().dt) * rows.jacobian;
         b = VectorX::Constant(rows.value.size(), w * t.gain);
       } else {
-        A = w * rows.jacobian;
-        b = (-w * t.gain) * rows.value;
+        // With the task's extra rows (Task::EvaluateExtra: the RCM past an end).
+        const int extra = rows.extra_rows;
+        A.resize(rows.jacobian.rows() + extra, n);
+        A << w * rows.jacobian, w * rows.extra_jacobian.topRows(extra);
+        b.resize(rows.value.size() + extra);
+        b << (-w * t.gain) * rows.value, (-w * t.gain) * rows.extra_value.head(extra);
       }
     };
     bool rcm_only = true;
@@ -68,7 +72,9 @@ std::vector<VectorX> SlackCascade(const HierarchicalQpSolver& solver, double& ma
     int rows = 0;
     for (const StackTask& t : stack.constraints) rows += t.task->rows();
     for (int j = 0; j < k; ++j) {
-      for (const StackTask& t : stack.levels[j]) rows += t.task->rows();
+      for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
+        rows += stack.levels[j][i].task->rows() + p.level_rows(j, i).extra_rows;
+      }
     }
     QpProblem qp;
     qp.Resize(2 * n, rows);

@@ -77,6 +77,32 @@ TEST_P(DifferentialSolver, TheCornerEscapeDoesNotAllocate) {
   EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
 }
 
+// Nor the RCM's third row past the shaft's end (rcm_task.h), where the
+// levels' row counts change with q: the conflict of
+// tests/data/random12_conflict_rcm.yaml, whose points the strict solvers
+// end with the trocar at w1_link (shaft_fraction 1 by forward kinematics;
+// wqp trades the RCM for the pose and ends them with the trocar on the
+// segment, 0.29 m off the shaft).
+TEST_P(DifferentialSolver, TheRowsPastTheShaftsEndDoNotAllocate) {
+  Scenario scenario = LoadScenario(testing::ScenarioFile("test/random12_conflict_rcm"));
+  scenario.solver.max_time_ms = 1e4;  // the iterations decide
+  const ScenarioInstance instance = InstantiateScenario(scenario, 4);
+  auto solver = CreateSolver(GetParam());
+  solver->Setup(instance.model, instance.rcm, instance.scenario.solver);
+  SolveResult result;
+  solver->Solve(instance.path[0], scenario.q0, result);
+  testing::AllocationCounter counter;
+  for (int i = 1; i < 4; ++i) solver->Solve(instance.path[i], scenario.q0, result);
+  EXPECT_EQ(counter.Stop(), 0);
+  Data data(instance.model);
+  ForwardKinematics(instance.model, data, result.q);
+  RcmState rcm(instance.model);
+  ASSERT_TRUE(ComputeRcm(instance.model, data, *instance.rcm, rcm));
+  if (solver->strict_priorities()) {
+    EXPECT_NEAR(rcm.shaft_fraction, 1.0, 1e-6) << GetParam() << ": " << result.message;
+  }
+}
+
 // The same with a task stack of its own: a position task below the RCM, a
 // distance constraint on the shaft and a moving trocar.
 TEST(StackedQp, StepAndSolveDoNotAllocateWithConstraintsAndAMovingTrocar) {

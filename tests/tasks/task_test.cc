@@ -344,6 +344,37 @@ TEST_F(TaskMeaning, BeyondTheShaftTheRowsMeasureFromItsEnd) {
     EXPECT_LT((E.transpose() * E - Eigen::Matrix2d::Identity()).norm(), 1e-6);
     EXPECT_LT((E.col(0) - d.normalized()).norm(), 1e-6);
     EXPECT_LT(std::abs(E.col(1).dot(s)), 1e-6);
+    // The extra row completes E to an orthonormal frame F of the three
+    // directions of d: the three rows are -F^T G (the Gauss-Newton model of
+    // the whole of d, which two rows leave one direction short of), value 0.
+    VectorX extra_value(1);
+    MatrixX extra_jacobian(1, n);
+    ASSERT_EQ(task.EvaluateExtra({model_, data_, q_, Pose::Identity(), c.trocar}, *ws, extra_value,
+                                 extra_jacobian),
+              1);
+    EXPECT_NEAR(extra_value[0], 0.0, 1e-12);
+    MatrixX all(3, n);
+    all << jacobian, extra_jacobian;
+    const Matrix3 F = (-all * G.transpose() * (G * G.transpose()).inverse()).transpose();
+    EXPECT_LT((-F.transpose() * G - all).norm(), 1e-6 * all.norm());
+    EXPECT_LT((F.transpose() * F - Matrix3::Identity()).norm(), 1e-6);
+    EXPECT_LT((all.transpose() * all - G.transpose() * G).norm(),
+              1e-6 * (G.transpose() * G).norm());
+    // Value-only (a trial's evaluation): the same row count and value.
+    VectorX value_only(2);
+    ASSERT_TRUE(task.Evaluate({model_, data_, q_, Pose::Identity(), c.trocar, false}, *ws,
+                              value_only, jacobian));
+    EXPECT_EQ(task.EvaluateExtra({model_, data_, q_, Pose::Identity(), c.trocar, false}, *ws,
+                                 extra_value, extra_jacobian),
+              1);
+    EXPECT_NEAR(extra_value[0], 0.0, 1e-12);
+    // With a frozen basis (the NLP backends) the rows stay the line's: no extra row.
+    RcmTask::FreezeBasis(*ws, s);
+    ASSERT_TRUE(
+        task.Evaluate({model_, data_, q_, Pose::Identity(), c.trocar}, *ws, value, jacobian));
+    EXPECT_EQ(task.EvaluateExtra({model_, data_, q_, Pose::Identity(), c.trocar}, *ws, extra_value,
+                                 extra_jacobian),
+              0);
   }
   // Just past p_post and just before it, 1 cm beside the line: the two row
   // sets span one plane with one Jacobian there (a rotation of each other).
@@ -359,6 +390,12 @@ TEST_F(TaskMeaning, BeyondTheShaftTheRowsMeasureFromItsEnd) {
   EXPECT_EQ(RcmTask::State(*ws).beyond_shaft, 0.0);
   EXPECT_LT((outside.transpose() * outside - inside.transpose() * inside).norm(),
             1e-6 * (inside.transpose() * inside).norm());
+  // On the segment the two rows say everything: no extra row.
+  VectorX extra_value(1);
+  MatrixX extra_jacobian(1, n);
+  EXPECT_EQ(task.EvaluateExtra({model_, data_, q_, Pose::Identity(), p_post - 1e-9 * s + offset},
+                               *ws, extra_value, extra_jacobian),
+            0);
 }
 
 TEST_F(TaskMeaning, DistanceIsTheClearanceLeft) {

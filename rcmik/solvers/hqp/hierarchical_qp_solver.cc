@@ -144,7 +144,7 @@ void HierarchicalQpSolver::DoSetup() {
     for (const StackTask& t : stack.levels[k]) {
       if (!LeastSquares(t)) inequality_rows += t.task->rows();
       rcm_only &= t.task->type() == "rcm";
-      max_rows = std::max(max_rows, t.task->rows());
+      max_rows = std::max(max_rows, t.task->rows() + t.task->max_extra_rows());
     }
     // Damping follows the task, not the level index: a level of RCM tasks
     // takes K_d1; any other the damping of the pose's level in the paper's
@@ -163,7 +163,7 @@ void HierarchicalQpSolver::DoSetup() {
     eliminated_solution_[k].Resize(n, rows);
     shortcut_[k].Setup(n, rows);
     for (const StackTask& t : stack.levels[k]) {
-      if (LeastSquares(t)) equality_rows += t.task->rows();
+      if (LeastSquares(t)) equality_rows += t.task->rows() + t.task->max_extra_rows();
     }
   }
   task_A_.setZero(max_rows, n);
@@ -216,7 +216,8 @@ int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, Vec
   const StackTask& t = problem().stack().levels[level][index];
   const IkEvaluation::TaskRows& rows = evaluation().level_rows(level, index);
   const double w = std::sqrt(t.weight);
-  const int count = t.task->rows();
+  const int own = t.task->rows();  // then rows.extra_rows (Task::EvaluateExtra)
+  const int extra = rows.extra_rows;
   const bool objective = t.task->kind() == TaskKind::kObjective;
   // eq. 13 for an objective: the row dt grad(log m)^T qdot = K_r3.
   const double scale = sign * (objective ? w * settings().dt : w);
@@ -224,18 +225,24 @@ int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, Vec
   // middle rows costs about three times the copy at these sizes (callgrind).
   const Eigen::Index n = A.cols();
   const Eigen::Index A_stride = A.outerStride(), J_stride = rows.jacobian.outerStride();
+  const Eigen::Index E_stride = rows.extra_jacobian.outerStride();
   double* a = A.data() + row;
   const double* jacobian = rows.jacobian.data();
+  const double* extra_jacobian = rows.extra_jacobian.data();
   for (Eigen::Index c = 0; c < n; ++c, a += A_stride, jacobian += J_stride) {
-    for (int r = 0; r < count; ++r) a[r] = scale * jacobian[r];
+    for (int r = 0; r < own; ++r) a[r] = scale * jacobian[r];
+    if (extra == 0) continue;
+    for (int r = 0; r < extra; ++r) a[own + r] = scale * extra_jacobian[r];
+    extra_jacobian += E_stride;
   }
   if (b != nullptr) {
     double* out = b->data() + row;
     const double target = w * t.gain * objective_scale();
     const double gain = -w * t.gain;
-    for (int r = 0; r < count; ++r) out[r] = objective ? target : gain * rows.value[r];
+    for (int r = 0; r < own; ++r) out[r] = objective ? target : gain * rows.value[r];
+    for (int r = 0; r < extra; ++r) out[own + r] = gain * rows.extra_value[r];
   }
-  return count;
+  return own + extra;
 }
 
 void HierarchicalQpSolver::OnSolveStart() {
@@ -263,9 +270,10 @@ bool HierarchicalQpSolver::LoadRowSpace(int k) {
   }
   int rows = 0;  // the level's active rows and every least-squares row above
   for (int j = 0; j <= k; ++j) {
-    for (const StackTask& t : stack.levels[j]) {
+    for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
+      const StackTask& t = stack.levels[j][i];
       if (!LeastSquares(t)) return false;  // an inequality row applies
-      rows += (j < k || Active(t)) ? t.task->rows() : 0;
+      if (j < k || Active(t)) rows += t.task->rows() + p.level_rows(j, i).extra_rows;
     }
   }
   // Fewer rows than joints: then G is smaller than the n x n normal
@@ -573,6 +581,12 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
       for (int i = 0; i < static_cast<int>(stack.levels[j].size()); ++i) {
         if (!LeastSquares(stack.levels[j][i])) inequality(stack.levels[j][i], p.level_rows(j, i));
       }
+    }
+    // The rows of Task::EvaluateExtra that the tasks did not add here stay free.
+    if (const int free_rows = static_cast<int>(reduced.lbA.size()) - r; free_rows > 0) {
+      reduced.A.bottomRows(free_rows).setZero();
+      reduced.lbA.tail(free_rows).setConstant(-kQpInfinity);
+      reduced.ubA.tail(free_rows).setConstant(kQpInfinity);
     }
 
     // First with the slack eliminated (the header), unless that failed at

@@ -12,7 +12,9 @@
 //        J_i qdot >= -K_i c_i            every inequality task of levels <= k and
 //                                        every constraint (velocity damper)
 //        min(0, s*_{k-1}) <= s <= max(0, s*_{k-1})   (k > 1)
-// with b_t = -K_r c_t for an equality task (c = 0 wanted) and b_t = tau K_r for
+// with b_t = -K_r c_t for an equality task (c = 0 wanted; its rows with those
+// Task::EvaluateExtra adds at q, e.g. the RCM's third past its shaft's end,
+// so that the levels' row counts vary with q) and b_t = tau K_r for
 // an objective (eq. 13 on log m; tau = IkSolver::objective_scale(), phase
 // 2's trust region). So a lower level can never change what a
 // higher level achieved, slacks and inequalities included: each level's

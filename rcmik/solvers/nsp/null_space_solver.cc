@@ -65,7 +65,7 @@ void NullSpaceSolver::DoSetup() {
     int rows = 0;
     bool rcm_only = true;
     for (const StackTask& t : stack.levels[k]) {
-      if (t.task->kind() == TaskKind::kEquality) rows += t.task->rows();
+      if (t.task->kind() == TaskKind::kEquality) rows += t.task->rows() + t.task->max_extra_rows();
       rcm_only &= t.task->type() == "rcm";
     }
     levels_[k].Resize(rows, n);
@@ -137,6 +137,16 @@ void NullSpaceSolver::LoadLevel(int k) {
     level_A_[k].middleRows(r, m) = w * rows.jacobian;
     level_b_[k].segment(r, m) = (-w * t.gain) * rows.value;
     r += m;
+    // Task::EvaluateExtra's rows, zero where the task adds fewer (a zero
+    // row changes neither the damped inverse's step nor the projector).
+    const int extra = t.task->max_extra_rows();
+    if (extra == 0) continue;
+    level_A_[k].middleRows(r, extra).setZero();
+    level_b_[k].segment(r, extra).setZero();
+    const int e = rows.extra_rows;
+    level_A_[k].middleRows(r, e) = w * rows.extra_jacobian.topRows(e);
+    level_b_[k].segment(r, e) = (-w * t.gain) * rows.extra_value.head(e);
+    r += extra;
   }
 }
 

@@ -6,7 +6,8 @@
 //   qdot_1 = J_1^# b_1                                   (level 1, e.g. the RCM)
 //   qdot_k = qdot_{k-1} + (J_k N_{k-1})^# (b_k - J_k qdot_{k-1})   (level k)
 //   qdot   = qdot_K + s N_K a,  a = dt grad(log m)       (gradient projection)
-// with J_k the level's equality rows stacked and weighted by sqrt(K_t),
+// with J_k the level's equality rows stacked and weighted by sqrt(K_t)
+// (each task's with its Task::EvaluateExtra rows, zero where it adds none),
 // b_k = -K_r c, N_k the projector onto the null space of [J_1; ...; J_k],
 // built from nearly undamped inverses J^+: with the damped J^# a projected
 // gradient leaks into the higher tasks and kept the RCM error above 1e-5 on
