@@ -341,11 +341,13 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     p.trocar = rcm ? rcm->TrocarAt(static_cast<int>(i)) : Vector3::Zero();
     p.q = solve.q;
     p.shaft_fraction = std::numeric_limits<double>::quiet_NaN();
+    double beyond_shaft = 0.0;  // m, the trocar's projection past an end
     if (at_point && p.q.allFinite()) {
       at_point->p_trocar_B = p.trocar;
       ForwardKinematics(model, data, p.q);
       if (ComputeRcm(model, data, *at_point, rcm_state, /*with_jacobian=*/false)) {
         p.shaft_fraction = rcm_state.shaft_fraction;
+        beyond_shaft = rcm_state.beyond_shaft;
       }
     }
     if (met(solve)) {
@@ -378,7 +380,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     } else {
       ++s.rcm_undefined_points;
     }
-    s.rcm_beyond_shaft_points += p.shaft_fraction < 0.0 || p.shaft_fraction > 1.0 ? 1 : 0;
+    s.rcm_beyond_shaft_points += beyond_shaft > instance.scenario.solver.rcm_error_max ? 1 : 0;
     if (std::isfinite(p.min_clearance_m)) {
       s.min_clearance_m = std::min(s.min_clearance_m, p.min_clearance_m);
       s.clearance_violations += p.min_clearance_m < -instance.scenario.solver.max_error ? 1 : 0;

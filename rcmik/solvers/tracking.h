@@ -51,11 +51,13 @@ struct TrackSummary {
   // to 1e300 m).
   double avg_rcm_error_m = 0.0, max_rcm_error_m = 0.0;
   int rcm_undefined_points = 0;
-  // Points whose shaft_fraction is outside [0, 1]: the shaft's line meets
-  // the trocar beyond the segment between the shaft links (a trocar past the
-  // wrist, or behind p_pre). The RCM error measures the trocar to that
-  // segment (RcmState::segment_error), so such a point meets the RCM only
-  // within its tolerance of an end.
+  // Points whose trocar projects past an end of the segment between the
+  // shaft links (shaft_fraction outside [0, 1]: a trocar past the wrist, or
+  // behind p_pre) by more than the RCM tolerance (rcm_error_max): the
+  // instrument out of the port. The RCM error measures the trocar to that
+  // segment (RcmState::segment_error), so such a point does not meet the
+  // RCM. (One held at the end, as a strict solver holds a conflict's, has
+  // shaft_fraction 1 give or take rounding and does not count.)
   int rcm_beyond_shaft_points = 0;
   // The largest joint motion between consecutive points' returned q,
   // max_k |q_k - q_k-1|_inf (rad; m for a prismatic joint), and its k (-1

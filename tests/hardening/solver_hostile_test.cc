@@ -668,7 +668,9 @@ TEST(TrackPathSummary, PointsWhoseTrocarIsBeyondTheShaftAreCounted) {
     if (met) {
       EXPECT_LE(p.shaft_fraction, 1.0 + 1e-5 / (post - pre).norm()) << p.shaft_fraction;
     }
-    beyond_points += p.shaft_fraction > 1.0 ? 1 : 0;
+    // Counted: a trocar past p_post by more than the RCM tolerance.
+    const double past_post = (p.shaft_fraction - 1.0) * (post - pre).norm();
+    beyond_points += past_post > scenario.solver.rcm_error_max ? 1 : 0;
   }
   EXPECT_EQ(beyond.summary.rcm_beyond_shaft_points, beyond_points);
 }
