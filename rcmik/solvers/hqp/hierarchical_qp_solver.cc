@@ -113,6 +113,7 @@ void HierarchicalQpSolver::DoSetup() {
   level_qdot_.assign(levels, VectorX::Zero(n));
   slack_.assign(levels, VectorX::Zero(n));
   eliminated_problem_.assign(levels, QpProblem());
+  reduced_rows_.assign(levels, 0);
   eliminated_solution_.assign(levels, QpSolution());
   piece_.assign(levels, Eigen::VectorXi::Zero(n));
   held_.assign(levels, Eigen::VectorXi::Zero(n));
@@ -231,9 +232,10 @@ int HierarchicalQpSolver::LoadLeastSquares(int level, int index, MatrixX& A, Vec
   const double* extra_jacobian = rows.extra_jacobian.data();
   for (Eigen::Index c = 0; c < n; ++c, a += A_stride, jacobian += J_stride) {
     for (int r = 0; r < own; ++r) a[r] = scale * jacobian[r];
-    if (extra == 0) continue;
-    for (int r = 0; r < extra; ++r) a[own + r] = scale * extra_jacobian[r];
-    extra_jacobian += E_stride;
+  }
+  a = A.data() + row + own;
+  for (Eigen::Index c = 0; extra > 0 && c < n; ++c, a += A_stride, extra_jacobian += E_stride) {
+    for (int r = 0; r < extra; ++r) a[r] = scale * extra_jacobian[r];
   }
   if (b != nullptr) {
     double* out = b->data() + row;
@@ -582,12 +584,14 @@ StepStatus HierarchicalQpSolver::DoStep(Eigen::Ref<VectorX> qdot) {
         if (!LeastSquares(stack.levels[j][i])) inequality(stack.levels[j][i], p.level_rows(j, i));
       }
     }
-    // The rows of Task::EvaluateExtra that the tasks did not add here stay free.
-    if (const int free_rows = static_cast<int>(reduced.lbA.size()) - r; free_rows > 0) {
-      reduced.A.bottomRows(free_rows).setZero();
-      reduced.lbA.tail(free_rows).setConstant(-kQpInfinity);
-      reduced.ubA.tail(free_rows).setConstant(kQpInfinity);
+    // The rows of Task::EvaluateExtra that the tasks did not add here stay
+    // free (as QpProblem::Resize left them until a step wrote them).
+    if (const int free_rows = reduced_rows_[k] - r; free_rows > 0) {
+      reduced.A.middleRows(r, free_rows).setZero();
+      reduced.lbA.segment(r, free_rows).setConstant(-kQpInfinity);
+      reduced.ubA.segment(r, free_rows).setConstant(kQpInfinity);
     }
+    reduced_rows_[k] = r;
 
     // First with the slack eliminated (the header), unless that failed at
     // this level in the steps just before.

@@ -192,6 +192,7 @@ class HierarchicalQpSolver : public IkSolver {
   std::vector<GoldfarbIdnaniSolver> reduced_qp_;  // one per level, in qdot
   std::vector<EqualityQpShortcut> shortcut_;      // one per level, in qdot
   std::vector<QpProblem> reduced_problem_;
+  std::vector<int> reduced_rows_;  // per level: the rows of reduced_problem_ written last
   std::vector<QpSolution> reduced_solution_;
   std::vector<VectorX> level_qdot_;
   std::vector<VectorX> slack_;  // s of each level's solution (0 from the reduced one)

@@ -57,20 +57,28 @@ void NullSpaceSolver::DoSetup() {
   const IkProblem& p = problem();
   const int n = p.num_joints();
   const Stack& stack = p.stack();
-  levels_.assign(stack.num_levels(), Level());
+  levels_.assign(stack.num_levels(), std::vector<Level>());
+  level_rows_.assign(stack.num_levels(), 0);
   level_A_.assign(stack.num_levels(), MatrixX());
   level_b_.assign(stack.num_levels(), VectorX());
   level_damping_.assign(stack.num_levels(), p.pose_damping());
   for (int k = 0; k < stack.num_levels(); ++k) {
-    int rows = 0;
+    int rows = 0, extra = 0;
     bool rcm_only = true;
     for (const StackTask& t : stack.levels[k]) {
-      if (t.task->kind() == TaskKind::kEquality) rows += t.task->rows() + t.task->max_extra_rows();
+      if (t.task->kind() == TaskKind::kEquality) {
+        rows += t.task->rows();
+        extra += t.task->max_extra_rows();
+      }
       rcm_only &= t.task->type() == "rcm";
     }
-    levels_[k].Resize(rows, n);
-    level_A_[k].setZero(rows, n);
-    level_b_[k].setZero(rows);
+    // A workspace for every row count a step may load (full-size matrices:
+    // blocks of larger ones cost several times the arithmetic at these sizes).
+    level_rows_[k] = rows;
+    levels_[k].assign(static_cast<std::size_t>(extra + 1), Level());
+    for (int e = 0; e <= extra; ++e) levels_[k][static_cast<std::size_t>(e)].Resize(rows + e, n);
+    level_A_[k].setZero(rows + extra, n);
+    level_b_[k].setZero(rows + extra);
     if (rcm_only) level_damping_[k] = settings().gains.K_d1;
   }
   P_.setZero(n, n);
@@ -124,7 +132,7 @@ void NullSpaceSolver::PrioritisedStep(const Eigen::Ref<const MatrixX>& J,
   P_.noalias() -= level.JPpinvT.transpose() * level.JP;
 }
 
-void NullSpaceSolver::LoadLevel(int k) {
+int NullSpaceSolver::LoadLevel(int k) {
   const IkEvaluation& p = evaluation();
   const Stack& stack = p.stack();
   int r = 0;
@@ -137,17 +145,14 @@ void NullSpaceSolver::LoadLevel(int k) {
     level_A_[k].middleRows(r, m) = w * rows.jacobian;
     level_b_[k].segment(r, m) = (-w * t.gain) * rows.value;
     r += m;
-    // Task::EvaluateExtra's rows, zero where the task adds fewer (a zero
-    // row changes neither the damped inverse's step nor the projector).
-    const int extra = t.task->max_extra_rows();
-    if (extra == 0) continue;
-    level_A_[k].middleRows(r, extra).setZero();
-    level_b_[k].segment(r, extra).setZero();
+    // Task::EvaluateExtra's rows, those it added at this q.
     const int e = rows.extra_rows;
+    if (e == 0) continue;
     level_A_[k].middleRows(r, e) = w * rows.extra_jacobian.topRows(e);
     level_b_[k].segment(r, e) = (-w * t.gain) * rows.extra_value.head(e);
-    r += extra;
+    r += e;
   }
+  return r;
 }
 
 void NullSpaceSolver::Cascade(int end, bool record_levels) {
@@ -205,8 +210,9 @@ void NullSpaceSolver::AddLevel(int k) {
   // The level's equality tasks, stacked and weighted by sqrt(K_t), in the
   // null space of the levels above: J = -dc/dq rows, b = -K_r c.
   if (level_A_[k].rows() == 0) return;
-  LoadLevel(k);
-  PrioritisedStep(level_A_[k], level_b_[k], level_damping_[k], levels_[k]);
+  const int rows = LoadLevel(k);
+  PrioritisedStep(level_A_[k].topRows(rows), level_b_[k].head(rows), level_damping_[k],
+                  levels_[k][static_cast<std::size_t>(rows - level_rows_[k])]);
 }
 
 void NullSpaceSolver::AddSoftLevels() {

@@ -7,7 +7,7 @@
 //   qdot_k = qdot_{k-1} + (J_k N_{k-1})^# (b_k - J_k qdot_{k-1})   (level k)
 //   qdot   = qdot_K + s N_K a,  a = dt grad(log m)       (gradient projection)
 // with J_k the level's equality rows stacked and weighted by sqrt(K_t)
-// (each task's with its Task::EvaluateExtra rows, zero where it adds none),
+// (each task's with the Task::EvaluateExtra rows it adds at q),
 // b_k = -K_r c, N_k the projector onto the null space of [J_1; ...; J_k],
 // built from nearly undamped inverses J^+: with the damped J^# a projected
 // gradient leaks into the higher tasks and kept the RCM error above 1e-5 on
@@ -90,10 +90,14 @@ class NullSpaceSolver final : public IkSolver {
   void AddSoftLevels();
   // The objectives' gradient projection in what P_ leaves free (optimising only).
   void ProjectObjectives();
-  // Level k's equality rows and targets into level_A_[k], level_b_[k].
-  void LoadLevel(int k);
+  // Level k's equality rows and targets into the first rows of level_A_[k],
+  // level_b_[k] (sized for every task's extra rows); returns their number.
+  int LoadLevel(int k);
 
-  std::vector<Level> levels_;          // one per stack level
+  // Per stack level, one per row count a step may load: levels_[k][e] for
+  // level_rows_[k] + e rows (e: the Task::EvaluateExtra rows added).
+  std::vector<std::vector<Level>> levels_;
+  std::vector<int> level_rows_;
   std::vector<MatrixX> level_A_;       // the level's equality rows, sqrt(K_t) J
   std::vector<VectorX> level_b_;       // and targets, -sqrt(K_t) K_r c
   std::vector<double> level_damping_;  // K_d1 for an RCM level, else the pose's
