@@ -233,7 +233,7 @@ nlohmann::ordered_json IkSummaryJson(const IkRun& run) {
   for (const IkRecord& r : run.records) {
     nlohmann::ordered_json& count = statuses[std::string(ToString(r.status))];
     count = count.get<int>() + 1;
-    if (r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback) ++solved;
+    if (MetTolerances(r.status)) ++solved;
     times.push_back(r.solve_us);
     restarts_sum += r.restarts;
     restarts_max = std::max(restarts_max, r.restarts);

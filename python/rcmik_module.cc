@@ -524,7 +524,7 @@ class PySolver {
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
       solver_->Solve(X_BEd, q0, r, carry && has_carried_ ? &carried_ : nullptr);
-      if (r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback) {
+      if (MetTolerances(r.status)) {
         carried_ = r.optimisation;
         has_carried_ = true;
       }

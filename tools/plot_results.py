@@ -310,15 +310,15 @@ def main():
     root = args[0]
     with open(os.path.join(root, "summary.json")) as f:
         summary = json.load(f)
+    if not summary["runs"]:  # every run refused (summary.json "refused"): nothing was measured
+        sys.exit("plot_results.py: %s has no run (every solver refused every scenario, see its "
+                 "results.md): no figures" % os.path.join(root, "summary.json"))
     runs = {(r["scenario"], r["solver"], r["manipulability"]): r for r in summary["runs"]}
     scenarios = ordered(r["scenario"] for r in summary["runs"])
     # The report's solver order (summary.json "solvers"; older files: first seen among the runs),
     # so that a solver keeps its colour in every figure even where it refused a scenario.
     solvers = [s for s in summary.get("solvers", []) if any(r["solver"] == s for r in summary["runs"])]
     solvers = solvers or ordered(r["solver"] for r in summary["runs"])
-    if not summary["runs"]:  # every run refused (summary.json "refused"): nothing was measured
-        sys.exit("plot_results.py: %s has no run (every solver refused every scenario, see its "
-                 "results.md): no figures" % os.path.join(root, "summary.json"))
     out = os.path.join(root, "figures")
     os.makedirs(out, exist_ok=True)
     paper_like = [s for s in scenarios if s not in conflicts + obstacles + breathings]

@@ -102,6 +102,10 @@ enum class SolveStatus {
                     // out; the objective was not optimised; not `converged`
 };
 std::string_view ToString(SolveStatus status);
+// The tolerances are met: converged, or by the restoration fallback.
+inline bool MetTolerances(SolveStatus status) {
+  return status == SolveStatus::kConverged || status == SolveStatus::kFallback;
+}
 // Every status, in declaration order (for reports that list all of them).
 inline constexpr SolveStatus kAllSolveStatuses[] = {
     SolveStatus::kConverged,  SolveStatus::kMaxIterations,  SolveStatus::kTimeBudget,

@@ -278,10 +278,6 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
   // set up with another one had reported its own RCM errors, 7e-8 m where
   // the scenario's trocar was 48 mm off the shaft; a helper's sweep).
   if (rcm && !moving_trocar) solver.SetTrocar(rcm->TrocarAt(0));
-  // A point that meets the tolerances seeds the next one.
-  const auto met = [](const SolveResult& r) {
-    return r.status == SolveStatus::kConverged || r.status == SolveStatus::kFallback;
-  };
   for (std::size_t i = 0; i < instance.path.size(); ++i) {
     if (moving_trocar) solver.SetTrocar(rcm->TrocarAt(static_cast<int>(i)));
     double predict_us = 0.0;
@@ -297,7 +293,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
     solver.Solve(instance.path[i], predict ? predicted_seed : seed, solve, &carried);
     solve.solve_time_us += predict_us;
     int earlier_seed = 0;
-    if (!met(solve) && met_in_a_row > 0 && earlier_count > 0 &&
+    if (!MetTolerances(solve.status) && met_in_a_row > 0 && earlier_count > 0 &&
         IkSolver::LimitEscapeSeed(model, seed, solve.q, escape)) {
       int iterations = solve.iterations, limit_clamps = solve.limit_clamps;
       double solve_us = solve.solve_time_us;
@@ -310,7 +306,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
         limit_clamps += retry.limit_clamps;
         solve_us += retry.solve_time_us;
         clock_cut |= retry.clock_cut;
-        if (met(retry)) {
+        if (MetTolerances(retry.status)) {
           std::swap(solve, retry);
           earlier_seed = back;
           break;
@@ -350,7 +346,7 @@ TrackResult TrackPath(IkSolver& solver, const ScenarioInstance& instance, const 
         beyond_shaft = rcm_state.beyond_shaft;
       }
     }
-    if (met(solve)) {
+    if (MetTolerances(solve.status)) {  // the point seeds the next one
       if (!common_seed) {
         if (retry_seeds > 0) {
           earlier_q[static_cast<std::size_t>(earlier_next)] = seed;

@@ -44,9 +44,9 @@ void NlpSolverBase::DoSolve(const Pose& X_BEd, SolveResult& result) {
   seed_ = result.q;
   BeginPoint(X_BEd);
   SolvePoseNlp(X_BEd, result);
-  if (result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback) return;
+  if (MetTolerances(result.status)) return;
   KeepConstraints(X_BEd, result);
-  if (result.status == SolveStatus::kConverged || result.status == SolveStatus::kFallback) return;
+  if (MetTolerances(result.status)) return;
   KeepTheSeedIfCloser(X_BEd, result);
 }
 
